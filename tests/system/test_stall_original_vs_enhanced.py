@@ -1,10 +1,13 @@
 """Thesis fig 3.21: the same maximum-elevator stall entry flown with the original and the enhanced model.
 
-The thesis (section 3.6) applied the NASA EUR stall simulation's elevator history to both B-747
+The thesis (section 3.5.2) applied the NASA EUR stall simulation's elevator history to both B-747
 models: "the increase in alpha and corresponding decrease in airspeed that characterize stall are
 seen for the enhanced B-747 model while alpha stayed at 30 deg for the original B-747 model".
-Here: trimmed clean at 3,000 m and 130 m/s TAS, thrust to idle at 2-3 s, column ramped to full aft
-over 2-6 s and held (the pilot's recovery is off), 40 s.
+The EUR elevator history is not public; here: trimmed clean at 3,000 m and 130 m/s TAS with the CG at
+30 % MAC (the reference flight test's aft CG, thesis 4.1 scenario 6), thrust to idle at 2-3 s (a
+flight-test stall), column ramped to full aft (-23 deg, the EUR -30 deg scaled as thesis footnote 8)
+over 2-6 s and held (the pilot's recovery is off), 40 s. Why the enhanced alpha does not keep rising:
+docs/aero_enhanced.md, "Thesis fig 3.21".
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from master.ssp import read_ssd
 from master.trim import TrimRequest, trim
 
 DEG = math.pi / 180.0
-ENTRY = TrimRequest(altitude=3000.0, airspeed=130.0)
+ENTRY = TrimRequest(altitude=3000.0, airspeed=130.0, cg_frac_mac=0.30)
 SCRIPT = {"column": [[0, "trim"], [2, "trim"], [6, 1.0]], "throttle": [[0, "trim"], [2, "trim"], [3, 0.0]]}
 DURATION = 40.0
 
@@ -56,9 +59,11 @@ def test_enhanced_model_stalls_with_more_drag_and_a_deeper_airspeed_decay(flight
     assert enhanced["V_tas"].min() < original["V_tas"].min() - 5.0
 
 
-@pytest.mark.xfail(strict=True, reason="enhanced Cm past 25 deg is still restoring (-0.17 at 30 deg with "
-                   "full nose-up elevator): alpha settles near 25 deg instead of rising as in fig 3.21; "
-                   "the enhanced pitching moment above the stall needs revisiting (issue 5 note)")
+@pytest.mark.xfail(strict=True, reason="static pitch balance: with full nose-up elevator the enhanced "
+                   "total Cm (T2-derived Cm,basic -0.64 at 30 deg, T2 elevator 0.43) crosses zero at "
+                   "23.9 deg and is -0.15 at 30 deg, so alpha settles near 23.5 deg as the original's "
+                   "(24.3); fig 3.21 needs Menzies' curves from NASA publications (thesis refs 9, 12) or "
+                   "the non-public EUR entry, see docs/aero_enhanced.md 'Thesis fig 3.21'")
 def test_enhanced_model_alpha_keeps_rising_past_the_original(flights):
     alpha = flights["enhanced"]["alpha"] / DEG
     assert alpha.max() > flights["original_extrapolate"]["alpha"].max() / DEG + 10.0
