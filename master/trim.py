@@ -23,7 +23,6 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from master.runner import Simulation
 
@@ -182,6 +181,8 @@ def trim(simulation: Simulation, request: TrimRequest, mapping: TrimMapping | No
          base_parameters: dict[str, dict[str, object]] | None = None,
          initial_guess: tuple[float, float, float] | None = None) -> TrimResult:
     """Trim ``simulation``'s system for ``request``; raises :class:`TrimError` when impossible."""
+    from scipy.optimize import least_squares  # here: a campaign run with a cached trim never needs it
+
     mapping = mapping or TrimMapping()
     base = base_parameters if base_parameters is not None else dict(simulation.parameters)
     problem = _TrimProblem(simulation, base, request, mapping)

@@ -30,7 +30,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import expm
-from scipy.signal import tf2ss
 
 from upset_atmosphere.constants import (
     B747_WINGSPAN,
@@ -217,6 +216,8 @@ def fast_tf2ss(num, den) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray
     """
     d0 = den[0] if len(den) else 0.0
     if d0 == 0.0 or not len(num) or len(num) > len(den) or len(den) == 1 or abs(num[0] / d0) <= 1e-14:
+        from scipy.signal import tf2ss  # here only: importing scipy.signal costs about 2 s
+
         return tf2ss(num, den)
     n = [float(c) / d0 for c in num]
     a = [float(c) / d0 for c in den]
