@@ -32,7 +32,7 @@ from pathlib import Path
 import pandas as pd
 
 from master.campaign.execute import RunFunction, RunRequest, execute_run, write_json_atomic
-from master.campaign.results import campaign_figures, results_frame, write_parquet
+from master.campaign.results import FigureJob, figure_jobs, render_figure, results_frame, write_parquet
 from master.campaign.spec import Campaign, RunPlan, load_campaign
 
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
@@ -421,26 +421,47 @@ def run_campaign(campaign: Campaign | Path | str, out_dir: Path | str | None = N
     failed_before = sum(1 for r in kept if r.get("status") == "failed")
     bar = None
     try:
-        if requests:
-            backend = backend or make_backend(workers, cluster, scheduler)
-            bar = Progress(len(plans), done_before, failed_before, backend.workers, enabled=progress)
-            if progress:
-                sys.stderr.write(f"campaign {campaign.name}: {len(requests)} of {len(plans)} runs to do on "
-                                 f"{backend.name} ({backend.workers} workers), results in {out_dir}\n")
-            if run_function is None:
-                _trim_phase(requests, backend, progress)
-            bar.update(force=True)
-            for record in backend.map_unordered(requests, run_function):
-                records[int(record["index"])] = record
-                executed.append(record["run_id"])
-                bar.update(record)
+        try:
+            if requests:
+                backend = backend or make_backend(workers, cluster, scheduler)
+                bar = Progress(len(plans), done_before, failed_before, backend.workers, enabled=progress)
+                if progress:
+                    sys.stderr.write(f"campaign {campaign.name}: {len(requests)} of {len(plans)} runs to do "
+                                     f"on {backend.name} ({backend.workers} workers), results in {out_dir}\n")
+                if run_function is None:
+                    _trim_phase(requests, backend, progress)
+                bar.update(force=True)
+                for record in backend.map_unordered(requests, run_function):
+                    records[int(record["index"])] = record
+                    executed.append(record["run_id"])
+                    bar.update(record)
+        except BaseException:
+            if own_backend and backend is not None:
+                backend.close()  # first, so runs finishing while it shuts down reach the table
+                backend = None
+            raise
+        finally:
+            if bar is not None:
+                bar.close()
+            records.update(_load_records(out_dir, plans))
+            table = results_frame(list(records.values()), plans, campaign.targets)
+            table_path = write_parquet(table, out_dir / "results.parquet")
+        jobs = figure_jobs(table, campaign.targets, out_dir / "figures") if figures else []
+        figure_paths = render_figures(jobs, backend)
     finally:
-        if bar is not None:
-            bar.close()
         if own_backend and backend is not None:
             backend.close()
-        records.update(_load_records(out_dir, plans))  # also runs that finished while shutting down
-        table = results_frame(list(records.values()), plans, campaign.targets)
-        table_path = write_parquet(table, out_dir / "results.parquet")
-    figure_paths = campaign_figures(table, campaign.targets, out_dir / "figures") if figures else []
     return CampaignResult(campaign, out_dir, table, table_path, figure_paths, executed)
+
+
+def render_figures(jobs: list[FigureJob], backend=None) -> list[Path]:
+    """Render the campaign figures: on the backend's workers in parallel when it has more than one
+    (the figures are the campaign's largest serial tail), else in this process."""
+    if backend is None or backend.workers < 2 or len(jobs) < 2:
+        return [Path(render_figure(job)) for job in jobs]
+
+    def crashed(job: FigureJob) -> str:
+        raise RuntimeError(f"the worker process died while rendering the campaign figure {job.path}")
+
+    list(backend.map_unordered(jobs, None, job=render_figure, on_crash=crashed))
+    return [Path(job.path) for job in jobs]

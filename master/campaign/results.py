@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -127,7 +128,9 @@ def success_figure(frame: pd.DataFrame, target: str, path: Path) -> Path:
     ax.set_title(f"Success rate against {target}" + (f" ({failed} failed runs left out)" if failed else ""),
                  fontsize=10)
     ax.grid(axis="y", alpha=0.3)
-    fig.tight_layout()
+    width, height = fig.get_size_inches()  # fixed margins in inches: tight_layout doubles the cost
+    fig.subplots_adjust(left=1.0 / width, right=1 - 0.2 / width, top=1 - 0.45 / height,
+                        bottom=(1.25 if crowded else 0.6) / height)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -163,7 +166,7 @@ def peaks_figure(frame: pd.DataFrame, path: Path) -> Path:
     fig.suptitle(f"{len(done)} completed runs: {recovered} recovered, {success} successful (recovered or "
                  f"never upset); "
                  f"{int((frame['status'] == 'failed').sum())} failed", fontsize=11)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.07, right=0.985, bottom=0.1, top=0.9, wspace=0.3, hspace=0.38)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -174,9 +177,44 @@ def _file_safe(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
 
 
+@dataclass(frozen=True, eq=False)
+class FigureJob:
+    """One campaign figure to render: ``target`` set for a success-rate figure, None for the peaks.
+
+    Picklable, so a backend's worker can render it (:func:`render_figure`). Like a run request
+    it has an ``index``, a ``run_id`` (Dask names its task by it) and a ``result_path`` (the
+    local pool's crash bookkeeping looks for a marker beside it).
+    """
+
+    index: int
+    path: str
+    frame: pd.DataFrame
+    target: str | None = None
+
+    @property
+    def run_id(self) -> str:
+        return f"figure-{Path(self.path).stem}"
+
+    @property
+    def result_path(self) -> str:
+        return self.path
+
+
+def figure_jobs(frame: pd.DataFrame, targets: list[str], out_dir: Path) -> list[FigureJob]:
+    """``success_vs_<target>.png`` per varied target, then ``peaks.png``."""
+    jobs = [FigureJob(i, str(out_dir / f"success_vs_{_file_safe(target)}.png"), frame, target)
+            for i, target in enumerate(targets)]
+    jobs.append(FigureJob(len(targets), str(out_dir / "peaks.png"), frame))
+    return jobs
+
+
+def render_figure(job: FigureJob, _run_function: object = None) -> str:
+    """Render one figure job; returns its path (a backend job: the second argument is unused)."""
+    if job.target is None:
+        return str(peaks_figure(job.frame, Path(job.path)))
+    return str(success_figure(job.frame, job.target, Path(job.path)))
+
+
 def campaign_figures(frame: pd.DataFrame, targets: list[str], out_dir: Path) -> list[Path]:
-    """Write ``success_vs_<target>.png`` per varied target and ``peaks.png``; returns the paths."""
-    paths = [success_figure(frame, target, out_dir / f"success_vs_{_file_safe(target)}.png")
-             for target in targets]
-    paths.append(peaks_figure(frame, out_dir / "peaks.png"))
-    return paths
+    """Write ``success_vs_<target>.png`` per varied target and ``peaks.png`` in this process."""
+    return [Path(render_figure(job)) for job in figure_jobs(frame, targets, out_dir)]

@@ -9,8 +9,8 @@ import pytest
 from campaign_fakes import fake_run
 
 from master.campaign import load_campaign, run_campaign
-from master.campaign.orchestrate import Progress, parse_cluster
-from master.campaign.results import NONDETERMINISTIC_COLUMNS
+from master.campaign.orchestrate import Progress, SerialBackend, parse_cluster, render_figures
+from master.campaign.results import NONDETERMINISTIC_COLUMNS, figure_jobs
 
 
 def _comparable(table: pd.DataFrame) -> pd.DataFrame:
@@ -54,6 +54,32 @@ def test_backends_give_identical_per_run_results(serial_reference, tmp_path, bac
     pd.testing.assert_frame_equal(_comparable(result.table), _comparable(reference.table))
     assert _logs(result) == _logs(reference)  # byte-identical MCAP logs
     assert sorted(result.executed) == [p.run_id for p in load_campaign(path).plan()]
+    # rendered on the two workers, the figures are the same pictures as the serial ones
+    assert [p.name for p in result.figures] == [p.name for p in reference.figures]
+    assert [p.read_bytes() for p in result.figures] == [p.read_bytes() for p in reference.figures]
+
+
+class _CountingBackend(SerialBackend):
+    """In-process backend that says it has ``workers`` workers and remembers what it was given."""
+
+    def __init__(self, workers: int) -> None:
+        self.workers, self.given = workers, []
+
+    def map_unordered(self, requests, run_function, job=None, on_crash=None):
+        self.given.extend(requests)
+        yield from super().map_unordered(requests, run_function, job, on_crash)
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_figures_go_to_the_workers_only_when_there_are_several(serial_reference, tmp_path, workers):
+    table = serial_reference[1].table
+    jobs = figure_jobs(table, ["pilot.reaction_delay", "aero.cm_scale"], tmp_path)
+    backend = _CountingBackend(workers)
+    paths = render_figures(jobs, backend)
+    assert [p.name for p in paths] == ["success_vs_pilot_reaction_delay.png", "success_vs_aero_cm_scale.png",
+                                       "peaks.png"]
+    assert all(p.stat().st_size > 5000 for p in paths)
+    assert backend.given == (jobs if workers > 1 else [])
 
 
 def test_a_failing_run_is_isolated(campaign_file, tmp_path):
