@@ -16,7 +16,9 @@ one-thread worker processes, ``--scheduler ADDRESS`` joins a running scheduler).
 
 from __future__ import annotations
 
+import atexit
 import json
+import logging
 import math
 import multiprocessing
 import os
@@ -136,11 +138,12 @@ class LocalPoolBackend:
 
     def _pool(self) -> ProcessPoolExecutor:
         if self.pool is None:
-            self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=self.context)
+            self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=self.context,
+                                            initializer=exit_without_teardown)
         return self.pool
 
     def _alone(self, request: RunRequest, run_function, job, on_crash) -> dict:
-        pool = ProcessPoolExecutor(max_workers=1, mp_context=self.context)
+        pool = ProcessPoolExecutor(max_workers=1, mp_context=self.context, initializer=exit_without_teardown)
         try:
             return pool.submit(job, request, run_function).result()
         except BrokenProcessPool:
@@ -193,6 +196,25 @@ class LocalPoolBackend:
         if self.pool is not None:
             self.pool.shutdown(wait=not cancel if wait is None else wait, cancel_futures=True)
             self.pool = None
+
+
+def exit_without_teardown() -> None:
+    """Pool-worker initializer: when the worker ends, leave with ``os._exit`` after the other
+    ``atexit`` handlers instead of tearing the interpreter down.
+
+    Tearing down a process with seven FMUs' modules and tables loaded takes about 0.6 s, and the
+    campaign waits for its workers to end; nothing in a worker needs it (each run closes its log
+    and writes its result file before it returns). Registered when the worker starts, this
+    handler runs after those registered later (``atexit`` runs last-in, first-out), such as the
+    runner's removal of the extracted FMUs.
+    """
+    def leave() -> None:
+        logging.shutdown()
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(0)
+
+    atexit.register(leave)
 
 
 def _started_marker(request: RunRequest) -> Path:

@@ -93,3 +93,11 @@ def fake_run(request) -> None:
                 "recovery": '{"hold_time": 3.0}'}
     write_fake_log(Path(request.log_path), request.values, request.seed, metadata,
                    float(request.duration or 20.0))
+
+
+def register_exit_marker(request, _run_function=None) -> int:
+    """Backend job: have this worker write ``request.extra["exit_marker"]`` when it ends."""
+    import atexit
+
+    atexit.register(Path(request.extra["exit_marker"]).write_text, str(os.getpid()))
+    return os.getpid()

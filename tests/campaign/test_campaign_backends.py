@@ -6,10 +6,16 @@ import io
 
 import pandas as pd
 import pytest
-from campaign_fakes import fake_run
+from campaign_fakes import fake_run, register_exit_marker
 
 from master.campaign import load_campaign, run_campaign
-from master.campaign.orchestrate import Progress, SerialBackend, parse_cluster, render_figures
+from master.campaign.orchestrate import (
+    LocalPoolBackend,
+    Progress,
+    SerialBackend,
+    parse_cluster,
+    render_figures,
+)
 from master.campaign.results import NONDETERMINISTIC_COLUMNS, figure_jobs
 
 
@@ -137,3 +143,17 @@ def test_a_run_that_kills_its_worker_is_isolated(campaign_file, tmp_path):
     assert "worker process died" in table.loc["r0004", "error"]
     assert (table.drop(index="r0004")["status"] == "ok").all()
     assert not list((tmp_path / "out" / "runs").glob(".*.started"))
+
+
+def test_pool_workers_skip_the_teardown_but_not_the_exit_handlers(tmp_path):
+    """Workers leave with os._exit after the atexit handlers registered while they ran (the
+    runner removes its extracted FMUs in one)."""
+    from types import SimpleNamespace
+
+    marker = tmp_path / "exited"
+    task = SimpleNamespace(index=0, run_id="exit", result_path=str(tmp_path / "exit.json"),
+                           extra={"exit_marker": str(marker)})
+    backend = LocalPoolBackend(1)
+    (pid,) = backend.map_unordered([task], None, job=register_exit_marker)
+    backend.close()
+    assert marker.read_text() == str(pid)
