@@ -37,6 +37,8 @@ ROOT = Path(__file__).resolve().parent.parent
 _PACKAGE = sys.argv[sys.argv.index("--package") + 1] if "--package" in sys.argv[:-1] else None
 sys.path[:0] = [str(ROOT), _PACKAGE or str(ROOT / "fmus" / "aero"), str(ROOT / "fmus" / "common")]
 
+from machine import describe  # noqa: E402
+
 from master.build import UnitSource, build_unit, default_data_dir  # noqa: E402
 from upset_aero.bundle import prebuild  # noqa: E402
 from upset_aero.model import VARIANTS, AeroModel, AeroModelError  # noqa: E402
@@ -209,10 +211,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{variant:22s} core: {t_core:8.1f} us/call   FMU set+step+get: {t_fmu:8.1f} us/step   "
               f"(fastest pass: {BEST[f'core {variant}']:.1f} / {BEST[f'fmu {variant}']:.1f})   "
               f"core {extra} us/call")
-    import os
 
-    print(f"machine: {os.uname().machine}, {os.cpu_count()} cpus, load average "
-          f"{', '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    print(describe())
     slowest = max(available.values())
     print(f"aero_eval_us: {slowest:.1f}")
     return 0

@@ -4,11 +4,10 @@ Usage: ``.venv/bin/python bench/campaign_scaling.py [--system real|synthetic] [-
 
 * ``real`` (default): scenario 1 (``scenarios/s1_nagoya_deep_stall.toml``) on the default system
   of the built FMUs (a snapshot copy of ``build/fmus``, so a rebuild meanwhile does not mix model
-  versions), 100 Hz, MCAP logging on. Work-arounds applied through the campaign file and
-  printed as NOTES (the scenario file itself is not changed): ``aero.variant`` is the first
-  variant that trims and flies (``enhanced`` is not built yet), and the scripted ``flap_lever``
-  value 0.5236 rad, 1.2e-6 rad above the controls unit's 30 deg range, is set to 30 deg.
-  When scenario 1 cannot run at all, the synthetic system is used instead (said so).
+  versions), 100 Hz, MCAP logging on, aero ``enhanced``. Fallbacks, each printed as a NOTE when
+  it is taken (the scenario file itself is not changed): the next aero variant when one does not
+  trim and fly; a scripted ``flap_lever`` above the controls unit's 30 deg range is clipped to it;
+  when scenario 1 cannot run at all, the synthetic system is used instead.
 * ``synthetic``: the 7-unit pythonfmu stand-in of :mod:`master.campaign.synthetic`.
 
 The 16 runs vary ``pilot.reaction_delay`` (4 values) x 4 samples (turbulence seed derived from the
@@ -30,7 +29,6 @@ import argparse
 import json
 import math
 import os
-import platform
 import shutil
 import subprocess
 import sys
@@ -41,6 +39,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+
+from machine import describe  # noqa: E402
 
 from master.campaign import run_campaign  # noqa: E402
 
@@ -202,9 +202,7 @@ def main() -> int:
     parser.add_argument("--keep", action="store_true", help="keep the output folders")
     args = parser.parse_args()
     folder = Path(tempfile.mkdtemp(prefix="campaign_scaling_"))
-    load = " ".join(f"{x:.1f}" for x in os.getloadavg())
-    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, load average {load}, "
-          f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
+    print(describe())
     prepared = None
     if args.system == "real":
         start = time.perf_counter()

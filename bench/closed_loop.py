@@ -45,6 +45,8 @@ if not BLAS_DEFAULT:
     for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(_variable, "1")
 
+from machine import describe  # noqa: E402
+
 from master.build import build_all  # noqa: E402
 from master.cli import initial_parameters  # noqa: E402
 from master.runner import Simulation  # noqa: E402
@@ -328,6 +330,7 @@ def jsbsim_rtf(duration: float, step: float, altitude_m: float, airspeed_ms: flo
 
 # --------------------------------------------------------------------------- main
 def main() -> None:
+    print(describe())
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--duration", type=float, default=90.0, help="simulated seconds (default 90)")
     parser.add_argument("--profile-duration", type=float, default=30.0,

@@ -17,6 +17,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run as `python bench/log_encoding.py`
+from machine import describe  # noqa: E402
+
 from master.logging import ENCODING_JSON, ENCODING_ROS1, RunLogger  # noqa: E402
 
 UNITS = 7
@@ -66,6 +68,7 @@ def time_encode_only(encoding: str) -> float:
 
 
 def main() -> None:
+    print(describe())
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         for encoding in (ENCODING_JSON, ENCODING_ROS1):

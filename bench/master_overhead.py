@@ -28,6 +28,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT)]
 
+from machine import describe  # noqa: E402
+
 from master.build import UnitSource, build_unit  # noqa: E402
 from master.runner import Simulation, _callbacks, _extract  # noqa: E402
 from master.ssp import Component, Connection, System, write_ssp  # noqa: E402
@@ -170,6 +172,7 @@ def fmpy_us(system: System, workdir: Path) -> float:
 
 
 def main() -> None:
+    print(describe())
     with tempfile.TemporaryDirectory(prefix="bench_master_") as tmp:
         root = Path(tmp)
         system = make_system(build_units(root))

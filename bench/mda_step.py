@@ -22,6 +22,7 @@ sys.path[:0] = [str(ROOT), str(ROOT / "fmus" / "common"), str(ROOT / "fmus" / "m
 
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
+from machine import describe  # noqa: E402
 
 from master.build import DEFAULT_BUILD_DIR, UnitSource, build_unit  # noqa: E402
 from upset_mda.washout import OUTPUT_NAMES, MotionDriveAlgorithm  # noqa: E402
@@ -94,6 +95,7 @@ def time_core(amplitude: float) -> tuple[float, float]:
 
 
 def main() -> None:
+    print(describe())
     fmu_path = build_unit(UnitSource("mda", ROOT / "fmus" / "mda"), DEFAULT_BUILD_DIR)
     core_us, core_limited = time_core(1.0)
     hard_us, hard_limited = time_core(6.0)

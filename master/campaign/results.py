@@ -130,7 +130,7 @@ def success_figure(frame: pd.DataFrame, target: str, path: Path) -> Path:
     ax.grid(axis="y", alpha=0.3)
     width, height = fig.get_size_inches()  # fixed margins in inches: tight_layout doubles the cost
     fig.subplots_adjust(left=1.0 / width, right=1 - 0.2 / width, top=1 - 0.45 / height,
-                        bottom=(1.25 if crowded else 0.6) / height)
+                        bottom=(1.05 if crowded else 0.6) / height)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
