@@ -16,9 +16,7 @@ one-thread worker processes, ``--scheduler ADDRESS`` joins a running scheduler).
 
 from __future__ import annotations
 
-import atexit
 import json
-import logging
 import math
 import multiprocessing
 import os
@@ -36,6 +34,7 @@ import pandas as pd
 from master.campaign.execute import RunFunction, RunRequest, execute_run, write_json_atomic
 from master.campaign.results import FigureJob, figure_jobs, render_figure, results_frame, write_parquet
 from master.campaign.spec import Campaign, RunPlan, load_campaign
+from master.campaign.worker_exit import exit_without_teardown
 
 PROJECT_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_OUT_ROOT = PROJECT_ROOT / "out" / "campaigns"
@@ -198,25 +197,6 @@ class LocalPoolBackend:
             self.pool = None
 
 
-def exit_without_teardown() -> None:
-    """Pool-worker initializer: when the worker ends, leave with ``os._exit`` after the other
-    ``atexit`` handlers instead of tearing the interpreter down.
-
-    Tearing down a process with seven FMUs' modules and tables loaded takes about 0.6 s, and the
-    campaign waits for its workers to end; nothing in a worker needs it (each run closes its log
-    and writes its result file before it returns). Registered when the worker starts, this
-    handler runs after those registered later (``atexit`` runs last-in, first-out), such as the
-    runner's removal of the extracted FMUs.
-    """
-    def leave() -> None:
-        logging.shutdown()
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(0)
-
-    atexit.register(leave)
-
-
 def _started_marker(request: RunRequest) -> Path:
     from master.campaign.execute import started_marker
 
@@ -255,6 +235,10 @@ class DaskBackend:
             self.cluster = LocalCluster(n_workers=local_workers or os.cpu_count() or 1, threads_per_worker=1,
                                         processes=True, dashboard_address=None, silence_logs=40)
             self.client = Client(self.cluster)
+            # our own worker processes: they end as the local pool's do (worker_exit)
+            from master.campaign.dask_setup import FastExitPlugin
+
+            self.client.register_plugin(FastExitPlugin(), name="upset-fast-exit")
         info = self.client.scheduler_info()
         self.workers = max(1, sum(w.get("nthreads", 1) for w in info.get("workers", {}).values()))
 

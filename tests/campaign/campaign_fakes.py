@@ -95,9 +95,24 @@ def fake_run(request) -> None:
                    float(request.duration or 20.0))
 
 
-def register_exit_marker(request, _run_function=None) -> int:
-    """Backend job: have this worker write ``request.extra["exit_marker"]`` when it ends."""
+class _TeardownProbe:
+    """Writes its file when the interpreter tears it down (module globals are cleared then)."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+
+    def __del__(self) -> None:
+        Path(self.path).write_text("torn down")
+
+
+_PROBES: list[_TeardownProbe] = []
+
+
+def register_exit_probes(request, _run_function=None) -> int:
+    """Backend job: this worker writes ``request.extra["exit_marker"]`` from an exit handler, and
+    ``request.extra["teardown_marker"]`` only if the interpreter is torn down."""
     import atexit
 
     atexit.register(Path(request.extra["exit_marker"]).write_text, str(os.getpid()))
+    _PROBES.append(_TeardownProbe(request.extra["teardown_marker"]))
     return os.getpid()

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import io
+import time
 
 import pandas as pd
 import pytest
-from campaign_fakes import fake_run, register_exit_marker
+from campaign_fakes import fake_run, register_exit_probes
 
 from master.campaign import load_campaign, run_campaign
 from master.campaign.orchestrate import (
+    DaskBackend,
     LocalPoolBackend,
     Progress,
     SerialBackend,
@@ -145,15 +147,24 @@ def test_a_run_that_kills_its_worker_is_isolated(campaign_file, tmp_path):
     assert not list((tmp_path / "out" / "runs").glob(".*.started"))
 
 
-def test_pool_workers_skip_the_teardown_but_not_the_exit_handlers(tmp_path):
-    """Workers leave with os._exit after the atexit handlers registered while they ran (the
-    runner removes its extracted FMUs in one)."""
+@pytest.mark.parametrize("make_backend", [lambda: LocalPoolBackend(1), lambda: DaskBackend(local_workers=1)],
+                         ids=["local-pool", "dask"])
+def test_workers_skip_the_teardown_but_not_the_exit_handlers(tmp_path, make_backend):
+    """Workers leave with os._exit after the exit handlers registered while they ran (the runner
+    removes its extracted FMUs in one): a torn-down Dask worker with parked FMU instances aborted."""
     from types import SimpleNamespace
 
-    marker = tmp_path / "exited"
+    exited, torn_down = tmp_path / "exited", tmp_path / "torn_down"
     task = SimpleNamespace(index=0, run_id="exit", result_path=str(tmp_path / "exit.json"),
-                           extra={"exit_marker": str(marker)})
-    backend = LocalPoolBackend(1)
-    (pid,) = backend.map_unordered([task], None, job=register_exit_marker)
-    backend.close()
-    assert marker.read_text() == str(pid)
+                           extra={"exit_marker": str(exited), "teardown_marker": str(torn_down)})
+    backend = make_backend()
+    try:
+        (pid,) = backend.map_unordered([task], None, job=register_exit_probes)
+    finally:
+        backend.close()
+    for _ in range(100):  # a Dask worker may still be exiting when close() returns
+        if exited.exists():
+            break
+        time.sleep(0.05)
+    assert exited.read_text() == str(pid)
+    assert not torn_down.exists()
