@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from master.campaign import CampaignResult, load_campaign, run_campaign  # noqa: F401 - re-exported
-from master.campaign.execute import apply_values, log_metrics, run_parameters, run_scenario
+from master.campaign.execute import apply_values, log_metrics, run_scenario
 from master.campaign.spec import Target
 from master.logging import read_log, read_metadata  # noqa: F401 - re-exported
 from master.scenario import Scenario, load_scenario  # noqa: F401 - re-exported
@@ -76,14 +76,9 @@ def set_parameters(scenario: Scenario, values: dict[str, object], seed: int | No
 
 def simulation(scenario: Scenario, reuse: bool = False):
     """A :class:`master.runner.Simulation` prepared for the scenario (parameters, inputs, seed)."""
-    from master.campaign.execute import _system
-    from master.campaign.reuse import simulation_class
+    from master.campaign.execute import prepared_simulation
 
-    system = _system(Path(scenario.system_path))
-    parameters, seed = run_parameters(scenario, system)
-    cls = simulation_class("reset" if reuse else "reinstantiate")
-    return cls(system, scenario.step, parameters, scenario.timetables, scenario.events,
-               scenario.log_inputs, seed)
+    return prepared_simulation(scenario, "reset" if reuse else "reinstantiate")
 
 
 def trim(scenario: Scenario):

@@ -148,6 +148,8 @@ def _cmd_run(args) -> int:
     if info.get("trim"):
         print("trim    " + ", ".join(f"{k} {v}" for k, v in info["trim"].items()))
     print(f"log     {log_path}  ({info['steps']} steps in {info['wall_time']:.1f} s)")
+    if info.get("stopped"):
+        print(f"stopped {info['stopped']}")
     from master.logging import read_log
 
     tables = read_log(log_path)

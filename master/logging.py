@@ -441,19 +441,25 @@ class RunLogger:
         self._file.flush()
 
     # -- closing -----------------------------------------------------------------------------
-    def close(self, error: str | None = None) -> None:
-        """Write the pending chunk, the ``summary`` metadata and the footer; idempotent."""
+    def close(self, error: str | None = None, stopped: str | None = None) -> None:
+        """Write the pending chunk, the ``summary`` metadata and the footer; idempotent.
+
+        ``summary.status`` is ``failed`` (with ``error``), ``stopped`` (a stop condition ended the
+        run early; ``stopped`` says which) or ``completed``."""
         if self._closed:
             return
         self._closed = True
         try:
+            status = "failed" if error is not None else "stopped" if stopped is not None else "completed"
             summary = {
-                "status": "failed" if error is not None else "completed",
+                "status": status,
                 "messages": str(self._message_count),
                 "end_time": "" if self._last_time is None else repr(self._last_time),
             }
             if error is not None:
                 summary["error"] = str(error)
+            if stopped is not None:
+                summary["stopped"] = str(stopped)
             self._writer.flush_chunk()
             self._writer.add_metadata(SUMMARY_METADATA_NAME, summary)
             self._writer.finish()

@@ -171,7 +171,34 @@ def _rename(swaps: dict[str, Swap], component: str, variable: str) -> str:
     return swaps[component].rename(variable) if component in swaps else variable
 
 
-# --------------------------------------------------------------------------- results
+# --------------------------------------------------------------------------- stop conditions, results
+@dataclass(frozen=True)
+class StopCondition:
+    """End the run at the first step where ``component.variable`` (an output) is above ``above``
+    or below ``below`` (whichever is given); ``reason`` names it in the log and the summary."""
+
+    component: str
+    variable: str
+    above: float | None = None
+    below: float | None = None
+    reason: str = "stop condition"
+
+    def __post_init__(self) -> None:
+        if (self.above is None) == (self.below is None):
+            raise SetupError(f"stop condition '{self.reason}' on {self.component}.{self.variable} needs "
+                             "exactly one of 'above' and 'below'")
+        threshold = self.above if self.above is not None else self.below
+        if not math.isfinite(threshold):
+            raise SetupError(f"stop condition '{self.reason}': threshold {threshold!r} is not finite")
+
+    def holds(self, value: float) -> bool:
+        return value > self.above if self.above is not None else value < self.below
+
+    def describe(self, value: float) -> str:
+        sign, threshold = (">", self.above) if self.above is not None else ("<", self.below)
+        return f"{self.component}.{self.variable} = {value:.6g} {sign} {threshold:g}"
+
+
 @dataclass
 class RunResult:
     """Recorded trajectories: per unit the column names and a (steps, columns) array."""
@@ -184,6 +211,8 @@ class RunResult:
     steps: int = 0
     #: seconds spent in the step loop alone (no instantiation, initialization or shutdown)
     loop_time: float = 0.0
+    #: why the run ended before its duration (a stop condition held), else None
+    stopped: str | None = None
 
     def frame(self, unit: str):
         """One unit's trajectory as a pandas DataFrame with a ``time`` column."""
@@ -298,7 +327,7 @@ class Simulation:
     def __init__(self, system: System, step: float, parameters: dict[str, dict[str, object]] | None = None,
                  timetables: Iterable[TimeTable] = (), events: Iterable[Event] = (),
                  log_inputs: Iterable[str] = (), seed: int | None = None,
-                 use: Iterable[Swap] = ()) -> None:
+                 use: Iterable[Swap] = (), stops: Iterable[StopCondition] = ()) -> None:
         if not (step > 0 and math.isfinite(step)):
             raise SetupError(f"communication step {step!r} must be a positive number of seconds")
         swaps = {s.component: s for s in use}
@@ -319,6 +348,10 @@ class Simulation:
             if not variable:
                 raise SetupError(f"logged input '{item}' must be 'component.variable'")
             self.log_inputs.append((component, _rename(swaps, component, variable)))
+        self.stops = [StopCondition(c.component, _rename(swaps, c.component, c.variable), c.above, c.below,
+                                    c.reason) for c in stops]
+        #: why the last run ended before its duration (a stop condition), else None
+        self.stopped: str | None = None
         self.fmus = {name: read_interface(self.system.source_path(name)) for name in self.system.components}
         self.report: CheckReport = check_system(self.system, self.fmus, self.parameters)
         self._check_run_inputs()
@@ -376,6 +409,11 @@ class Simulation:
                                 f"{v.variability} parameter (only tunable parameters can change in a run)")
         for component, variable in self.log_inputs:
             need(component, variable, ("input",), "logged input")
+        for stop in self.stops:
+            v = need(stop.component, stop.variable, ("output",), f"stop condition '{stop.reason}'")
+            if v is not None and v.causality == "output" and v.type not in ("Real", "Integer", "Enumeration"):
+                problems.append(f"{stop.component}: stop condition '{stop.reason}' on '{v.name}' needs a "
+                                f"Real or Integer output, not {v.type}")
         if problems:
             raise SetupError("run set-up failed:\n  " + "\n  ".join(problems))
 
@@ -553,6 +591,7 @@ class Simulation:
         if abs(steps * self.step - duration) > 1e-9 * max(1.0, duration):
             raise SetupError(f"duration {duration} s is not a whole number of steps of {self.step} s")
         self._record = record
+        self.stopped = None
         logger = None
         units: dict[str, _Unit] = {}
         error: str | None = None
@@ -576,12 +615,12 @@ class Simulation:
         finally:
             self._shutdown(units, error)
             if logger is not None:
-                logger.close(error)
+                logger.close(error, stopped=self.stopped)
             self._last_steps = done
         times = self.system.start_time + self.step * np.arange(done + 1)
         result = RunResult(times, {n: u.log_columns for n, u in units.items()},
                            {n: u.record[:done + 1] for n, u in units.items()} if record else {},
-                           None, _time.perf_counter() - wall, done, loop_time)
+                           None, _time.perf_counter() - wall, done, loop_time, self.stopped)
         return result
 
     def _open_logger(self, log_path, metadata, logger_factory, duration):
@@ -716,6 +755,7 @@ class Simulation:
         record = self._record
         report_every = max(1, steps // 100)
         fail = self._fail
+        stops = self._stop_plan(units)
 
         gather_and_set, get = self._transfer_functions()
 
@@ -748,6 +788,8 @@ class Simulation:
                     write(channels[u.name], t, row)
             if progress is not None and k % report_every == 0:
                 progress(t, t0 + steps * h)
+            if stops and self._stop_reached(stops, t):
+                return k
             if k == steps:
                 break
             for u in every:
@@ -756,6 +798,24 @@ class Simulation:
                     self._last_k = k
                     fail(u, "fmi2DoStep", status, t)
         return steps
+
+    def _stop_plan(self, units: dict[str, _Unit]) -> list[tuple[StopCondition, _Unit, int]]:
+        """Per stop condition its unit and the column of its output in the unit's log row."""
+        plan = []
+        for stop in self.stops:
+            unit = units[stop.component]
+            names = unit.real_out_names + unit.int_out_names  # the order of log_row's outputs
+            plan.append((stop, unit, names.index(stop.variable)))
+        return plan
+
+    def _stop_reached(self, plan: list[tuple[StopCondition, _Unit, int]], t: float) -> bool:
+        """True (and :attr:`stopped` says why) when a stop condition holds at time ``t``."""
+        for stop, unit, column in plan:
+            value = float(unit.log_row[column])
+            if stop.holds(value):
+                self.stopped = f"{stop.reason}: {stop.describe(value)} at t = {t:.3f} s"
+                return True
+        return False
 
     def _apply_event(self, plan, t: float) -> None:
         event, unit, slot, _vr = plan
@@ -800,7 +860,7 @@ def run_system(system: System | Path | str, duration: float, step: float,
                log_inputs: Iterable[str] = (), seed: int | None = None,
                use: Iterable[Swap] | dict[str, Path] = (), record: bool = True,
                progress: Callable[[float, float], None] | None = None,
-               logger_factory: Callable | None = None) -> RunResult:
+               logger_factory: Callable | None = None, stops: Iterable[StopCondition] = ()) -> RunResult:
     """Check, order and run a system with a fixed communication ``step`` for ``duration`` seconds.
 
     * ``system``: a :class:`System` or the path of a ``.ssd``/``.ssp``.
@@ -812,6 +872,8 @@ def run_system(system: System | Path | str, duration: float, step: float,
       the log's metadata record.
     * ``seed``: set into every component's Integer parameter ``seed`` (overrides bindings).
     * ``use``: :class:`Swap` s (or ``{component: fmu_path}``) replacing components' FMUs.
+    * ``stops``: :class:`StopCondition` s; the run ends (logged, ``RunResult.stopped`` says why)
+      at the first communication point where one holds.
 
     Returns a :class:`RunResult`; raises :class:`RunError` when an FMU fails (log closed first),
     :class:`master.checks.SystemCheckError`, :class:`master.ordering.AlgebraicLoopError` or
@@ -823,7 +885,7 @@ def run_system(system: System | Path | str, duration: float, step: float,
         system = read_ssd(system)
     if isinstance(use, dict):
         use = [Swap(c, Path(p)) for c, p in use.items()]
-    simulation = Simulation(system, step, parameters, timetables, events, log_inputs, seed, use)
+    simulation = Simulation(system, step, parameters, timetables, events, log_inputs, seed, use, stops)
     return simulation.run(duration, log_path, metadata, record, progress, logger_factory)
 
 

@@ -17,6 +17,7 @@ import os
 import re
 import tomllib
 from dataclasses import dataclass, field
+from dataclasses import field as dataclass_field
 from pathlib import Path
 from typing import Any
 
@@ -114,6 +115,18 @@ class Event:
     field: str = field(default="", compare=False)  # e.g. "event[2]"
 
 
+@dataclass(frozen=True)
+class Stop:
+    """End the run when output ``component.variable`` is above ``above`` or below ``below`` (SI)."""
+
+    component: str
+    variable: str
+    above: float | None
+    below: float | None
+    reason: str
+    field: str = dataclass_field(default="", compare=False)  # e.g. "stop[0]"
+
+
 @dataclass
 class Scenario:
     """A validated scenario, every quantity in SI."""
@@ -132,6 +145,7 @@ class Scenario:
     recovery: dict[str, float]
     log_inputs: list[str]
     field_lines: dict[str, int] = field(default_factory=dict, repr=False, compare=False)
+    stops: list[Stop] = field(default_factory=list)
 
     def line_of(self, field_path: str) -> int | None:
         """Line of a dotted field in the source file (or of its closest enclosing table)."""
@@ -203,8 +217,9 @@ RECOVERY_KEYS = {
 }
 TIMETABLE_KEYS = ("target", "points", "interpolation", "unit")
 EVENT_KEYS = ("time", "target", "value")
+STOP_KEYS = ("target", "above", "below", "reason")
 LOG_KEYS = ("inputs",)
-SECTIONS = ("scenario", "initial", "parameters", "timetable", "event", "recovery", "log", "notes")
+SECTIONS = ("scenario", "initial", "parameters", "timetable", "event", "stop", "recovery", "log", "notes")
 
 
 # -- line numbers ------------------------------------------------------------------------------
@@ -653,6 +668,31 @@ def _events(check: _Checker, data: dict, duration: float | None) -> list[Event]:
     return events
 
 
+def _stops(check: _Checker, data: dict) -> list[Stop]:
+    stops = []
+    for index, item in enumerate(_array_of_tables(check, data, "stop")):
+        prefix = f"stop[{index}]"
+        check.unknown_keys(item, STOP_KEYS, prefix)
+        if "target" not in item:
+            check.add(f"{prefix}.target", "missing required key 'target' (an output 'component.variable')")
+        if ("above" in item) == ("below" in item):
+            check.add(prefix, "give exactly one of 'above' and 'below'")
+        thresholds = {}
+        for key in ("above", "below"):
+            value = check.quantity(item[key], None, f"{prefix}.{key}") if key in item else None
+            if value is not None:
+                thresholds[key] = value
+        target = _target(check, item["target"], f"{prefix}.target") if "target" in item else None
+        reason = item.get("reason", "stop condition")
+        if not isinstance(reason, str) or not reason.strip():
+            check.add(f"{prefix}.reason", f"must be a non-empty string, got {reason!r}")
+            continue
+        if target and len(thresholds) == 1:
+            stops.append(Stop(target[0], target[1], thresholds.get("above"), thresholds.get("below"),
+                              reason.strip(), prefix))
+    return stops
+
+
 def _log_inputs(check: _Checker, data: dict) -> list[str]:
     section = check.table(data, "log")
     check.unknown_keys(section, LOG_KEYS, "log")
@@ -718,6 +758,7 @@ def load_scenario(path: Path | str, *, check_files: bool = True) -> Scenario:
     parameters = _parameters(check, data)
     timetables = _timetables(check, data)
     events = _events(check, data, run.get("duration"))
+    stops = _stops(check, data)
     log_inputs = _log_inputs(check, data)
     system_path = (path.parent / run["system"]).resolve() if "system" in run else None
     if check_files and system_path is not None and not system_path.exists():
@@ -728,7 +769,7 @@ def load_scenario(path: Path | str, *, check_files: bool = True) -> Scenario:
         name=run["name"], description=run["description"], source_path=path.resolve(),
         system_path=system_path, duration=run["duration"], step=run["step"], seed=run["seed"],
         parameters=parameters, timetables=timetables, events=events, initial=initial,
-        recovery=recovery, log_inputs=log_inputs, field_lines=lines,
+        recovery=recovery, log_inputs=log_inputs, field_lines=lines, stops=stops,
     )
 
 
@@ -773,6 +814,11 @@ def dump_scenario(scenario: Scenario, directory: Path | str) -> str:
         out += ["", "[[event]]", f"time = {_toml_value(event.time)}",
                 f"target = {_toml_value(event.component + '.' + event.variable)}",
                 f"value = {_toml_value(event.value)}"]
+    for stop in scenario.stops:
+        out += ["", "[[stop]]", f"target = {_toml_value(stop.component + '.' + stop.variable)}"]
+        limits = (("above", stop.above), ("below", stop.below))
+        out += [f"{key} = {_toml_value(value)}" for key, value in limits if value is not None]
+        out += [f"reason = {_toml_value(stop.reason)}"]
     if scenario.log_inputs:
         out += ["", "[log]", f"inputs = {_toml_value(scenario.log_inputs)}"]
     return "\n".join(out) + "\n"

@@ -231,7 +231,7 @@ def prepared_simulation(scenario, reuse: str = "reset", use: tuple = ()):
     system = _system(Path(scenario.system_path))
     parameters, seed = run_parameters(scenario, system)
     return simulation_class(reuse)(system, scenario.step, parameters, scenario.timetables,
-                                   scenario.events, scenario.log_inputs, seed, use)
+                                   scenario.events, scenario.log_inputs, seed, use, scenario.stops)
 
 
 def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = None,
@@ -253,7 +253,7 @@ def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = Non
         meta["trim"] = json.dumps(trimmed)
     meta.update(metadata or {})
     result = simulation.run(scenario.duration, Path(log_path), meta, record=False, progress=progress)
-    return {"wall_time": result.wall_time, "steps": result.steps,
+    return {"wall_time": result.wall_time, "steps": result.steps, "stopped": result.stopped,
             "reused_fmus": getattr(simulation, "reused", 0),
             "fresh_fmus": getattr(simulation, "fresh", None),
             "simulation": type(simulation).__name__, "trim": trimmed}

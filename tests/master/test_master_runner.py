@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from master.logging import read_log, read_metadata
-from master.runner import Event, RunError, SetupError, TimeTable, run_system
+from master.runner import Event, RunError, SetupError, StopCondition, TimeTable, run_system
 from master.ssp import Component, Connection, ParameterBinding, ParameterValue, System
 
 
@@ -159,3 +159,37 @@ def test_one_get_and_one_set_per_unit_per_step(chain, monkeypatch):
     assert counts[("gain", "set_real")] == calls and counts[("lag", "set_real")] == calls
     assert ("src", "set_real") not in counts  # no connected inputs: no call at all
     assert counts[("src", "get_int")] == calls  # one getInteger for its Integer output
+
+
+def test_a_stop_condition_ends_the_run_at_the_first_step_past_its_threshold(chain, tmp_path):
+    # x(t) = k (1 - exp(-t/tau)) crosses k/2 at t = tau ln 2 = 0.1733 s: the first step past it is 0.18 s
+    k, tau = 3.0, 0.25
+    log = tmp_path / "stopped.mcap"
+    result = run_system(chain, 1.0, 0.01, parameters={"gain": {"k": k}, "lag": {"tau": tau}},
+                        timetables=[TimeTable("gain", "u", [0.0], [1.0])], log_path=log,
+                        stops=[StopCondition("lag", "x", above=k / 2, reason="half way")])
+    assert result.times[-1] == pytest.approx(0.18) and result.steps == 18
+    x = result.series("lag", "x")
+    assert x[-1] > k / 2 >= x[-2]
+    assert result.stopped.startswith("half way: lag.x = 1.5") and result.stopped.endswith("at t = 0.180 s")
+    meta = read_metadata(log)
+    assert meta["status"] == "stopped" and meta["stopped"] == result.stopped
+    assert float(read_log(log)["lag"]["time"].iloc[-1]) == pytest.approx(0.18)  # the stopping step is logged
+
+
+def test_a_stop_condition_below_and_one_that_never_holds(chain):
+    table = [TimeTable("gain", "u", [0.0], [1.0])]
+    never = run_system(chain, 0.2, 0.01, timetables=table, stops=[StopCondition("lag", "x", above=100.0)])
+    assert never.stopped is None and never.steps == 20
+    # before the first step x = 0 < 0.1: stops at t = 0 with only the initial state
+    at_once = run_system(chain, 0.2, 0.01, timetables=table, stops=[StopCondition("lag", "x", below=0.1)])
+    assert at_once.steps == 0 and "lag.x = 0 < 0.1 at t = 0.000 s" in at_once.stopped
+
+
+def test_a_stop_condition_on_a_missing_or_input_variable_is_a_setup_error(chain):
+    with pytest.raises(SetupError, match=r"lag: no variable 'xx' \(stop condition 'crash'\) \(closest: x"):
+        run_system(chain, 0.1, 0.01, stops=[StopCondition("lag", "xx", below=0.0, reason="crash")])
+    with pytest.raises(SetupError, match="'u' is an input; stop condition 'stop condition' needs output"):
+        run_system(chain, 0.1, 0.01, stops=[StopCondition("lag", "u", below=0.0)])
+    with pytest.raises(SetupError, match="exactly one of 'above' and 'below'"):
+        StopCondition("lag", "x", above=1.0, below=0.0)

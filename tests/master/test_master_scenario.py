@@ -11,6 +11,7 @@ import pytest
 from master.scenario import (
     Event,
     ScenarioError,
+    Stop,
     TimeTable,
     dump_scenario,
     field_lines,
@@ -361,6 +362,41 @@ target = "a.b"
     assert _one(issues, "event[2].value").line == _line(text, 'target = "a.b"') - 1
 
 
+def test_stop_conditions_and_their_errors(tmp_path):
+    good = load_scenario(_write(tmp_path, MINIMAL + """
+[[stop]]
+target = "eom.alpha"
+above = "60 deg"
+reason = "deep stall"
+[[stop]]
+target = "eom.below_ground"
+above = 0.5
+"""))
+    assert good.stops == [Stop("eom", "alpha", math.radians(60), None, "deep stall"),
+                          Stop("eom", "below_ground", 0.5, None, "stop condition")]
+    text = MINIMAL + """
+[[stop]]
+target = "eom.altitude"
+above = 1
+below = 0
+[[stop]]
+targte = "eom.altitude"
+below = "zero"
+[[stop]]
+target = "altitude"
+below = 0
+reason = ""
+"""
+    issues = _errors(tmp_path, text)
+    assert "exactly one of 'above' and 'below'" in _one(issues, "stop[0]").message
+    unknown = _one(issues, "stop[1].targte")
+    assert unknown.suggestion == "target" and unknown.line == _line(text, "targte")
+    assert "missing required key 'target'" in _one(issues, "stop[1].target").message
+    assert _one(issues, "stop[1].below").line == _line(text, '"zero"')
+    assert "is not 'component.variable'" in _one(issues, "stop[2].target").message
+    assert "must be a non-empty string" in _one(issues, "stop[2].reason").message
+
+
 def test_log_inputs_errors(tmp_path):
     issues = _errors(tmp_path, MINIMAL + '[log]\ninputs = ["aero.elevator", "elevator", 3]\n')
     assert "not 'component.variable'" in _one(issues, "log.inputs[1]").message
@@ -436,6 +472,7 @@ def test_documented_example_loads_with_si_values(tmp_path):
     assert scenario.recovery["hold_time"] == 5.0
     assert scenario.log_inputs == ["aero.elevator", "aero.stabilizer"]
     assert scenario.line_of("event[0].value") == _line(_doc_example(), "value = 1")
+    assert scenario.stops == [Stop("eom", "altitude", None, 0.0, "ground impact")]
 
 
 def test_documented_example_round_trip_through_dump(tmp_path):
