@@ -476,6 +476,10 @@ def _campaign_summary(frame: pd.DataFrame, results: Path) -> dict[str, object]:
     for column in ("success", "recovered", "loss_of_control"):
         if column in frame:
             summary[column] = _bool_count(frame, column)
+    if "stopped" in frame:  # the reason of each run's [[stop]], e.g. "ground impact: eom.altitude ..."
+        reasons = frame["stopped"].dropna().astype(str).map(lambda text: text.split(":", 1)[0].strip())
+        counts = reasons[reasons != ""].value_counts()
+        summary["stopped early"] = ", ".join(f"{n} {reason}" for reason, n in counts.items()) or "none"
     for column in _SPREAD_COLUMNS:
         if column in frame and pd.api.types.is_numeric_dtype(frame[column]):
             factor, header = CAMPAIGN_DISPLAY.get(column, (1.0, column))

@@ -29,7 +29,8 @@ from pathlib import Path
 RESULT_VERSION = 1
 #: metric columns of the results table, in order (SI: rad, m, s; nz in g)
 METRICS = ("peak_alpha", "nz_min", "nz_max", "max_bank", "altitude_lost", "upset_onset", "recovered",
-           "recovery_time", "qlc_count", "loss_of_control", "mda_limiting_fraction", "sim_end_time")
+           "recovery_time", "qlc_count", "loss_of_control", "mda_limiting_fraction", "sim_end_time",
+           "stopped")
 
 
 @dataclass(frozen=True)
@@ -336,7 +337,8 @@ def log_metrics(log_path: Path | str) -> dict[str, object]:
     flight = Flight.from_log(tables)
     if flight.time.size == 0:
         raise ValueError(f"run log {log_path} has no steps")
-    summary = flight.summary(_criteria_from_log(read_metadata(log_path)))
+    meta = read_metadata(log_path)
+    summary = flight.summary(_criteria_from_log(meta))
     qlc = flight.qlc()
     limiting = flight.get("mda.limiting_active", 0.0)
     return {
@@ -347,6 +349,7 @@ def log_metrics(log_path: Path | str) -> dict[str, object]:
         "loss_of_control": bool(qlc.loss_of_control),
         "mda_limiting_fraction": float(limiting.mean()) if limiting.size else 0.0,
         "sim_end_time": float(flight.time[-1]),
+        "stopped": meta.get("stopped") or None,  # the [[stop]] that ended the run, e.g. ground impact
     }
 
 

@@ -5,9 +5,10 @@ varied target (named like the target, SI values), the metrics of
 :data:`master.campaign.execute.METRICS` (``peak_alpha`` and ``max_bank`` in rad, ``nz_min`` /
 ``nz_max`` in g, ``altitude_lost`` in m, ``upset_onset`` / ``recovery_time`` / ``sim_end_time``
 in s, ``recovered`` and ``loss_of_control`` booleans, ``qlc_count`` the number of QLC envelopes
-exceeded, ``mda_limiting_fraction`` the fraction of steps with the MDA limiter active), then
-``success`` (recovered, or never upset), ``status`` (ok | failed | pending), ``error``,
-``log_path`` and ``wall_time`` (s, the only column that depends on the machine).
+exceeded, ``mda_limiting_fraction`` the fraction of steps with the MDA limiter active,
+``stopped`` the scenario's stop condition that ended the run early, e.g. ``"ground impact: ..."``),
+then ``success`` (recovered, or never upset, and not stopped early), ``status`` (ok | failed |
+pending), ``error``, ``log_path`` and ``wall_time`` (s, the only column that depends on the machine).
 """
 
 from __future__ import annotations
@@ -30,10 +31,14 @@ NONDETERMINISTIC_COLUMNS = ("wall_time",)
 
 
 def _success(record: dict | None) -> bool | None:
-    """Recovered, or never upset (never left the recovery bounds); None for failed/pending runs."""
+    """Recovered, or never upset (never left the recovery bounds), and not ended by a stop
+    condition (a scenario's [[stop]] marks a final outcome such as ground impact); None for failed
+    and pending runs."""
     if not record or record.get("status") != "ok":
         return None
     metrics = record.get("metrics") or {}
+    if metrics.get("stopped"):
+        return False
     return bool(metrics.get("recovered")) or metrics.get("upset_onset") is None
 
 

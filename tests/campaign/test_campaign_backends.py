@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import io
+import json
 import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -168,3 +170,18 @@ def test_workers_skip_the_teardown_but_not_the_exit_handlers(tmp_path, make_back
         time.sleep(0.05)
     assert exited.read_text() == str(pid)
     assert not torn_down.exists()
+
+
+def test_a_run_stopped_early_is_never_a_success(serial_reference):
+    from master.campaign.results import results_frame
+
+    _path, reference = serial_reference
+    plans = load_campaign(_path).plan()
+    records = [json.loads(Path(p).read_text()) for p in sorted((reference.out_dir / "runs").glob("*.json"))]
+    never_upset = next(r for r in records if r["metrics"]["upset_onset"] is None or r["metrics"]["recovered"])
+    never_upset["metrics"]["stopped"] = "ground impact: eom.altitude = -0.1 < 0 at t = 9.000 s"
+    table = results_frame(records, plans, ["pilot.reaction_delay", "aero.cm_scale"]).set_index("run_id")
+    assert table.loc[never_upset["run_id"], "success"] == False  # noqa: E712 - pandas boolean
+    assert table.loc[never_upset["run_id"], "stopped"].startswith("ground impact")
+    others = table.drop(index=never_upset["run_id"])
+    assert others["stopped"].isna().all()

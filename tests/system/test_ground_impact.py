@@ -29,3 +29,4 @@ def test_a_dive_into_the_ground_stops_the_run_at_impact(default_ssd, tmp_path):
     assert meta["status"] == "stopped" and meta["stopped"] == outcome.info["stopped"]
     assert outcome.metrics["sim_end_time"] == pytest.approx(time[-1])
     assert outcome.metrics["recovered"] is False
+    assert outcome.metrics["stopped"] == outcome.info["stopped"]   # the campaign table's column
