@@ -1,6 +1,7 @@
 """Campaign scaling: 16 runs of a 30 s scenario on 1 and 2 workers, local pool and Dask LocalCluster.
 
-Usage: ``.venv/bin/python bench/campaign_scaling.py [--system real|synthetic] [--runs 16] [--duration 30]``
+Usage: ``.venv/bin/python bench/campaign_scaling.py [--system real|synthetic] [--runs 16] [--duration 30]
+[--repeat 3] [--dask-repeat 1]``
 
 * ``real`` (default): scenario 1 (``scenarios/s1_nagoya_deep_stall.toml``) on the default system
   of the built FMUs (a snapshot copy of ``build/fmus``, so a rebuild meanwhile does not mix model
@@ -20,7 +21,13 @@ copied into each folder, so the figures compare the runs; the trim time is print
 Also measured: the per-run cost of reusing FMU instances (fmi2Reset) against re-instantiating
 them, per FMU of the built system (``reuse`` lines).
 
-Last line: ``campaign_speedup_2w: <T(local pool, 1 worker) / T(local pool, 2 workers)>``.
+The local pool is timed in ``--repeat`` rounds, each a campaign on 1 worker and then on 2 back to
+back; the speedup is the median of the rounds' ratios (the fastest of each is printed too). On a
+shared virtual machine the speed drifts by up to 30 % within minutes, which a single pair of
+timings turns into a speedup anywhere from 1.6 to 2.2 (bench/README.md).
+
+Last line: ``campaign_speedup_2w: <median over the rounds of T(local pool, 1 worker) /
+T(local pool, 2 workers)>``.
 """
 
 from __future__ import annotations
@@ -30,6 +37,7 @@ import json
 import math
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -199,6 +207,10 @@ def main() -> int:
     parser.add_argument("--system", choices=["real", "synthetic"], default="real")
     parser.add_argument("--runs", type=int, default=16)
     parser.add_argument("--duration", type=float, default=30.0)
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="local-pool timings per worker count, alternating 1 and 2 workers; the "
+                             "fastest counts (default 3: this machine's speed drifts between campaigns)")
+    parser.add_argument("--dask-repeat", type=int, default=1, help="the same for Dask (default 1)")
     parser.add_argument("--keep", action="store_true", help="keep the output folders")
     args = parser.parse_args()
     folder = Path(tempfile.mkdtemp(prefix="campaign_scaling_"))
@@ -214,28 +226,42 @@ def main() -> int:
         prepared = prepare_synthetic(folder, args.runs, args.duration)
     path, trims, what = prepared
     print(f"system: {what}; {args.runs} runs x {args.duration:g} s simulated")
-    results = {}
-    configurations = (("local pool, 1 worker", {"workers": 1}), ("local pool, 2 workers", {"workers": 2}),
-                      ("Dask LocalCluster, 1 worker", {"cluster": "local:1"}),
-                      ("Dask LocalCluster, 2 workers", {"cluster": "local:2"}))
-    for label, backend in configurations:
-        seconds, result = timed(path, folder / label.replace(" ", "_").replace(",", ""), trims, **backend)
-        failed = result.failed
-        results[label] = (seconds, result)
-        workers = 2 if "2 workers" in label else 1
-        per_run = result.table["wall_time"]
-        overhead = seconds - per_run.sum() / workers
-        print(f"{label:30s} {seconds:7.1f} s  ({args.runs / seconds:.2f} runs/s, {failed} failed; one run "
-              f"{per_run.median():.2f} s median in its worker; campaign overhead {overhead:.1f} s)")
+    results: dict[str, tuple[float, object]] = {}  # label -> fastest (seconds, result)
+    pairs: dict[str, list[float]] = {"local": [], "dask": []}  # T(1 worker) / T(2 workers) per round
+    local = (("local pool, 1 worker", {"workers": 1}), ("local pool, 2 workers", {"workers": 2}))
+    dask = (("Dask LocalCluster, 1 worker", {"cluster": "local:1"}),
+            ("Dask LocalCluster, 2 workers", {"cluster": "local:2"}))
+    rounds = [local] * max(1, args.repeat) + [dask] * max(1, args.dask_repeat)
+    for k, configurations in enumerate(rounds):
+        round_seconds = []
+        for label, backend in configurations:
+            out = folder / f"{label.replace(' ', '_').replace(',', '')}_{k}"
+            seconds, result = timed(path, out, trims, **backend)
+            round_seconds.append(seconds)
+            if label not in results or seconds < results[label][0]:
+                results[label] = (seconds, result)
+            workers = 2 if "2 workers" in label else 1
+            per_run = result.table["wall_time"]
+            overhead = seconds - per_run.sum() / workers
+            print(f"{label:30s} {seconds:7.1f} s  ({args.runs / seconds:.2f} runs/s, {result.failed} "
+                  f"failed; one run {per_run.median():.2f} s median in its worker; campaign overhead "
+                  f"{overhead:.1f} s)", flush=True)
+        pairs["local" if configurations is local else "dask"].append(round_seconds[0] / round_seconds[1])
+    fastest = ", ".join(f"{label} {seconds:.1f} s" for label, (seconds, _) in results.items())
+    print(f"fastest of each: {fastest}")
     tables = [r.table.drop(columns=["wall_time", "log_path"]) for _, r in results.values()]
     identical = all(t.equals(tables[0]) for t in tables[1:])
-    print(f"per-run results identical on all four: {identical}")
+    print(f"per-run results identical on all four backends: {identical}")
     run_times = results["local pool, 1 worker"][1].table["wall_time"]
     print(f"one run (worker side, 1 worker): median {run_times.median():.2f} s "
           f"= {args.duration / run_times.median():.1f}x real time")
-    local = results["local pool, 1 worker"][0] / results["local pool, 2 workers"][0]
-    dask = results["Dask LocalCluster, 1 worker"][0] / results["Dask LocalCluster, 2 workers"][0]
-    print(f"speedup 2 workers: local pool {local:.2f}, Dask LocalCluster {dask:.2f}")
+    local, dask = statistics.median(pairs["local"]), statistics.median(pairs["dask"])
+    best = results["local pool, 1 worker"][0] / results["local pool, 2 workers"][0]
+    rounds_text = {kind: ", ".join(f"{r:.2f}" for r in ratios) for kind, ratios in pairs.items()}
+    print(f"speedup 2 workers per round (1 then 2 workers, back to back): local pool {rounds_text['local']}; "
+          f"Dask {rounds_text['dask']}")
+    print(f"speedup 2 workers: local pool {local:.2f} (median of the rounds; fastest of each: {best:.2f}), "
+          f"Dask LocalCluster {dask:.2f}")
     one = results["local pool, 1 worker"][1].table["wall_time"].median()
     two = results["local pool, 2 workers"][1].table["wall_time"].median()
     print(f"a run takes {two / one:.2f}x longer with 2 workers than with 1 (CPU shared with the rest of the "
