@@ -789,6 +789,8 @@ class Simulation:
             if progress is not None and k % report_every == 0:
                 progress(t, t0 + steps * h)
             if stops and self._stop_reached(stops, t):
+                if progress is not None:
+                    progress(t, t)  # the run ends here: the callback's last call has t == t_end
                 return k
             if k == steps:
                 break

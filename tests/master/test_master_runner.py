@@ -165,10 +165,13 @@ def test_a_stop_condition_ends_the_run_at_the_first_step_past_its_threshold(chai
     # x(t) = k (1 - exp(-t/tau)) crosses k/2 at t = tau ln 2 = 0.1733 s: the first step past it is 0.18 s
     k, tau = 3.0, 0.25
     log = tmp_path / "stopped.mcap"
+    calls = []
     result = run_system(chain, 1.0, 0.01, parameters={"gain": {"k": k}, "lag": {"tau": tau}},
                         timetables=[TimeTable("gain", "u", [0.0], [1.0])], log_path=log,
-                        stops=[StopCondition("lag", "x", above=k / 2, reason="half way")])
+                        stops=[StopCondition("lag", "x", above=k / 2, reason="half way")],
+                        progress=lambda t, t_end: calls.append((t, t_end)))
     assert result.times[-1] == pytest.approx(0.18) and result.steps == 18
+    assert calls[0] == (0.0, 1.0) and calls[-1] == (pytest.approx(0.18), pytest.approx(0.18))  # ends the line
     x = result.series("lag", "x")
     assert x[-1] > k / 2 >= x[-2]
     assert result.stopped.startswith("half way: lag.x = 1.5") and result.stopped.endswith("at t = 0.180 s")

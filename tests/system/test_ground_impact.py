@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from html import escape as html_escape
 from pathlib import Path
 
 import pytest
@@ -30,3 +31,13 @@ def test_a_dive_into_the_ground_stops_the_run_at_impact(default_ssd, tmp_path):
     assert outcome.metrics["sim_end_time"] == pytest.approx(time[-1])
     assert outcome.metrics["recovered"] is False
     assert outcome.metrics["stopped"] == outcome.info["stopped"]   # the campaign table's column
+
+
+def test_the_run_report_says_the_run_stopped_at_impact(default_ssd, tmp_path):
+    from analysis.report import write_run_report
+
+    log = tmp_path / "dive.mcap"
+    outcome = api.run(S1, log, values=DIVE, duration=30.0)
+    page = write_run_report(log, tmp_path / "report.html", figure_dir=tmp_path / "figures")
+    html = page.read_text(encoding="utf-8")
+    assert html_escape(outcome.info["stopped"]) in html             # the summary section's "stopped" row
