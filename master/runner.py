@@ -892,10 +892,13 @@ def run_system(system: System | Path | str, duration: float, step: float,
 
 
 def progress_printer(stream=None) -> Callable[[float, float], None]:
-    """A progress callback printing ``t / t_end`` and the speed on one stderr line.
+    """A progress callback printing ``t / t_end`` and the speed on stderr.
 
-    The clock starts at the first call (the start of stepping), so set-up and trim do not count."""
+    On a terminal one line is rewritten in place; elsewhere (a log file, CI) a full line is printed
+    at every tenth of the run and at its end. The clock starts at the first call (the start of
+    stepping), so set-up and trim do not count."""
     origin: list[tuple[float, float]] = []          # (wall clock, simulated time) of the first call
+    next_tenth = [0]
 
     def show(t: float, t_end: float) -> None:
         out = stream if stream is not None else sys.stderr
@@ -904,8 +907,13 @@ def progress_printer(stream=None) -> Callable[[float, float], None]:
             origin.append((now, t))
         wall0, t0 = origin[0]
         ratio = (t - t0) / (now - wall0) if now > wall0 else 0.0
-        end = "\n" if t >= t_end else ""
-        out.write(f"\r  t = {t:8.2f} / {t_end:.2f} s  ({ratio:6.1f}x real time)" + end)
+        text = f"  t = {t:8.2f} / {t_end:.2f} s  ({ratio:6.1f}x real time)"
+        done = t >= t_end
+        if getattr(out, "isatty", lambda: False)():
+            out.write("\r" + text + ("\n" if done else ""))
+        elif done or t >= next_tenth[0] * t_end / 10:
+            out.write(text + "\n")
+            next_tenth[0] = math.floor(10 * t / t_end) + 1 if t_end > 0 else 11
         out.flush()
 
     return show

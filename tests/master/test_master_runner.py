@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
+import io
 import math
 
 import numpy as np
 import pytest
 
 from master.logging import read_log, read_metadata
-from master.runner import Event, RunError, SetupError, StopCondition, TimeTable, run_system
+from master.runner import (
+    Event,
+    RunError,
+    SetupError,
+    StopCondition,
+    TimeTable,
+    progress_printer,
+    run_system,
+)
 from master.ssp import Component, Connection, ParameterBinding, ParameterValue, System
 
 
@@ -196,3 +205,22 @@ def test_a_stop_condition_on_a_missing_or_input_variable_is_a_setup_error(chain)
         run_system(chain, 0.1, 0.01, stops=[StopCondition("lag", "u", below=0.0)])
     with pytest.raises(SetupError, match="exactly one of 'above' and 'below'"):
         StopCondition("lag", "x", above=1.0, below=0.0)
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_rewrites_one_line_on_a_terminal_and_prints_tenths_elsewhere():
+    log, terminal = io.StringIO(), _Terminal()
+    for stream in (log, terminal):
+        show = progress_printer(stream)
+        for k in range(41):                      # t = 0 .. 10 s in steps of 0.25 s
+            show(0.25 * k, 10.0)
+    lines = log.getvalue().splitlines()
+    assert len(lines) == 11 and lines[0].startswith("  t =     0.00 / 10.00 s")
+    assert [line.split()[2] for line in lines] == [f"{t:.2f}" for t in range(11)]
+    assert "\r" not in log.getvalue()
+    assert terminal.getvalue().count("\r") == 41 and terminal.getvalue().endswith("\n")
+    assert terminal.getvalue().count("\n") == 1
