@@ -1,7 +1,7 @@
 """Campaign scaling: 16 runs of a 30 s scenario on 1 and 2 workers, local pool and Dask LocalCluster.
 
 Usage: ``.venv/bin/python bench/campaign_scaling.py [--system real|synthetic] [--runs 16] [--duration 30]
-[--repeat 3] [--dask-repeat 1]``
+[--repeat 5] [--dask-repeat 1]``
 
 * ``real`` (default): scenario 1 (``scenarios/s1_nagoya_deep_stall.toml``) on the default system
   of the built FMUs (a snapshot copy of ``build/fmus``, so a rebuild meanwhile does not mix model
@@ -207,9 +207,9 @@ def main() -> int:
     parser.add_argument("--system", choices=["real", "synthetic"], default="real")
     parser.add_argument("--runs", type=int, default=16)
     parser.add_argument("--duration", type=float, default=30.0)
-    parser.add_argument("--repeat", type=int, default=3,
-                        help="local-pool timings per worker count, alternating 1 and 2 workers; the "
-                             "fastest counts (default 3: this machine's speed drifts between campaigns)")
+    parser.add_argument("--repeat", type=int, default=5,
+                        help="rounds of local-pool campaigns, 1 then 2 workers back to back; the median of "
+                             "the rounds' ratios counts (default 5: the machine's speed drifts)")
     parser.add_argument("--dask-repeat", type=int, default=1, help="the same for Dask (default 1)")
     parser.add_argument("--keep", action="store_true", help="keep the output folders")
     args = parser.parse_args()
