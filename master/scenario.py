@@ -17,7 +17,6 @@ import os
 import re
 import tomllib
 from dataclasses import dataclass, field
-from dataclasses import field as dataclass_field
 from pathlib import Path
 from typing import Any
 
@@ -124,7 +123,7 @@ class Stop:
     above: float | None
     below: float | None
     reason: str
-    field: str = dataclass_field(default="", compare=False)  # e.g. "stop[0]"
+    field: str = field(default="", compare=False)  # e.g. "stop[0]"
 
 
 @dataclass

@@ -169,7 +169,7 @@ def peaks_figure(frame: pd.DataFrame, path: Path) -> Path:
     recovered = int(done["recovered"].fillna(False).astype(bool).sum())
     success = int(done["success"].fillna(False).astype(bool).sum())
     fig.suptitle(f"{len(done)} completed runs: {recovered} recovered, {success} successful (recovered or "
-                 f"never upset); "
+                 f"never upset, not stopped); "
                  f"{int((frame['status'] == 'failed').sum())} failed", fontsize=11)
     fig.subplots_adjust(left=0.07, right=0.985, bottom=0.1, top=0.9, wspace=0.3, hspace=0.38)
     path.parent.mkdir(parents=True, exist_ok=True)
