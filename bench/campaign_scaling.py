@@ -161,19 +161,13 @@ REUSE_PROBE = r"""
 import sys, time, json
 sys.path.insert(0, sys.argv[1])
 from pathlib import Path
-from fmpy.fmi2 import FMU2Slave
 from master.interface import read_interface
-from master.runner import _callbacks, _extract
-callbacks = _callbacks()
+from master.instances import new_instance
 rows = []
 for fmu in sorted(Path(sys.argv[2]).glob("*.fmu")):
     info = read_interface(fmu)
-    folder = _extract(info.path)
     def new():
-        slave = FMU2Slave(guid=info.guid, unzipDirectory=folder, modelIdentifier=info.model_identifier,
-                          instanceName=fmu.stem)
-        slave.instantiate(callbacks=callbacks, loggingOn=False)
-        return slave
+        return new_instance(fmu.stem, info, logging_on=False)
     def init(slave):
         slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()

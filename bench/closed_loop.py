@@ -190,9 +190,8 @@ def unit_step_cost(simulation: Simulation, name: str, inputs: list[str], rows,
     import ctypes
 
     import numpy as np
-    from fmpy.fmi2 import FMU2Slave
 
-    from master.runner import _callbacks, _extract
+    from master.instances import new_instance
 
     info = simulation.fmus[name]
     outputs = info.outputs("Real")
@@ -205,9 +204,7 @@ def unit_step_cost(simulation: Simulation, name: str, inputs: list[str], rows,
     h = simulation.step
     best = best_cpu = math.inf
     for _ in range(repeat):
-        slave = FMU2Slave(guid=info.guid, unzipDirectory=_extract(info.path),
-                          modelIdentifier=info.model_identifier, instanceName=f"{name}_replay")
-        slave.instantiate(callbacks=_callbacks(), loggingOn=False)
+        slave = new_instance(f"{name}_replay", info, logging_on=False)
         slave.setupExperiment(startTime=0.0)
         for variable, value in simulation._assignments(name).items():
             v = info.variables[variable]
@@ -247,18 +244,15 @@ def bridge_cost(simulation: Simulation, name: str, repeat: int = 5, calls: int =
     import ctypes
 
     import numpy as np
-    from fmpy.fmi2 import FMU2Slave
 
-    from master.runner import _callbacks, _extract
+    from master.instances import new_instance
 
     info = simulation.fmus[name]
     outputs = info.outputs("Real")
     out_vr = (ctypes.c_uint * len(outputs))(*[v.value_reference for v in outputs])
     out = np.zeros(len(outputs))
     p_out = out.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-    slave = FMU2Slave(guid=info.guid, unzipDirectory=_extract(info.path),
-                      modelIdentifier=info.model_identifier, instanceName=f"{name}_bridge")
-    slave.instantiate(callbacks=_callbacks(), loggingOn=False)
+    slave = new_instance(f"{name}_bridge", info, logging_on=False)
     slave.setupExperiment(startTime=0.0)
     for variable, value in simulation._assignments(name).items():
         v = info.variables[variable]

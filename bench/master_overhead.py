@@ -31,7 +31,8 @@ sys.path[:0] = [str(ROOT)]
 from machine import describe  # noqa: E402
 
 from master.build import UnitSource, build_unit  # noqa: E402
-from master.runner import Simulation, _callbacks, _extract  # noqa: E402
+from master.instances import new_instance  # noqa: E402
+from master.runner import Simulation  # noqa: E402
 from master.ssp import Component, Connection, System, write_ssp  # noqa: E402
 
 UNITS, SIGNALS, STEPS, STEP = 7, 20, 1000, 0.001
@@ -91,16 +92,12 @@ def ours_us(system: System) -> float:
 
 def bare_calls_us(system: System) -> float:
     """7 x (getReal + setReal + doStep) through ctypes with prepared arrays, nothing else."""
-    from fmpy.fmi2 import FMU2Slave
-
     from master.interface import read_interface
 
     slaves = []
     for name in system.components:
         info = read_interface(system.source_path(name))
-        slave = FMU2Slave(guid=info.guid, unzipDirectory=_extract(info.path),
-                          modelIdentifier=info.model_identifier, instanceName=f"bare_{name}")
-        slave.instantiate(callbacks=_callbacks(), loggingOn=True)
+        slave = new_instance(f"bare_{name}", info, logging_on=True)
         slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()
         slave.exitInitializationMode()

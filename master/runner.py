@@ -27,11 +27,11 @@ callback).  The log is closed in every case with everything up to the failure.
 from __future__ import annotations
 
 import bisect
+import contextlib
 import ctypes
 import json
 import math
 import platform
-import shutil
 import sys
 import time as _time
 from collections import deque
@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from master.checks import CheckReport, SystemCheckError, _a, check_system, check_value, closest
+from master.instances import LOG_SINKS, InstancePool, free_instance, new_instance
 from master.interface import FmuInterface, read_interface
 from master.ordering import Schedule, schedule
 from master.ssp import Component, Connection, ParameterBinding, ParameterValue, System
@@ -259,63 +260,6 @@ class _Unit:
         self.failed = False
 
 
-#: instance name -> the message store of the simulation that owns it (see _callbacks).
-_LOG_SINKS: dict[str, dict[str, deque]] = {}
-_CALLBACKS: list = []
-
-
-def _callbacks():
-    """The one fmi2CallbackFunctions of the process (kept alive for good: FMUs keep its address).
-
-    Its logger stores each message under the instance name in the message store of the
-    simulation that instantiated it, so errors can quote the FMU's own words.
-    """
-    if _CALLBACKS:
-        return _CALLBACKS[0]
-    from fmpy.fmi2 import defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-
-    def on_log(env, instance, status, category, message) -> None:
-        name = instance.decode("utf-8", "replace") if instance else "?"
-        text = message.decode("utf-8", "replace") if message else ""
-        sink = _LOG_SINKS.get(name)
-        if sink is not None:
-            sink.setdefault(name, deque(maxlen=20)).append((status, text))
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(on_log)
-    callbacks.allocateMemory = defaultCallbacks.allocateMemory
-    callbacks.freeMemory = defaultCallbacks.freeMemory
-    # No fmpy.logging.addLoggerProxy: it keeps ONE process-wide pointer to the last Python logger
-    # it wrapped, so after any other fmpy user (simulate_fmu, a test) installs its own and frees
-    # it, our FMUs' messages jump into freed memory (seen as a segfault in fmi2SetReal's error
-    # path). Without it the message arrives as the unformatted format string: pythonfmu passes
-    # its text that way; C FMUs using printf arguments show their format string.
-    _CALLBACKS.extend([callbacks, on_log])
-    return callbacks
-
-
-_EXTRACTED: dict[tuple[Path, int, int], str] = {}
-_EXTRACT_ROOT: list[Path] = []
-
-
-def _extract(fmu: Path) -> str:
-    """Extract an FMU once per process (per path, size and modification time); removed at exit."""
-    import atexit
-    import tempfile
-
-    from fmpy import extract
-
-    stat = fmu.stat()
-    key = (fmu, stat.st_size, stat.st_mtime_ns)
-    if key not in _EXTRACTED:
-        if not _EXTRACT_ROOT:
-            _EXTRACT_ROOT.append(Path(tempfile.mkdtemp(prefix="upset_fmus_")))
-            atexit.register(shutil.rmtree, _EXTRACT_ROOT[0], True)
-        target = _EXTRACT_ROOT[0] / f"{len(_EXTRACTED)}_{fmu.stem}"
-        _EXTRACTED[key] = extract(str(fmu), unzipdir=str(target))
-    return _EXTRACTED[key]
-
-
 def _pointer(array: np.ndarray, kind):
     return array.ctypes.data_as(kind)
 
@@ -327,7 +271,8 @@ class Simulation:
     def __init__(self, system: System, step: float, parameters: dict[str, dict[str, object]] | None = None,
                  timetables: Iterable[TimeTable] = (), events: Iterable[Event] = (),
                  log_inputs: Iterable[str] = (), seed: int | None = None,
-                 use: Iterable[Swap] = (), stops: Iterable[StopCondition] = ()) -> None:
+                 use: Iterable[Swap] = (), stops: Iterable[StopCondition] = (),
+                 instance_pool: InstancePool | None = None) -> None:
         if not (step > 0 and math.isfinite(step)):
             raise SetupError(f"communication step {step!r} must be a positive number of seconds")
         swaps = {s.component: s for s in use}
@@ -336,6 +281,8 @@ class Simulation:
         self.swapped = bool(swaps)
         self.step = float(step)
         self.seed = seed
+        #: where runs take their FMU instances from and leave them (None: instantiate and free)
+        self.instance_pool = instance_pool
         self.parameters = parameters or {}
         # any objects with these attributes (e.g. master.scenario's TimeTable/Event) are accepted
         self.timetables = [TimeTable(t.component, _rename(swaps, t.component, t.variable), list(t.times),
@@ -419,23 +366,40 @@ class Simulation:
 
     # ------------------------------------------------------------------ build buffers
     def _instantiate(self) -> dict[str, _Unit]:
-        from fmpy.fmi2 import FMU2Slave
-
-        callbacks = _callbacks()
         self.messages: dict[str, deque] = {}
+        #: components whose instance came from the pool (fmi2Reset) / was instantiated in this run
+        self.reused: list[str] = []
+        self.fresh: list[str] = []
         units: dict[str, _Unit] = {}
-        for name in self.system.components:
-            info = self.fmus[name]
-            slave = FMU2Slave(guid=info.guid, unzipDirectory=_extract(info.path),
-                              modelIdentifier=info.model_identifier, instanceName=name)
-            _LOG_SINKS[name] = self.messages
-            try:
-                slave.instantiate(callbacks=callbacks, loggingOn=True)
-            except Exception as exc:
-                raise RunError(name, self.system.start_time, f"fmi2Instantiate failed: {exc}",
-                               self._fmu_message(name)) from exc
-            units[name] = _Unit(name, info, slave, slave._functions)
+        try:
+            for name in self.system.components:
+                slave = self._instance(name)
+                units[name] = _Unit(name, self.fmus[name], slave, slave._functions)
+        except BaseException:
+            for unit in units.values():  # instantiated only: fmi2FreeInstance is allowed in any state
+                with contextlib.suppress(Exception):
+                    free_instance(unit.slave, unit.info, failed=False)
+            raise
         return units
+
+    def _instance(self, name: str):
+        """A parked instance of component ``name`` after fmi2Reset, else a new one."""
+        info, t0 = self.fmus[name], self.system.start_time
+        LOG_SINKS[name] = self.messages
+        slave = self.instance_pool.take(name, info) if self.instance_pool is not None else None
+        if slave is not None:
+            try:
+                slave.reset()
+            except Exception as exc:  # the instance is leaked: its state is unknown
+                raise RunError(name, t0, f"fmi2Reset failed: {exc}", self._fmu_message(name)) from exc
+            self.reused.append(name)
+            return slave
+        try:
+            slave = new_instance(name, info)
+        except Exception as exc:
+            raise RunError(name, t0, f"fmi2Instantiate failed: {exc}", self._fmu_message(name)) from exc
+        self.fresh.append(name)
+        return slave
 
     def _fmu_message(self, unit: str) -> str:
         entries = self.messages.get(unit, ())
@@ -829,8 +793,9 @@ class Simulation:
             self._set_value(unit, event.variable, event.value, t)
 
     def _shutdown(self, units: dict[str, _Unit], error: str | None) -> None:
-        """Terminate and free every instance; see the note on pythonfmu below."""
+        """Terminate every instance, then park it in the instance pool or free it."""
         problems = []
+        pool = self.instance_pool
         for name, unit in units.items():
             try:
                 if not unit.failed:
@@ -838,17 +803,10 @@ class Simulation:
             except Exception as exc:  # noqa: BLE001 - report, keep freeing the others
                 unit.failed = True
                 problems.append(f"{name}: fmi2Terminate failed: {exc}")
-            if unit.failed and unit.info.generation_tool.startswith("PythonFMU"):
-                # pythonfmu 0.7 releases its Python objects when a Python exception escapes
-                # (handle_py_exception -> cleanPyObject) and again in fmi2FreeInstance: freeing
-                # such an instance corrupts the interpreter (a later garbage collection crashes).
-                # Leaking the one failed instance is the safe choice.
+            if not unit.failed and pool is not None and pool.park(name, unit.info, unit.slave):
                 continue
             try:
-                # fmi2FreeInstance only: fmpy's freeInstance() also dlcloses the library, which
-                # pythonfmu does not survive either. The extraction is cached per process
-                # (see _extract), so a library is loaded once per FMU file anyway.
-                unit.slave.fmi2FreeInstance(unit.handle)
+                free_instance(unit.slave, unit.info, unit.failed)
             except Exception as exc:  # noqa: BLE001
                 problems.append(f"{name}: fmi2FreeInstance failed: {exc}")
         if problems and error is None:

@@ -19,11 +19,14 @@ Which component variable carries each quantity is the :class:`TrimMapping`
 
 from __future__ import annotations
 
+import contextlib
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from master.instances import InstancePool
 from master.runner import Simulation
 
 G0 = 9.80665
@@ -191,9 +194,10 @@ def trim(simulation: Simulation, request: TrimRequest, mapping: TrimMapping | No
     upper = np.array([ALPHA_BOUNDS[1], control_bounds[1], THROTTLE_BOUNDS[1]])
     guess = np.array(initial_guess if initial_guess is not None else (4 * DEG, -2 * DEG, 0.5))
     guess = np.clip(guess, lower + 1e-6, upper - 1e-6)
-    solution = least_squares(problem.residual, guess, bounds=(lower, upper), x_scale=[0.05, 0.05, 0.3],
-                             diff_step=1e-4, xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=60)
-    residual = problem.residual(solution.x)
+    with _instances_kept(simulation):
+        solution = least_squares(problem.residual, guess, bounds=(lower, upper), x_scale=[0.05, 0.05, 0.3],
+                                 diff_step=1e-4, xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=60)
+        residual = problem.residual(solution.x)
     if np.max(np.abs(residual)) > TRIM_TOLERANCE:
         raise TrimError(_why_not(request, solution.x, residual, lower, upper))
     alpha, control, throttle = (float(v) for v in solution.x)
@@ -203,6 +207,21 @@ def trim(simulation: Simulation, request: TrimRequest, mapping: TrimMapping | No
     return TrimResult(alpha=alpha, theta=alpha + request.flight_path, stabilizer=stabilizer, column=column,
                       elevator=problem.last_outputs["elevator"], throttle=throttle, residual=residual,
                       parameters=parameters)
+
+
+@contextlib.contextmanager
+def _instances_kept(simulation: Simulation) -> Iterator[None]:
+    """Reuse the FMU instances across the trim's one-step runs (fmi2Reset, about 25 runs), then
+    free them; a simulation with an instance pool of its own (a campaign worker) keeps using it."""
+    if simulation.instance_pool is not None:
+        yield
+        return
+    with InstancePool() as pool:
+        simulation.instance_pool = pool
+        try:
+            yield
+        finally:
+            simulation.instance_pool = None
 
 
 def _why_not(request: TrimRequest, x: np.ndarray, residual: np.ndarray, lower, upper) -> str:

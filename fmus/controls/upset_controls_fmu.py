@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 from upset_common.facade import UnitSlave
@@ -19,6 +20,13 @@ PILOT_INPUTS: tuple[tuple[str, str, float, float, str], ...] = (
     ("gear_lever", "1", 0.0, 1.0, "0 up, 1 down (>= 0.5 selects down)"),
 )
 TIME_RANGE = (-1.0e6, 1.0e6)
+
+
+@functools.lru_cache(maxsize=4)
+def _fcs_tables(path: str) -> FcsTables:
+    """The FCS tables of an unpacked FMU, read once per process (the master's initialization
+    sweep rebuilds the core each time an input changes; a trim instantiates the unit ~25 times)."""
+    return FcsTables.load(Path(path))
 
 
 class Controls(UnitSlave):
@@ -102,7 +110,7 @@ class Controls(UnitSlave):
         values = {name: getattr(self, name) for name in names}
         values["jam_hold_current"] = bool(values["jam_hold_current"])
         try:
-            tables = FcsTables.load(Path(self.resources or ".") / TABLES_FILE_NAME)
+            tables = _fcs_tables(str(Path(self.resources or ".") / TABLES_FILE_NAME))
             self.core = ControlsModel(tables, ControlsParameters(**values))
         except ValueError as exc:
             self.fail(str(exc).removeprefix("controls: "))

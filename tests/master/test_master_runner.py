@@ -8,11 +8,13 @@ import math
 import numpy as np
 import pytest
 
+from master.instances import InstancePool
 from master.logging import read_log, read_metadata
 from master.runner import (
     Event,
     RunError,
     SetupError,
+    Simulation,
     StopCondition,
     TimeTable,
     progress_printer,
@@ -117,6 +119,37 @@ def test_failure_mid_run_names_unit_time_message_and_closes_the_log(test_fmus, t
     np.testing.assert_allclose(frames["src"]["y"], 2.0 * np.sin(3.0 * np.arange(6) * 0.1), atol=1e-12)
     meta = read_metadata(log)
     assert "deliberate failure" in str(meta)
+
+
+def test_an_instance_pool_resets_parked_instances_and_runs_stay_identical(chain):
+    parameters = {"gain": {"k": 3.0}, "lag": {"tau": 0.25}}
+    table = [TimeTable("gain", "u", [0.0], [1.0])]
+    fresh = run_system(chain, 0.5, 0.01, parameters=parameters, timetables=table)
+    with InstancePool() as pool:
+        simulation = Simulation(chain, 0.01, parameters, table, instance_pool=pool)
+        first = simulation.run(0.5)
+        assert simulation.reused == [] and sorted(simulation.fresh) == sorted(chain.components)
+        assert len(pool) == len(chain.components)                # parked after fmi2Terminate
+        simulation.parameters = {"gain": {"k": 5.0}, "lag": {"tau": 0.25}}
+        second = simulation.run(0.5)                             # fmi2Reset: a new start, new k
+        assert sorted(simulation.reused) == sorted(chain.components) and simulation.fresh == []
+    assert len(pool) == 0                                        # closed: every instance freed
+    for name in ("x", "y"):
+        unit = "lag" if name == "x" else "gain"
+        np.testing.assert_array_equal(first.series(unit, name), fresh.series(unit, name))
+    t = second.times
+    np.testing.assert_allclose(second.series("lag", "x"), 5.0 * (1 - np.exp(-t / 0.25)), rtol=1e-12,
+                               atol=1e-14)
+
+
+def test_a_unit_that_failed_is_not_parked(test_fmus):
+    with InstancePool() as pool:
+        simulation = Simulation(_failing_system(test_fmus), 0.1, instance_pool=pool)
+        with pytest.raises(RunError):
+            simulation.run(1.0)
+        assert len(pool) == 1 and pool.take("bad", simulation.fmus["bad"]) is None
+        kept = pool.take("src", simulation.fmus["src"])
+        assert kept is not None and pool.park("src", simulation.fmus["src"], kept)  # freed by close()
 
 
 def test_log_channels_carry_outputs_integers_and_chosen_inputs(chain, tmp_path):

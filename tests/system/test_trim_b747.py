@@ -15,10 +15,12 @@ import re
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from master.build import default_data_dir
 from master.checks import SystemCheckError
+from master.instances import InstancePool, new_instance
 from master.runner import Simulation, Swap
 from master.ssp import read_ssd
 from master.trim import TRIM_TOLERANCE, TrimError, TrimRequest, trim
@@ -181,3 +183,33 @@ def test_a_parameter_set_after_construction_is_checked_by_name(default_ssd):
         simulation.parameters = {"propulsion": {"init_throtle": 0.5}}
     text = str(error.value)
     assert "propulsion: no variable 'init_throtle'" in text and "init_throttle" in text   # closest name
+
+
+def test_the_trim_instantiates_each_unit_once_and_matches_fresh_instances(default_ssd, monkeypatch):
+    """The ~25 one-step runs of a trim reuse their FMU instances (fmi2Reset) and free them at the
+    end; the result is bit-identical to a trim that instantiates every unit for every run."""
+    import master.runner
+
+    class NeverKeeps(InstancePool):
+        def park(self, name, info, slave) -> bool:
+            return False
+
+    request = TrimRequest(altitude=3000.0, airspeed=130.0)
+    created: list[str] = []
+
+    def counting(name, info, logging_on=True):
+        created.append(name)
+        return new_instance(name, info, logging_on)
+
+    monkeypatch.setattr(master.runner, "new_instance", counting)
+    simulation = Simulation(read_ssd(default_ssd), 0.01, {"aero": {"variant": VARIANT}})
+    reused = trim(simulation, request)
+    assert sorted(created) == sorted(simulation.system.components)
+    assert simulation.instance_pool is None
+    created.clear()
+    simulation.instance_pool = NeverKeeps()
+    fresh = trim(simulation, request)
+    assert len(created) > 10 * len(simulation.system.components)
+    for field in ("alpha", "stabilizer", "throttle", "elevator"):
+        assert getattr(reused, field) == getattr(fresh, field)
+    np.testing.assert_array_equal(reused.residual, fresh.residual)

@@ -20,6 +20,7 @@ radius r_c).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -98,6 +99,14 @@ def triple_ring_velocity(r, zeta, settings: MicroburstSettings) -> tuple[np.ndar
     return u_r, u_z
 
 
+@functools.cache
+def _zero_table() -> tuple[np.ndarray, list[list[float]]]:
+    """The all-zero table of a microburst without flow (read-only array, rows as lists)."""
+    zeros = np.zeros((TABLE_POINTS_AXIAL, TABLE_POINTS_RADIAL))
+    zeros.flags.writeable = False
+    return zeros, zeros.tolist()
+
+
 class Microburst:
     """Tabulated triple-ring microburst placed in NED (ground at pos_down = 0)."""
 
@@ -110,16 +119,15 @@ class Microburst:
         self.zeta_grid = np.linspace(-self.zeta_max, self.zeta_max, TABLE_POINTS_AXIAL)
         self.dr = self.r_grid[1] - self.r_grid[0]
         self.dzeta = self.zeta_grid[1] - self.zeta_grid[0]
+        #: Tables indexed [zeta, r]; Python lists of rows for fast scalar access.
         if s.enabled and s.total_circulation > 0:
             R, Z = np.meshgrid(self.r_grid, self.zeta_grid)
-            ur, uz = triple_ring_velocity(R, Z, s)
-        else:
-            ur = uz = np.zeros((TABLE_POINTS_AXIAL, TABLE_POINTS_RADIAL))
-        #: Tables indexed [zeta, r]; Python lists of rows for fast scalar access.
-        self.table_ur = ur
-        self.table_uz = uz
-        self._ur_rows = ur.tolist()
-        self._uz_rows = uz.tolist()
+            self.table_ur, self.table_uz = triple_ring_velocity(R, Z, s)
+            self._ur_rows = self.table_ur.tolist()
+            self._uz_rows = self.table_uz.tolist()
+        else:   # no flow: one shared zero table (building and listing it cost 20 ms a model)
+            self.table_ur, self._ur_rows = _zero_table()
+            self.table_uz, self._uz_rows = self.table_ur, self._ur_rows
         st, ct = math.sin(s.tilt), math.cos(s.tilt)
         # Up the axis, in NED: the downflow direction leans toward tilt_azimuth.
         self.e_up = (-st * math.cos(s.tilt_azimuth), -st * math.sin(s.tilt_azimuth), -ct)
