@@ -38,6 +38,8 @@ class Pilot(UnitSlave):
         defaults = PilotSettings()
         thresholds = Thresholds()
         self.add_parameter("script_end_time", defaults.script_end_time, "s", "scripted part ends", 0.0)
+        self.add_parameter("script_abort_bank", defaults.script_abort_bank, "rad",
+                           "a bank beyond this ends the scripted part early (pi: never)", 0.0, math.pi)
         self.add_parameter("reaction_delay", defaults.reaction_delay, "s", "recognition to action", 0.0, 30.0)
         self.add_parameter("reference_airspeed", defaults.reference_airspeed, "m/s",
                            "airspeed to recover to", 30.0, 300.0)
@@ -106,7 +108,8 @@ class Pilot(UnitSlave):
         except ScriptError as exc:
             self.fail(f"parameter 'script': {exc}")
         settings = PilotSettings(
-            script_end_time=self.script_end_time, reaction_delay=self.reaction_delay,
+            script_end_time=self.script_end_time, script_abort_bank=self.script_abort_bank,
+            reaction_delay=self.reaction_delay,
             reference_airspeed=self.reference_airspeed, recovery_enabled=bool(self.recovery_enabled),
             aggressiveness=self.aggressiveness, nz_max=self.nz_max, nz_min=self.nz_min,
             unload_nz=self.unload_nz, alpha_margin=self.alpha_margin, climb_pitch=self.climb_pitch,

@@ -121,6 +121,33 @@ def test_scripted_part_is_played_then_recovery_waits_for_the_reaction_delay():
     assert controls.throttle == [0.0] * 4       # brief thrust reduction (under-wing engines)
 
 
+def test_scripted_flight_director_roll_bar_is_tracked_with_the_wheel():
+    script = ControlScript.from_json(json.dumps({"bank_target": [[0, 0.0], [10, 0.0], [10.1, 0.35]]}))
+    pilot = PilotCore(PilotSettings(script_end_time=60.0), script)
+    right_wing_down = pilot.step(1.0, 0.01, state(phi=10 * DEG), 0.0).wheel
+    assert right_wing_down < 0                                 # wings level: roll left
+    assert pilot.step(1.01, 0.01, state(phi=-10 * DEG), 0.0).wheel > right_wing_down
+    pilot = PilotCore(PilotSettings(script_end_time=60.0), script)
+    assert pilot.step(11.0, 0.01, state(phi=0.0), 0.0).wheel > 0       # to the 20 deg bank: roll right
+    assert pilot.phase == Phase.SCRIPT
+    unscripted = PilotCore(PilotSettings(script_end_time=60.0), ControlScript.from_json(""))
+    assert unscripted.step(1.0, 0.01, state(phi=10 * DEG), 0.0).wheel == 0.0   # no roll bar: held
+
+
+def test_a_roll_off_beyond_the_abort_bank_ends_the_scripted_part_early():
+    script = ControlScript.from_json(json.dumps({"column": [[0, 0.5]]}))
+    pilot = PilotCore(PilotSettings(script_end_time=60.0, script_abort_bank=45 * DEG), script)
+    pilot.step(1.0, 0.01, state(phi=44 * DEG), 0.0)
+    assert pilot.phase == Phase.SCRIPT                          # within the bank: keeps tracking
+    pilot.step(1.01, 0.01, state(phi=-46 * DEG), 0.0)
+    assert pilot.phase == Phase.MONITOR                         # rolled off: the task is abandoned
+    pilot.step(1.02, 0.01, state(phi=-50 * DEG, theta=-5 * DEG), 0.0)
+    assert pilot.phase == Phase.REACTING and pilot.upset == Upset.NOSE_LOW_HIGH_BANK
+    default = PilotCore(PilotSettings(script_end_time=60.0), script)
+    default.step(1.0, 0.01, state(phi=170 * DEG), 0.0)
+    assert default.phase == Phase.SCRIPT                        # by default the script plays on
+
+
 def test_stall_recovery_restores_thrust_after_the_brief_reduction():
     settings = PilotSettings(reaction_delay=0.0, thrust_reduction_time=2.0)
     pilot = PilotCore(settings, ControlScript.from_json(""))

@@ -137,8 +137,51 @@ def test_s6_pilot_induced_stall_and_recovery(fmus_built, tmp_path):
     assert flown.summary.recovery_time > 35.0                     # after the flight director is off
 
 
-@pytest.mark.parametrize("variant", ["original_extrapolate", "roll"])
-def test_s1_runs_with_the_other_aero_variants(fmus_built, tmp_path, variant):
-    """The aero variants fly the deep-stall scenario without error (shortened to the stall)."""
-    flown = fly("s1_nagoya_deep_stall", tmp_path, duration=35.0, values={"aero.variant": variant})
-    assert flown.deg("theta").max() > 45.0
+def _upset_reached(name: str, flown: Flown) -> bool:
+    """The upset of scenario ``name`` (the thesis' description, section 4.1), whatever the model."""
+    f = flown.flight
+    if name == "s1_nagoya_deep_stall":
+        return flown.deg("theta").max() > 45.0                    # the pitch-up past 45 deg
+    if name == "s2_gthof_stall":
+        return flown.deg("alpha")[f.time > 30.0].max() > 16.0     # stalled after the go-around
+    if name == "s3_stansted_roll":
+        return flown.deg("phi").min() < -75.0                     # the large roll to the left
+    if name == "s4_pittsburgh_rudder":
+        return flown.deg("controls.rudder").max() > 20.0 and flown.deg("phi").min() < -40.0
+    if name == "s5_charlotte_microburst":
+        return bool((f["pilot.phase"] == WINDSHEAR_ESCAPE).any())  # the shear recognised and escaped
+    if name == "s6_pilot_induced_stall":
+        return flown.deg("alpha").max() > 19.0                    # past the 19 deg stall
+    raise ValueError(name)
+
+
+#: Each scenario flown to just past its upset (s for the original model's check).
+UPSET_BY = {"s1_nagoya_deep_stall": 35.0, "s2_gthof_stall": 46.0, "s3_stansted_roll": 20.0,
+            "s4_pittsburgh_rudder": 16.0, "s5_charlotte_microburst": 62.0, "s6_pilot_induced_stall": 36.0}
+
+
+@pytest.mark.parametrize("name", sorted(UPSET_BY))
+def test_every_scenario_reaches_its_upset_with_the_original_model(fmus_built, tmp_path, name):
+    """The original B-747 model (data extrapolated past their alpha range) flies each scenario into
+    its upset. Its recoveries are not asserted: past alpha 25 deg the extrapolated data are not a
+    model of the airplane (docs/scenarios.md, "Other aero variants")."""
+    flown = fly(name, tmp_path, duration=UPSET_BY[name], values={"aero.variant": "original_extrapolate"})
+    assert _upset_reached(name, flown), flown.summary.as_display()
+
+
+@pytest.mark.parametrize("name", sorted(UPSET_BY))
+def test_every_scenario_with_the_roll_model_reaches_its_upset_and_recovers(fmus_built, tmp_path, name):
+    """The roll model as the thesis flew it (section 4.3: the aerodynamic asymmetry AeroAsym as the
+    onset disturbance, no turbulence): each upset is reached and recovered; in the stalls the
+    asymmetry rolls the airplane off with large sideslip (thesis 3.5.3, fig 4.6 example 3)."""
+    flown = fly(name, tmp_path, values={"aero.variant": "roll", "aero.aero_asym": 1,
+                                        "atmosphere.turbulence_model": 0})
+    assert _upset_reached(name, flown), flown.summary.as_display()
+    assert flown.summary.recovered, f"not recovered: {flown.summary.as_display()}"
+    assert STABILISED in flown.phases()
+    if name in ("s1_nagoya_deep_stall", "s6_pilot_induced_stall"):
+        assert np.abs(flown.deg("beta")).max() > 10.0             # "very large sideslip"
+    if name == "s6_pilot_induced_stall":
+        assert np.abs(flown.deg("phi")).max() > 45.0              # "relatively large roll"
+        pulling = np.flatnonzero(flown.flight["pilot.phase"] == PULL_OUT)
+        assert pulling.size and flown.deg("alpha")[pulling[0]:].max() < 19.0   # no secondary stall

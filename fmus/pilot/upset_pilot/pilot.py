@@ -85,6 +85,9 @@ class PilotSettings:
     """Everything a campaign may vary about the pilot (SI units)."""
 
     script_end_time: float = 0.0          # s: scripted part ends, recognition starts
+    #: rad: a bank beyond this ends the scripted part early (a pilot tracking a flight director
+    #: abandons the task once the airplane rolls off; AURTA's high-bank upset is 45 deg); pi: never
+    script_abort_bank: float = math.pi
     reaction_delay: float = 1.0           # s between recognising an upset and acting
     reference_airspeed: float = 80.0      # m/s: the airspeed to recover to
     recovery_enabled: bool = True
@@ -166,7 +169,7 @@ class PilotCore:
             self._play_script(t, dt, state)
             if self.approach_engaged:
                 self._fly_approach(dt, state)
-            if t >= self.settings.script_end_time:
+            if t >= self.settings.script_end_time or abs(state.phi) > self.settings.script_abort_bank:
                 self.controls.stab_trim_cmd = 0.0     # the scripted (autopilot) trim ends with the script
                 self._enter(Phase.MONITOR, t)
             return self.controls
@@ -390,3 +393,7 @@ class PilotCore:
             c.column = self.column_loop.update(q_cmd - state.q, dt)
         else:
             self.column_loop.hold(c.column)
+        if script.has("bank_target"):             # flight director roll bar: the wheel holds the bank
+            p_cmd = roll_rate_command(state.phi, s.gains, s.aggressiveness,
+                                      script.value("bank_target", t, state.phi))
+            c.wheel = self.wheel_loop.update(p_cmd - state.p, dt)

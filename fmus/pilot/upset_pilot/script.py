@@ -3,8 +3,9 @@
 A script is a JSON object whose keys are control names (``column``, ``wheel``,
 ``pedal``, ``stab_trim_cmd``, ``speedbrake_handle``, ``flap_lever``,
 ``gear_lever``, ``throttle`` for all four engines or ``throttle_1`` ..
-``throttle_4``) or ``pitch_target`` (a flight-director pitch profile [rad] that
-the pilot tracks with the column). Each value is a list of ``[time_s, value]``
+``throttle_4``), ``pitch_target`` (a flight-director pitch profile [rad] that
+the pilot tracks with the column) or ``bank_target`` (the flight director's roll
+bar [rad], tracked with the wheel; 0 holds the wings level). Each value is a list of ``[time_s, value]``
 pairs, strictly increasing in time; values are linearly interpolated and held
 after the last point. A value may be the string ``"trim"``: the control's value in
 the trimmed start (so a script can leave the trim and come back to it without
@@ -21,7 +22,7 @@ CONTROL_NAMES: tuple[str, ...] = (
     "column", "wheel", "pedal", "stab_trim_cmd", "speedbrake_handle", "flap_lever", "gear_lever",
     "throttle_1", "throttle_2", "throttle_3", "throttle_4",
 )
-SCRIPT_KEYS: tuple[str, ...] = (*CONTROL_NAMES, "throttle", "pitch_target")
+SCRIPT_KEYS: tuple[str, ...] = (*CONTROL_NAMES, "throttle", "pitch_target", "bank_target")
 
 
 class ScriptError(ValueError):
