@@ -51,6 +51,29 @@ def test_values_are_the_digitised_numbers(database):
     assert tables["Cmq"].data[0, 0] == -22.6         # graph 4.0-16 at Mach 0, sea level
 
 
+def test_flaps_up_drag_polar_is_resampled_shape_preserving(database):
+    """Graph 3.0-8/9 (CD over CL* 0, 0.2, 0.4, 0.6, 1.3 and Mach) on a 0.05 CL* grid: every
+    digitised value kept, rising with CL* where the source rises, and below the straight line between CL* 0.6 and
+    1.3 that overstated the convex polar (docs/aero_b747.md, "Flaps-up drag")."""
+    _, tables, _ = database
+    cd = tables["CDmach"]
+    source = json.loads((DATA_DIR / JSON_RELPATH).read_text())
+    table = next(f for f in source["functions"] if f["name"] == "aero/coefficient/CDmach")["tables"][0]
+    rows = np.asarray(table["row_breakpoints"], float)
+    digitised = np.asarray(table["data"], float)
+    np.testing.assert_allclose(cd.breakpoints[0], np.arange(0.0, 1.3001, 0.05), atol=1e-12)
+    np.testing.assert_array_equal(cd.breakpoints[1], table["column_breakpoints"])
+    kept = np.searchsorted(cd.breakpoints[0], rows)
+    np.testing.assert_array_equal(cd.data[kept], digitised)
+    rising = cd.breakpoints[0] >= 0.2                  # every column rises from CL* 0.2 (not the
+    assert np.all(np.diff(cd.data[rising], axis=0) >= 0.0)   # M 0.92 column below: 0.0286, 0.0281)
+    between = (cd.breakpoints[0] > 0.6) & (cd.breakpoints[0] < 1.3)
+    chord = np.array([[np.interp(x, rows, digitised[:, m]) for m in range(digitised.shape[1])]
+                      for x in cd.breakpoints[0][between]])
+    assert np.all(cd.data[between] < chord)
+    assert any("PCHIP" in note for note in cd.notes)
+
+
 def test_radian_axes_become_degrees(database):
     _, tables, _ = database
     clp = tables["Clp#0"]                             # graph 5.0-12 indexed by alpha-wing-rad

@@ -110,6 +110,43 @@ def test_trim_lift_matches_CR2144(model, facts, name):
         assert abs(err) < 0.05, f"{name}: CL {CL:.3f} vs {reference_CL(facts, name)} ({100 * err:+.1f} %)"
 
 
+#: Trim drag error (model/CR-2144 - 1). Flaps down the tables match; flaps up graph 3.0-8/9 has
+#: five CL* rows: resampled by a shape-preserving cubic (docs/aero_b747.md, "Flaps-up drag") the
+#: error is these values, with straight lines between the rows it was +68, +38, +66 and +9 %.
+EXPLAINED_CD_ERROR = {"FC1_landing": 0.0, "FC2_power_approach": 0.0, "FC5": 0.29, "FC7": 0.32,
+                      "FC9_cruise": 0.46, "FC10": 0.03}
+
+
+def reference_CD(facts: dict, name: str) -> float:
+    nd = facts["nondimensional_derivatives"]
+    if name == "FC1_landing":
+        return nd["FC1_landing_TableIX1"]["CD"]
+    if name == "FC2_power_approach":
+        return nd["FC2_power_approach_TableIX2"]["CD"]
+    clean = nd["clean_FC5_7_9_10_Caughey_Table5.3"]
+    return clean["CD"][["FC5", "FC7", "FC9_cruise", "FC10"].index(name)]
+
+
+@pytest.mark.parametrize("name", list(CONFIG))
+def test_trim_drag_against_CR2144(model, facts, name):
+    fc = facts["flight_conditions_CR2144"][name]
+    CD = model.coefficients(trim_state(model, fc, name)).CD
+    err = CD / reference_CD(facts, name) - 1.0
+    assert err == pytest.approx(EXPLAINED_CD_ERROR[name], abs=0.02), f"{name}: CD {CD:.4f} ({100 * err:+.0f} %)"
+
+
+def test_flaps_up_drag_rises_with_alpha_near_the_CR2144_slope_at_FC5(model, facts):
+    """dCD/dalpha at FC5: CR-2144 0.366 per rad; the straight lines of graph 3.0-8/9 gave 0.945
+    (the chord from CL* 0.6 to 1.3), the resampled polar 0.63 (the model's CL is 8 % high there)."""
+    fc = facts["flight_conditions_CR2144"]["FC5"]
+    st = trim_state(model, fc, "FC5")
+    h = 0.5 * DEG
+    slope = (model.coefficients(replace(st, alpha=st.alpha + h)).CD
+             - model.coefficients(replace(st, alpha=st.alpha - h)).CD) / (2.0 * h)
+    reference = facts["nondimensional_derivatives"]["clean_FC5_7_9_10_Caughey_Table5.3"]["CD_alpha"][0]
+    assert 1.0 < slope / reference < 1.8
+
+
 def test_tables_use_wing_alpha_two_degrees_above_body_alpha(db_path, facts):
     """SOURCES.md gap 1: indexing with FRL alpha misses CR-2144 trim lift by 13-51 %, FRL alpha + 2 deg
     by at most 8.4 %."""

@@ -103,7 +103,7 @@ def test_trim_lands_close_to_the_published_cr2144_alpha(default_ssd, name):
 @pytest.mark.parametrize("name", ["FC9_cruise", "FC10"])
 def test_cruise_at_40000_ft_is_reported_thrust_limited(default_ssd, name):
     """Known model limit, asserted so that a change shows: at 40,000 ft the flaps-up drag of the
-    digitised graphs 3.0-8/9 is 9-70 % high (docs/aero_b747.md, CR-2144 CD 0.0415 against 0.045-0.069)
+    digitised graphs 3.0-8/9 is 3-46 % high (docs/aero_b747.md, CR-2144 CD 0.0415 against 0.043-0.061)
     and the Mattingly lapse (propulsion, throttle ratio 1) leaves 16 % of the rated thrust, so the
     trim must say it is thrust-limited rather than return a wrong state."""
     condition = _conditions()[name]

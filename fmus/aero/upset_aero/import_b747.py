@@ -13,7 +13,8 @@ FlightGear model); the JSON, when present, must agree with it number for
 number. Every table is written to ``out_dir/b747_d6_30643.npz`` under the key
 ``<function>#<k>`` (``aero/coefficient/`` etc. stripped, ``#k`` only when the
 JSBSim function has several tables), with its axes renamed to this project's
-variables and radian breakpoints converted to degrees. A JSON sidecar
+variables and radian breakpoints converted to degrees; graph 3.0-8/9 (flaps-up drag) is
+resampled along CL* (:func:`refine_drag_polar`). A JSON sidecar
 (``b747_d6_30643.json``) records, per table, the source function, graph
 number and axes, and the provenance: source files, sha256, licence notice.
 
@@ -71,6 +72,9 @@ _PROPERTY_AXES: dict[str, tuple[str, float]] = {
     "fcs/aileron[3]/pos-rad": ("aileron_outboard_deg", _RAD2DEG),
 }
 _SPOILER_PROPERTY = re.compile(r"fcs/spoiler\[(\d+)\]/pos-deg")
+#: The flaps-up drag table (graph 3.0-8/9) and the CL* step it is resampled on (refine_drag_polar).
+DRAG_POLAR_FUNCTION = "aero/coefficient/CDmach"
+DRAG_POLAR_STEP = 0.05
 #: Digits kept when radian breakpoints become degrees: they are 4-digit roundings of whole
 #: or half degrees (0.0873 rad = 5.0020 deg), so 0.1 deg restores the digitiser's grid.
 _DEG_DECIMALS = 1
@@ -329,6 +333,11 @@ def _convert(t: RawTable, counts: dict[str, int]) -> ImportedTable:
         variables = ["rudder_deg", "beta_deg"]
         bps = [bps[0], np.round(bps[1] * _RAD2DEG, _DEG_DECIMALS)]
         notes.append("axis units fixed: rows are rudder deg, columns beta rad in the source")
+    data = np.asarray(t.data, dtype=float)
+    if t.function == DRAG_POLAR_FUNCTION:
+        bps[0], data = refine_drag_polar(bps[0], data)
+        notes.append(f"resampled along CL_star with a shape-preserving cubic (PCHIP) on a "
+                     f"{DRAG_POLAR_STEP} grid: the source has CL_star 0, 0.2, 0.4, 0.6, 1.3 only")
     # "-0.0" breakpoints and duplicates after rounding would break the grid
     for k, values in enumerate(bps):
         values = values + 0.0
@@ -337,7 +346,27 @@ def _convert(t: RawTable, counts: dict[str, int]) -> ImportedTable:
                                   f"conversion: {values}")
         bps[k] = values
     graph = "; ".join(t.graph)
-    return ImportedTable(key, t.function, graph, variables, bps, np.asarray(t.data, dtype=float), notes)
+    return ImportedTable(key, t.function, graph, variables, bps, data, notes)
+
+
+def refine_drag_polar(cl_star: np.ndarray, cd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Graph 3.0-8/9 (flaps-up CD over CL* rows and Mach columns) on a fine CL* grid.
+
+    The digitisation has five CL* rows; between CL* 0.6 and 1.3 a straight line lies far above the
+    convex drag polar (CD 9-70 % high against CR-2144 at cruise, and dCD/dalpha 2.6x at FC5). A
+    shape-preserving (monotone, no overshoot) cubic through the same points, sampled every
+    :data:`DRAG_POLAR_STEP`, keeps every digitised value and is then interpolated linearly as before
+    (docs/aero_b747.md, "Flaps-up drag").
+    """
+    from scipy.interpolate import PchipInterpolator
+
+    fine = np.round(np.arange(cl_star[0], cl_star[-1] + DRAG_POLAR_STEP / 2, DRAG_POLAR_STEP), 6)
+    if not np.all(np.isin(cl_star, fine)):
+        raise B747ImportError(f"graph 3.0-8/9: CL_star breakpoints {cl_star} are not on the "
+                              f"{DRAG_POLAR_STEP} grid")
+    refined = PchipInterpolator(cl_star, cd, axis=0)(fine)
+    refined[np.searchsorted(fine, cl_star)] = cd            # the digitised values exactly
+    return fine, refined
 
 
 # ----------------------------------------------------------------------------- writing
@@ -362,7 +391,8 @@ def _write(tables: list[ImportedTable], sources: list[Path], out_dir: Path, skip
     meta = {
         "database": DATABASE_NAME,
         "content": "Boeing D6-30643 (CR-114494) B-747-100 aerodynamic tables, as digitised in the "
-                   "FlightGear 747-400 JSBSim model; axes renamed, radians converted to degrees",
+                   "FlightGear 747-400 JSBSim model; axes renamed, radians converted to degrees, "
+                   "graph 3.0-8/9 resampled along CL_star (PCHIP, see the table's notes)",
         "license_notice": LICENSE_NOTICE,
         "where_to_get_the_original": WHERE_TO_GET,
         "sources": [{"file": p.name, "sha256": _sha256(p), "bytes": p.stat().st_size} for p in sources],
