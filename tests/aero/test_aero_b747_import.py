@@ -53,8 +53,8 @@ def test_values_are_the_digitised_numbers(database):
 
 def test_flaps_up_drag_polar_is_resampled_shape_preserving(database):
     """Graph 3.0-8/9 (CD over CL* 0, 0.2, 0.4, 0.6, 1.3 and Mach) on a 0.05 CL* grid: every
-    digitised value kept, rising with CL* where the source rises, and below the straight line between CL* 0.6 and
-    1.3 that overstated the convex polar (docs/aero_b747.md, "Flaps-up drag")."""
+    digitised value kept, rising with CL* where the source rises, and below the straight line
+    between CL* 0.6 and 1.3 that overstated the convex polar (docs/aero_b747.md, "Flaps-up drag")."""
     _, tables, _ = database
     cd = tables["CDmach"]
     source = json.loads((DATA_DIR / JSON_RELPATH).read_text())

@@ -132,7 +132,7 @@ def test_trim_drag_against_CR2144(model, facts, name):
     fc = facts["flight_conditions_CR2144"][name]
     CD = model.coefficients(trim_state(model, fc, name)).CD
     err = CD / reference_CD(facts, name) - 1.0
-    assert err == pytest.approx(EXPLAINED_CD_ERROR[name], abs=0.02), f"{name}: CD {CD:.4f} ({100 * err:+.0f} %)"
+    assert err == pytest.approx(EXPLAINED_CD_ERROR[name], abs=0.02), f"{name}: CD {CD:.4f} ({err:+.0%})"
 
 
 def test_flaps_up_drag_rises_with_alpha_near_the_CR2144_slope_at_FC5(model, facts):
