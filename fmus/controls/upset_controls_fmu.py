@@ -82,6 +82,9 @@ class Controls(UnitSlave):
                                    "+1 nose up (to -12 deg), -1 nose down (to +3 deg)", -1, 1)
         self.add_parameter("stab_runaway_rate", d.stab_runaway_rate, "rad/s",
                            "runaway rate (0: the trim-rate schedule)", 0.0, 1.0)
+        self.add_parameter("stab_runaway_end_time", d.stab_runaway_end_time, "s",
+                           "stabilizer trim cutout: the runaway stops, trim works again (negative: never)",
+                           *TIME_RANGE)
 
         for name in SURFACES:
             self.add_output(name, 0.0, "1" if name == "gear" else "rad",

@@ -289,6 +289,17 @@ def test_stabilizer_runaway_at_a_given_rate(tables):
     assert deg(m, "stabilizer") == pytest.approx(-3.0)
 
 
+def test_stabilizer_runaway_stops_at_the_cutout_and_trim_works_again(tables):
+    m = model(tables, stab_runaway_time=0.0, stab_runaway_end_time=4.0, init_stabilizer=-1 * DEG)
+    run(m, ControlInputs(stab_trim_cmd=-1.0), 4.0)                 # nose-down trim ignored
+    assert deg(m, "stabilizer") == pytest.approx(-1.0 - 0.5 * 4.0)
+    assert m.failure_active & 4
+    run(m, ControlInputs(), 2.0, t0=4.0)                           # cut out: stays where it stopped
+    assert deg(m, "stabilizer") == pytest.approx(-3.0) and not m.failure_active & 4
+    run(m, ControlInputs(stab_trim_cmd=-1.0), 2.0, t0=6.0)         # trims nose down again
+    assert deg(m, "stabilizer") == pytest.approx(-2.0)
+
+
 # ------------------------------------------------------------------ initialisation and parameters
 def test_trimmed_start_has_no_transient(tables):
     params = dict(init_elevator=-4 * DEG, init_stabilizer=-3 * DEG, init_flaps=20 * DEG, init_gear=1.0)
@@ -304,12 +315,14 @@ def test_trimmed_start_has_no_transient(tables):
 @pytest.mark.parametrize("field, value, name", [
     ("jam_surface", "wing", "jam_surface"),
     ("stab_runaway_direction", 0, "stab_runaway_direction"),
+    ("stab_runaway_end_time", 0.5, "stab_runaway_end_time"),
     ("elevator_rate", 0.0, "elevator_rate"),
     ("init_stabilizer", -20 * DEG, "init_stabilizer"),
     ("jam_value", 40 * DEG, "jam_value"),
 ])
 def test_bad_parameters_are_rejected_by_name(tables, field, value, name):
-    extra = {"jam_surface": "elevator"} if field == "jam_value" else {}
+    extra = {"jam_value": {"jam_surface": "elevator"},
+             "stab_runaway_end_time": {"stab_runaway_time": 1.0}}.get(field, {})
     with pytest.raises(ValueError, match=f"'{name}'"):
         ControlsModel(tables, ControlsParameters(**{field: value, **extra}))
 

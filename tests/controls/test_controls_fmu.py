@@ -47,8 +47,8 @@ def test_controls_fmu_has_the_icd_interface_without_feedthrough(controls_fmu):
                    *(f"spoiler_{n}" for n in range(1, 13))}
     scenario_parameters = {"jam_surface", "jam_time", "jam_value", "rudder_hardover_time",
                            "rudder_hardover_rate", "rudder_hardover_target", "stab_runaway_time",
-                           "stab_runaway_direction", "init_stabilizer", "init_flaps", "init_gear",
-                           "init_elevator"}
+                           "stab_runaway_direction", "stab_runaway_end_time", "init_stabilizer",
+                           "init_flaps", "init_gear", "init_elevator"}
     assert icd_inputs | icd_outputs | scenario_parameters <= names
     assert all(not out.dependencies for out in md.outputs)
     units = {v.name: v.unit for v in md.modelVariables}

@@ -21,7 +21,9 @@ its time; a negative time disables it):
   inputs were inactive").
 * **stabilizer runaway** (``stab_runaway_time``, ``stab_runaway_direction`` +1 nose up /
   -1 nose down, ``stab_runaway_rate`` with 0 = the trim-rate schedule): the stabilizer
-  runs to its stop (-12 deg nose up, +3 deg nose down); trim commands are then ignored.
+  runs to its stop (-12 deg nose up, +3 deg nose down); trim commands are then ignored until
+  ``stab_runaway_end_time`` (negative: never), when the crew's stabilizer trim cutout stops the
+  runaway where it is and trim commands move the stabilizer again (the alternate trim).
 """
 
 from __future__ import annotations
@@ -135,6 +137,7 @@ class ControlsParameters:
     stab_runaway_time: float = -1.0
     stab_runaway_direction: int = 1
     stab_runaway_rate: float = 0.0
+    stab_runaway_end_time: float = -1.0
 
     def validate(self) -> None:
         """Raise ValueError naming the parameter when a value is not usable."""
@@ -147,6 +150,9 @@ class ControlsParameters:
         if self.jam_surface not in JAM_SURFACES:
             raise ValueError(f"parameter 'jam_surface' = '{self.jam_surface}' is not one of "
                              + ", ".join(repr(s) for s in JAM_SURFACES))
+        if 0.0 <= self.stab_runaway_end_time <= self.stab_runaway_time:
+            raise ValueError(f"parameter 'stab_runaway_end_time' = {self.stab_runaway_end_time:g} must be "
+                             f"after stab_runaway_time = {self.stab_runaway_time:g} (or negative: never)")
         if self.stab_runaway_direction not in (-1, 1):
             raise ValueError(f"parameter 'stab_runaway_direction' = {self.stab_runaway_direction} "
                              "must be +1 (nose up) or -1 (nose down)")
@@ -239,7 +245,7 @@ class ControlsModel:
             self.failure_active |= FAILURE_JAM
         if _active(p.rudder_hardover_time, time):
             self.failure_active |= FAILURE_RUDDER_HARDOVER
-        if _active(p.stab_runaway_time, time):
+        if _active(p.stab_runaway_time, time) and not _active(p.stab_runaway_end_time, time):
             self.failure_active |= FAILURE_STAB_RUNAWAY
         return self._jam_targets if self.failure_active & FAILURE_JAM else {}
 
