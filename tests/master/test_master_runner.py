@@ -152,6 +152,21 @@ def test_a_unit_that_failed_is_not_parked(test_fmus):
         assert kept is not None and pool.park("src", simulation.fmus["src"], kept)  # freed by close()
 
 
+def test_an_instance_that_cannot_be_reset_is_a_run_error_naming_the_unit(chain):
+    class BrokenReset:
+        def reset(self):
+            raise RuntimeError("fmi2Reset returned error")
+
+    class Pool(InstancePool):
+        def take(self, name, info):
+            return BrokenReset() if name == "lag" else None
+
+    simulation = Simulation(chain, 0.01, instance_pool=Pool())
+    with pytest.raises(RunError) as info:
+        simulation.run(0.1)
+    assert info.value.unit == "lag" and "fmi2Reset failed" in str(info.value)
+
+
 def test_log_channels_carry_outputs_integers_and_chosen_inputs(chain, tmp_path):
     log = tmp_path / "run.mcap"
     result = run_system(chain, 0.5, 0.1, log_path=log, log_inputs=["lag.u"], seed=3,
