@@ -247,3 +247,32 @@ def test_prelookup_repeated_values_and_edges():
         fresh.locate(float(x))
         assert (pl.index, pl.fraction, pl.below, pl.above) == (fresh.index, fresh.fraction, fresh.below,
                                                                fresh.above)
+
+
+@pytest.mark.parametrize("ndim", [1, 2, 3, 4])
+@pytest.mark.parametrize("policy", [OutOfRange.HOLD, OutOfRange.EXTRAPOLATE])
+def test_lookup_points_is_bit_identical_to_one_lookup_per_point(ndim, policy):
+    rng = np.random.default_rng(40 + ndim)
+    axes = random_grid(rng, ndim)
+    table = Table("t", axes, rng.normal(size=tuple(len(a) for a in axes) + (1,)), policy, ("y",))
+    # inside, outside on both sides, and exactly on breakpoints (both ends included)
+    coords = []
+    for a in axes:
+        lo, hi = a.lower, a.upper
+        span = hi - lo
+        coords.append(np.concatenate([rng.uniform(lo - 0.3 * span, hi + 0.3 * span, 200), a.breakpoints]))
+    n = min(len(c) for c in coords)
+    coords = [c[:n] for c in coords]
+    many = table.lookup_points(*coords)
+    one_by_one = np.array([table.lookup(*[float(c[i]) for c in coords])[0] for i in range(n)])
+    assert np.array_equal(many, one_by_one) and np.array_equal(np.signbit(many), np.signbit(one_by_one))
+
+
+def test_lookup_points_rejects_nan_and_multi_output_tables():
+    axis = Axis("x", np.array([0.0, 1.0, 2.0]))
+    table = Table("t", [axis], np.zeros((3, 1)), OutOfRange.HOLD, ("y",))
+    with pytest.raises(TableError, match="NaN"):
+        table.lookup_points(np.array([0.5, np.nan]))
+    two = Table("t2", [axis], np.zeros((3, 2)), OutOfRange.HOLD, ("y", "z"))
+    with pytest.raises(TableError, match="single-output"):
+        two.lookup_points(np.array([0.5]))

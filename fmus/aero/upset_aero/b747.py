@@ -26,7 +26,6 @@ the data raise :class:`~.state.OutOfDatabase` bits.
 
 from __future__ import annotations
 
-import itertools
 import math
 import operator
 from bisect import bisect_right
@@ -280,13 +279,11 @@ class B747Original:
             union = [np.unique(np.concatenate([own.axes[order[d]].breakpoints for _, own, order in members]))
                      for d in range(len(variables))]
             pairs = [self._axis(v, bp) for v, bp in zip(variables, union, strict=True)]
-            mesh = list(itertools.product(*[list(bp) for bp in union]))
-            shape = tuple(len(bp) for bp in union)
+            mesh = np.meshgrid(*union, indexing="ij")
             stacked = []
             for _, own, order in members:
                 inverse = [order.index(k) for k in range(len(order))]   # own axis k <- union dim
-                values = [own.lookup(*[point[inverse[k]] for k in range(len(order))])[0] for point in mesh]
-                stacked.append(np.asarray(values).reshape(shape))
+                stacked.append(own.lookup_points(*[mesh[inverse[k]] for k in range(len(order))]))
             keys = [key for key, _, _ in members]
             pol = [self._policy_of(v) for v in variables]
             table = Table("+".join(keys), [a for a, _ in pairs], np.stack(stacked, axis=-1), pol, keys)

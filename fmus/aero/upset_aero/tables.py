@@ -351,6 +351,39 @@ class Table:
             return sum(map(operator.mul, weights, scalar[cell]))
         return float(np.dot(weights, self._corners[cell][:, 0]))
 
+    def lookup_points(self, *values: np.ndarray) -> np.ndarray:
+        """The output of a single-output table at many points (one coordinate array per axis).
+
+        Bit-identical to ``lookup(*point)[0]`` at every point: the same interval search, fraction,
+        axis policy, corner weights and left-to-right sum, on arrays (for building tables from
+        tables: a per-point loop cost 0.4 s in every process that built the B-747 model).
+        """
+        if self._scalar_corners is None:
+            raise TableError(f"table '{self.name}': lookup_points needs a single-output table")
+        coords = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in values))
+        if len(coords) != self.ndim:
+            raise TableError(f"table '{self.name}': {len(coords)} coordinate arrays for {self.ndim} axes")
+        cell = np.zeros(coords[0].shape, dtype=np.int64)
+        fractions = []
+        for k, (axis, x) in enumerate(zip(self.axes, coords, strict=True)):
+            if np.isnan(x).any():
+                raise TableError(f"axis '{axis.name}': cannot locate NaN")
+            bp = axis.breakpoints
+            i = np.searchsorted(bp, x, side="right") - 1
+            outside = (i < 0) | (x > bp[-1])
+            i = np.clip(i, 0, len(bp) - 2)
+            lo = bp[i]
+            f = (x - lo) / (bp[i + 1] - lo)
+            if not self._extrapolate[k]:
+                f = np.where(outside, np.where(f < 0.0, 0.0, 1.0), f)
+            fractions.append(f)
+            cell += i * self._strides[k]
+        corners = self._corners[cell, :, 0]
+        total = np.zeros(cell.shape)
+        for j, w in enumerate(_weights(fractions)):
+            total = total + w * corners[..., j]
+        return total
+
     def lookup(self, *values: float) -> np.ndarray:
         """Convenience: locate each value on its axis and interpolate."""
         located = []
