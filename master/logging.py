@@ -47,10 +47,9 @@ import zlib
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 from mcap.data_stream import RecordBuilder
 from mcap.exceptions import McapError
 from mcap.opcode import Opcode
@@ -68,6 +67,9 @@ from mcap.records import (
     Statistics,
     SummaryOffset,
 )
+
+if TYPE_CHECKING:  # pandas (0.45 s to import) only where a log is read back
+    import pandas as pd
 from mcap.stream_reader import StreamReader
 
 try:  # the mcap package's own optional compressors
@@ -523,6 +525,8 @@ def _is_truncation(exc: BaseException, data: bytes) -> bool:
 
 def _channel_frame(channel: Channel, messages: list[Message]) -> pd.DataFrame:
     """One unit's messages as a float64 DataFrame: 'time' then the variable names."""
+    import pandas as pd
+
     names = json.loads(channel.metadata.get("names", "[]"))
     columns = [TIME_FIELD, *names]
     messages = sorted(messages, key=lambda m: (m.log_time, m.sequence))

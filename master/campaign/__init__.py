@@ -10,17 +10,21 @@ See ``docs/campaigns.md`` for the file format, the seeds, resuming and the resul
 
 from __future__ import annotations
 
+import importlib
+
 from master.campaign.execute import METRICS, RunRequest, execute_run, log_metrics, run_scenario_request
-from master.campaign.orchestrate import (
-    CampaignResult,
-    CampaignStateError,
-    DaskBackend,
-    LocalPoolBackend,
-    SerialBackend,
-    make_backend,
-    run_campaign,
-)
 from master.campaign.spec import Campaign, CampaignError, Distribution, RunPlan, load_campaign
+
+#: Names imported from master.campaign.orchestrate on first use: it imports pandas (0.5 s), which
+#: neither ``upset run`` / ``upset build`` (they build the whole command line) nor a run needs.
+_FROM_ORCHESTRATE = ("CampaignResult", "CampaignStateError", "DaskBackend", "LocalPoolBackend",
+                     "SerialBackend", "make_backend", "run_campaign")
+
+
+def __getattr__(name: str):
+    if name in _FROM_ORCHESTRATE:
+        return getattr(importlib.import_module("master.campaign.orchestrate"), name)
+    raise AttributeError(f"module 'master.campaign' has no attribute '{name}'")
 
 __all__ = [
     "METRICS", "Campaign", "CampaignError", "CampaignResult", "CampaignStateError", "DaskBackend",
@@ -64,6 +68,7 @@ def run_from_args(args, stream=None) -> int:
     import json
     import sys
 
+    from master.campaign.orchestrate import CampaignStateError, run_campaign
     from master.scenario import ScenarioError
 
     stream = stream or sys.stderr

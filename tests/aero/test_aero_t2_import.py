@@ -113,3 +113,30 @@ def test_prebuild_hook_writes_the_bundled_folder(tmp_path):
 
     if hasattr(import_b747, "import_b747") and (DATA_DIR / "b747").is_dir():
         assert any(n.startswith("b747") and n.endswith(".npz") for n in names)
+
+
+def test_prebuild_is_skipped_while_its_data_code_and_outputs_are_unchanged(tmp_path):
+    import shutil
+
+    from upset_aero.bundle import prebuild
+
+    data = tmp_path / "data_copy"
+    for folder in ("gtm", "b747"):
+        shutil.copytree(DATA_DIR / folder, data / folder)
+    build = tmp_path / "build"
+    (folder,) = prebuild(data, build)
+    enhanced = folder / "enhanced_b747.npz"
+    first = enhanced.stat().st_mtime_ns
+    prebuild(data, build)
+    assert enhanced.stat().st_mtime_ns == first                 # skipped: nothing changed
+    (folder / "t2.json").unlink()
+    prebuild(data, build)
+    assert (folder / "t2.json").is_file() and enhanced.stat().st_mtime_ns != first   # an output was lost
+    second = enhanced.stat().st_mtime_ns
+    meta = data / "gtm" / "gtm_t2_params.json"
+    meta.write_text(meta.read_text() + "\n")                    # a source file changed
+    prebuild(data, build)
+    assert enhanced.stat().st_mtime_ns != second
+    shutil.rmtree(data / "gtm")                                 # missing data: the importer's error
+    with pytest.raises(DatabaseError, match="T2_polynomial_aerodatabase.mat: not found"):
+        prebuild(data, build)
