@@ -6,7 +6,7 @@
     upset system write [--toml F] [--ssd F]          scenarios/systems/default.ssd from the TOML
     upset check SYSTEM.ssd|.ssp [--use U=F.fmu] [--map F.toml]
     upset run SCENARIO.toml [--variant V] [--seed N] [--duration S] [--use U=F.fmu ...]
-              [--map F.toml ...] [--out DIR] [--no-trim] [--no-report]
+              [--map F.toml ...] [--set TARGET=VALUE ...] [--out DIR] [--no-trim] [--no-report]
     upset replay LOG.mcap --component UNIT [--use UNIT=F.fmu] [--out F.mcap]
     upset campaign CAMPAIGN.toml [--workers N | --cluster local:N | --scheduler ADDR] [--out DIR]
     upset report LOG.mcap|CAMPAIGN_DIR [-o PAGE] [--csv DIR] [--parquet DIR]
@@ -138,6 +138,7 @@ def _cmd_run(args) -> int:
 
     scenario = load_scenario(args.scenario)
     values = {} if args.variant is None else {"aero.variant": args.variant}   # --variant: aero's model
+    values.update(parse_settings(args.set))
     scenario = apply_values(scenario, values, args.seed, args.duration)
     out = Path(args.out) if args.out else PROJECT_ROOT / "out" / scenario.name
     log_path = out / f"{scenario.name}.mcap"
@@ -169,6 +170,31 @@ def _cmd_run(args) -> int:
     for name, value in summary.as_display().items():
         print(f"  {name:<14} {value}")
     return 0
+
+
+def parse_settings(items: list[str]) -> dict[str, object]:
+    """``--set TARGET=VALUE`` items as campaign-style values (``{"aero.aero_asym": 1}``).
+
+    VALUE is read as a TOML value (``1``, ``0.5``, ``true``, ``"enhanced"``), else as a plain
+    string; a quantity string (``"2 s"``, ``"45 deg"``) is converted to SI as in scenario files.
+    """
+    from master.api import _si
+
+    values: dict[str, object] = {}
+    for item in items:
+        target, sep, text = item.partition("=")
+        target, text = target.strip(), text.strip()
+        if not sep or not target or not text:
+            raise SystemExit(f"upset run: --set '{item}' is not TARGET=VALUE (e.g. aero.aero_asym=1)")
+        try:
+            value: object = tomllib.loads(f"v = {text}")["v"]
+        except tomllib.TOMLDecodeError:
+            value = text
+        try:
+            values[target] = _si(value, target)
+        except ValueError as exc:
+            raise SystemExit(f"upset run: --set '{item}': {exc}") from exc
+    return values
 
 
 def _cmd_replay(args) -> int:
@@ -225,6 +251,9 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, help="output folder (default out/<scenario>)")
     p.add_argument("--no-trim", action="store_true", help="start from the [initial] values untrimmed")
     p.add_argument("--no-report", action="store_true", help="log and summary only (no figures)")
+    p.add_argument("--set", action="append", default=[], metavar="TARGET=VALUE",
+                   help="set a unit parameter, initial or recovery value as a campaign does, e.g. "
+                   "--set aero.aero_asym=1 --set 'pilot.reaction_delay=2 s' (repeatable)")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_run)
     p = sub.add_parser("replay", help="run one component alone over an earlier run's log")

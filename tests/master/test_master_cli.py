@@ -116,6 +116,23 @@ def test_run_command_writes_the_log(tmp_path, chain, capsys):
     assert "t =" in capsys.readouterr().err  # progress display
 
 
+def test_run_command_sets_parameters_with_quantities_and_rejects_bad_settings(tmp_path, chain, capsys):
+    write_ssd(chain, tmp_path / "chain.ssd")
+    scenario = tmp_path / "chain.toml"
+    scenario.write_text(SCENARIO)
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "--out", str(out), "--set", "gain.k=5",
+                 "--set", "lag.tau=0.5 s", "--set", 'src.label="abc"']) == 0
+    frames = read_log(out / "chain_cli.mcap")
+    np.testing.assert_allclose(frames["gain"]["y"], 5.0 * (1.0 + 2.0 * frames["gain"]["time"]), rtol=1e-12)
+    assert np.all(frames["src"]["label_len"] == 3.0)
+    assert '"tau": 0.5' in read_metadata(out / "chain_cli.mcap")["parameters"]
+    with pytest.raises(SystemExit, match="not TARGET=VALUE"):
+        main(["run", str(scenario), "--out", str(out), "--set", "gain.k"])
+    with pytest.raises(SystemExit, match="lag.tau=3 sekunden.*unknown unit"):
+        main(["run", str(scenario), "--out", str(out), "--set", "lag.tau=3 sekunden"])
+
+
 S1 = PROJECT_ROOT / "scenarios" / "s1_nagoya_deep_stall.toml"
 
 
