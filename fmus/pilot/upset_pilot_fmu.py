@@ -6,7 +6,7 @@ import math
 import operator
 
 from upset_common.facade import UnitSlave
-from upset_pilot.laws import DEG
+from upset_pilot.laws import DEG, RHO_SL
 from upset_pilot.pilot import PilotCore, PilotSettings
 from upset_pilot.recognition import AircraftState, Thresholds
 from upset_pilot.script import ControlScript, ScriptError
@@ -34,6 +34,7 @@ class Pilot(UnitSlave):
         super().__init__(**kwargs)
         for name, unit, start in STATE_INPUTS:
             self.add_input(name, start, unit, f"aircraft state: {name}")
+        self.add_input("rho", RHO_SL, "kg/m3", "air density, for the equivalent airspeed", 0.01, 2.0)
         self.add_string_parameter("script", "", "JSON time tables of the scripted controls")
         defaults = PilotSettings()
         thresholds = Thresholds()
@@ -59,6 +60,8 @@ class Pilot(UnitSlave):
                            "trim nose-down to this stabilizer angle", -12 * DEG, 3 * DEG)
         self.add_parameter("thrust_reduction_time", defaults.thrust_reduction_time, "s",
                            "idle thrust at the start of a stall recovery", 0.0, 30.0)
+        self.add_parameter("speedbrake_airspeed", defaults.speedbrake_airspeed, "m/s",
+                           "EAS above which a nose-low recovery uses the speed brakes", 30.0, 400.0)
         self.add_parameter("asymmetric_thrust_delay", defaults.asymmetric_thrust_delay, "s",
                            "full wheel held this long before asymmetric thrust (rudder upset)", 0.0, 30.0)
         self.add_parameter("trim_relief_column", defaults.trim_relief_column, "1",
@@ -114,7 +117,7 @@ class Pilot(UnitSlave):
             aggressiveness=self.aggressiveness, nz_max=self.nz_max, nz_min=self.nz_min,
             unload_nz=self.unload_nz, alpha_margin=self.alpha_margin, climb_pitch=self.climb_pitch,
             windshear_pitch=self.windshear_pitch, stab_recovery_target=self.stab_recovery_target,
-            thrust_reduction_time=self.thrust_reduction_time,
+            thrust_reduction_time=self.thrust_reduction_time, speedbrake_airspeed=self.speedbrake_airspeed,
             asymmetric_thrust_delay=self.asymmetric_thrust_delay,
             trim_relief_column=self.trim_relief_column, alpha_lead_time=self.alpha_lead_time,
             approach_mode=bool(self.approach_mode), approach_flight_path=self.approach_flight_path,
@@ -135,7 +138,7 @@ class Pilot(UnitSlave):
 
     def _state(self) -> AircraftState:
         return AircraftState(self.alpha, self.beta, self.V_tas, self.p, self.q, self.r, self.phi,
-                             self.theta, self.gamma, self.nz, self.altitude, self.vel_down)
+                             self.theta, self.gamma, self.nz, self.altitude, self.vel_down, self.rho)
 
     def _publish(self, controls) -> None:
         values = _read_controls(controls)

@@ -65,7 +65,7 @@ def test_default_system_checks_against_the_built_unit_fmus(build_fmu, capsys):
         assert validate_fmu(str(path)) == []
     assert main(["check", str(DEFAULT_SSD)]) == 0
     out = capsys.readouterr().out
-    assert "92 connections OK" in out and "one-step delay" not in out
+    assert "95 connections OK" in out and "one-step delay" not in out
 
 
 def test_system_write_command(tmp_path, capsys):

@@ -427,3 +427,37 @@ def test_energy_rate_adds_the_climb_and_the_airspeed_change():
         t += 0.01
         pilot.step(t, 0.01, state(V_tas=70.0 + 0.01 * n, vel_down=3.0, theta=0.0), 0.0)
     assert pilot.energy_rate == pytest.approx(-3.0 + 80.0 * 1.0 / G0, rel=0.02)
+
+
+def test_equivalent_airspeed_from_the_air_density():
+    assert state(V_tas=200.0).V_eas == pytest.approx(200.0)                   # sea-level density
+    assert state(V_tas=200.0, rho=1.225 / 4).V_eas == pytest.approx(100.0)
+
+
+def test_nose_low_pull_out_near_vmo_uses_speed_brakes_with_hysteresis():
+    settings = PilotSettings(reaction_delay=0.0, speedbrake_airspeed=180.0, reference_airspeed=120.0)
+    pilot = PilotCore(settings, ControlScript.from_json(""))
+    pilot.phase = Phase.PULL_OUT
+    dive = dict(theta=-30 * DEG, phi=0.0, alpha=3 * DEG)
+    _, controls = run_for(pilot, 0.05, state(V_tas=185.0, **dive))
+    assert controls.speedbrake_handle == 1.0 and controls.throttle == [0.0] * 4
+    _, controls = run_for(pilot, 0.05, state(V_tas=175.0, **dive), t=0.05)
+    assert controls.speedbrake_handle == 1.0                   # within the 10 m/s band: still out
+    _, controls = run_for(pilot, 0.05, state(V_tas=169.0, **dive), t=0.1)
+    assert controls.speedbrake_handle == 0.0                   # slow enough: in
+    # high true airspeed, low equivalent airspeed (at altitude): no speed brakes
+    _, controls = run_for(pilot, 0.05, state(V_tas=250.0, rho=0.41, **dive), t=0.15)
+    assert controls.speedbrake_handle == 0.0
+    # nose up: in, whatever the speed
+    _, controls = run_for(pilot, 0.05, state(V_tas=185.0, **dive), t=0.2)
+    assert controls.speedbrake_handle == 1.0
+    _, controls = run_for(pilot, 0.05, state(V_tas=185.0, theta=5 * DEG, alpha=3 * DEG), t=0.25)
+    assert controls.speedbrake_handle == 0.0
+
+
+def test_a_stall_recovery_keeps_the_speed_brakes_in_even_when_fast():
+    pilot = PilotCore(PilotSettings(reaction_delay=0.0), ControlScript.from_json(""))
+    pilot.phase = Phase.STALL_UNLOAD
+    pilot.upset = Upset.STALL
+    _, controls = run_for(pilot, 0.05, state(V_tas=200.0, theta=-20 * DEG, alpha=20 * DEG))
+    assert controls.speedbrake_handle == 0.0                   # AC 120-109: speed brakes retracted

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 DEG = math.pi / 180.0
 G0 = 9.80665                            # m/s2, standard gravity
+RHO_SL = 1.225                          # kg/m3, ISA sea-level density: the airspeed indicator's (EAS)
 
 
 def clamp(x: float, low: float, high: float) -> float:

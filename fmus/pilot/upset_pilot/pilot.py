@@ -11,7 +11,9 @@ Recovery techniques (SCENARIOS.md section 1.2):
 * nose high (AURTA 2.6.3.2): nose-down pitch rate, reduce thrust, then level;
 * nose low / high bank (AURTA 2.6.3.4): unload, roll the shortest way to wings
   level, then pull within the load-factor limit (nose low, the pull starts within
-  60 deg of wings level);
+  60 deg of wings level); thrust and drag adjusted: idle when fast, speed brakes
+  out while nose low above ``speedbrake_airspeed`` (EAS, near VMO) and in again
+  10 m/s below it or once the nose is above the horizon;
 * yaw/roll divergence (rudder hardover, thesis scenario 4): as nose-low/high
   bank, plus asymmetric thrust once full wheel cannot stop the roll (thesis 4.1:
   below the crossover speed); while full wheel is held and the bank still grows
@@ -101,6 +103,7 @@ class PilotSettings:
     stab_recovery_target: float = -4.0 * DEG   # trim nose-down until the stabilizer is here
     thrust_reduction_time: float = 4.0    # s of idle thrust at the start of a stall recovery
     asymmetric_thrust_delay: float = 2.0  # s of saturated wheel before using asymmetric thrust
+    speedbrake_airspeed: float = 180.0    # m/s EAS: speed brakes out nose low above this (VMO 192.9)
     trim_relief_column: float = 0.2       # column off trim that makes the pilot trim to relieve it
     alpha_lead_time: float = 1.5          # s: alpha is judged by alpha + lead x alpha rate
     approach_mode: bool = False           # autopilot/autothrottle approach until an upset is acted on
@@ -155,6 +158,7 @@ class PilotCore:
         self.alpha_previous = math.nan
         self.alpha_rate = 0.0                 # rad/s, filtered difference of the alpha reading
         self.approach_engaged = settings.approach_mode   # cleared once a recovery phase is flown
+        self.speedbrakes_out = False          # nose-low recovery: drag to stop the speed build-up
         self.airspeed_previous = math.nan
         self.airspeed_rate = 0.0              # m/s2, filtered difference of the airspeed reading
         self.energy_rate = 0.0                # m/s: rate of the energy height h + V^2 / 2 g0
@@ -315,8 +319,22 @@ class PilotCore:
             c.stab_trim_cmd = -1.0                   # thesis 4.1: reduce the nose-up trim at once
         c.wheel = self.wheel_loop.update(roll_rate_command(state.phi, g, s.aggressiveness) - state.p, dt)
         c.pedal = clamp(g.sideslip_to_pedal * state.beta, -1.0, 1.0)
+        if self._dive_drag(state):
+            c.speedbrake_handle = 1.0
+            c.throttle = [0.0] * 4
         if self.upset == Upset.YAW_ROLL_DIVERGENCE:
             self._asymmetric_thrust(t)
+
+    def _dive_drag(self, state: AircraftState) -> bool:
+        """Speed brakes (and idle) in a nose-low roll-out or pull-out near VMO (AURTA 2.6.3.4:
+        adjust thrust and drag), in again 10 m/s below ``speedbrake_airspeed`` or nose up."""
+        limit = self.settings.speedbrake_airspeed
+        diving = self.phase in (Phase.ROLL_TO_LEVEL, Phase.PULL_OUT) and state.theta < 0.0
+        if not diving or state.V_eas < limit - 10.0:
+            self.speedbrakes_out = False
+        elif state.V_eas > limit:
+            self.speedbrakes_out = True
+        return self.speedbrakes_out
 
     def _rolling_nz_target(self, state: AircraftState) -> float:
         """Load factor while rolling to wings level: unloaded past 90 deg of bank; nose low and

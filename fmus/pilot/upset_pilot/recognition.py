@@ -16,7 +16,7 @@ import enum
 import math
 from dataclasses import dataclass
 
-DEG = math.pi / 180.0
+from upset_pilot.laws import DEG, RHO_SL
 
 
 class Upset(enum.IntEnum):
@@ -63,6 +63,12 @@ class AircraftState:
     nz: float
     altitude: float
     vel_down: float
+    rho: float = RHO_SL             # air density [kg/m3], for the equivalent airspeed
+
+    @property
+    def V_eas(self) -> float:
+        """Equivalent airspeed [m/s] (what the airspeed indicator shows, compressibility aside)."""
+        return self.V_tas * math.sqrt(self.rho / RHO_SL)
 
 
 def classify_upset(state: AircraftState, reference_airspeed: float,
