@@ -33,7 +33,7 @@ from master.logging import read_log, read_metadata  # noqa: F401 - re-exported
 from master.scenario import Scenario, load_scenario  # noqa: F401 - re-exported
 
 __all__ = ["RunOutcome", "flight", "load_campaign", "load_scenario", "load_system", "read_log",
-           "read_metadata", "run", "run_campaign", "set_parameters", "summary", "trim"]
+           "read_metadata", "run", "run_campaign", "set_parameters", "summary", "trim", "value_in_si"]
 
 
 def load_system(path: Path | str):
@@ -52,7 +52,7 @@ def load_system(path: Path | str):
     return read_ssd(path)
 
 
-def _si(value: object, target: str) -> object:
+def value_in_si(value: object, target: str) -> object:
     """A value for a target: numbers and plain strings as they are, quantity strings in SI."""
     from master.campaign.spec import _dimension
     from master.scenario import _is_quantity_like, parse_quantity
@@ -71,7 +71,7 @@ def set_parameters(scenario: Scenario, values: dict[str, object], seed: int | No
 
     ``seed`` replaces the scenario's seed (set into every component's Integer ``seed``).
     """
-    return apply_values(scenario, {name: _si(v, name) for name, v in values.items()}, seed, None)
+    return apply_values(scenario, {name: value_in_si(v, name) for name, v in values.items()}, seed, None)
 
 
 def simulation(scenario: Scenario, reuse: bool = False):
@@ -121,7 +121,8 @@ def run(scenario: Scenario | Path | str, log_path: Path | str, *, values: dict[s
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    scenario = apply_values(scenario, {n: _si(v, n) for n, v in (values or {}).items()}, seed, duration)
+    in_si = {n: value_in_si(v, n) for n, v in (values or {}).items()}
+    scenario = apply_values(scenario, in_si, seed, duration)
     log_path = Path(log_path)
     info = run_scenario(scenario, log_path, metadata, reuse="reinstantiate", trim=trim)
     return RunOutcome(log_path, info, log_metrics(log_path))

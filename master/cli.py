@@ -178,7 +178,7 @@ def parse_settings(items: list[str]) -> dict[str, object]:
     VALUE is read as a TOML value (``1``, ``0.5``, ``true``, ``"enhanced"``), else as a plain
     string; a quantity string (``"2 s"``, ``"45 deg"``) is converted to SI as in scenario files.
     """
-    from master.api import _si
+    from master.api import value_in_si
 
     values: dict[str, object] = {}
     for item in items:
@@ -191,7 +191,7 @@ def parse_settings(items: list[str]) -> dict[str, object]:
         except tomllib.TOMLDecodeError:
             value = text
         try:
-            values[target] = _si(value, target)
+            values[target] = value_in_si(value, target)
         except ValueError as exc:
             raise SystemExit(f"upset run: --set '{item}': {exc}") from exc
     return values
