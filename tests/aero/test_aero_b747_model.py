@@ -80,14 +80,19 @@ def trim_state(model: B747Original, fc: dict, name: str) -> AeroState:
     return replace(st, stabilizer=stab * DEG)
 
 
-def reference_CL(facts: dict, name: str) -> float:
+def reference(facts: dict, name: str, coefficient: str) -> float:
+    """CR-2144's trim value of ``coefficient`` (CL, CD) at condition ``name``."""
     nd = facts["nondimensional_derivatives"]
     if name == "FC1_landing":
-        return nd["FC1_landing_TableIX1"]["CL"]
+        return nd["FC1_landing_TableIX1"][coefficient]
     if name == "FC2_power_approach":
-        return nd["FC2_power_approach_TableIX2"]["CL"]
+        return nd["FC2_power_approach_TableIX2"][coefficient]
     clean = nd["clean_FC5_7_9_10_Caughey_Table5.3"]
-    return clean["CL"][["FC5", "FC7", "FC9_cruise", "FC10"].index(name)]
+    return clean[coefficient][["FC5", "FC7", "FC9_cruise", "FC10"].index(name)]
+
+
+def reference_CL(facts: dict, name: str) -> float:
+    return reference(facts, name, "CL")
 
 
 # --------------------------------------------------------------------------- trim lift
@@ -117,21 +122,11 @@ EXPLAINED_CD_ERROR = {"FC1_landing": 0.0, "FC2_power_approach": 0.0, "FC5": 0.29
                       "FC9_cruise": 0.46, "FC10": 0.03}
 
 
-def reference_CD(facts: dict, name: str) -> float:
-    nd = facts["nondimensional_derivatives"]
-    if name == "FC1_landing":
-        return nd["FC1_landing_TableIX1"]["CD"]
-    if name == "FC2_power_approach":
-        return nd["FC2_power_approach_TableIX2"]["CD"]
-    clean = nd["clean_FC5_7_9_10_Caughey_Table5.3"]
-    return clean["CD"][["FC5", "FC7", "FC9_cruise", "FC10"].index(name)]
-
-
 @pytest.mark.parametrize("name", list(CONFIG))
 def test_trim_drag_against_CR2144(model, facts, name):
     fc = facts["flight_conditions_CR2144"][name]
     CD = model.coefficients(trim_state(model, fc, name)).CD
-    err = CD / reference_CD(facts, name) - 1.0
+    err = CD / reference(facts, name, "CD") - 1.0
     assert err == pytest.approx(EXPLAINED_CD_ERROR[name], abs=0.02), f"{name}: CD {CD:.4f} ({err:+.0%})"
 
 
