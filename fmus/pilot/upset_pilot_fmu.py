@@ -62,6 +62,8 @@ class Pilot(UnitSlave):
                            "idle thrust at the start of a stall recovery", 0.0, 30.0)
         self.add_parameter("speedbrake_airspeed", defaults.speedbrake_airspeed, "m/s",
                            "EAS above which a nose-low recovery uses the speed brakes", 30.0, 400.0)
+        self.add_parameter("climb_throttle", defaults.climb_throttle, "1",
+                           "throttle base of the climb after a stall or windshear recovery", 0.0, 1.0)
         self.add_parameter("asymmetric_thrust_delay", defaults.asymmetric_thrust_delay, "s",
                            "full wheel held this long before asymmetric thrust (rudder upset)", 0.0, 30.0)
         self.add_parameter("trim_relief_column", defaults.trim_relief_column, "1",
@@ -118,6 +120,7 @@ class Pilot(UnitSlave):
             unload_nz=self.unload_nz, alpha_margin=self.alpha_margin, climb_pitch=self.climb_pitch,
             windshear_pitch=self.windshear_pitch, stab_recovery_target=self.stab_recovery_target,
             thrust_reduction_time=self.thrust_reduction_time, speedbrake_airspeed=self.speedbrake_airspeed,
+            climb_throttle=self.climb_throttle,
             asymmetric_thrust_delay=self.asymmetric_thrust_delay,
             trim_relief_column=self.trim_relief_column, alpha_lead_time=self.alpha_lead_time,
             approach_mode=bool(self.approach_mode), approach_flight_path=self.approach_flight_path,

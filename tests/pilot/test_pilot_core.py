@@ -461,3 +461,16 @@ def test_a_stall_recovery_keeps_the_speed_brakes_in_even_when_fast():
     pilot.upset = Upset.STALL
     _, controls = run_for(pilot, 0.05, state(V_tas=200.0, theta=-20 * DEG, alpha=20 * DEG))
     assert controls.speedbrake_handle == 0.0                   # AC 120-109: speed brakes retracted
+
+
+@pytest.mark.parametrize("upset, expected", [(Upset.STALL, 0.9), (Upset.WINDSHEAR, 0.9),
+                                             (Upset.NOSE_LOW_HIGH_BANK, 0.3)])
+def test_the_climb_after_a_stall_or_windshear_is_flown_at_climb_thrust(upset, expected):
+    settings = PilotSettings(reaction_delay=0.0, reference_airspeed=80.0, trim_throttle=0.3,
+                             climb_throttle=0.9)
+    pilot = PilotCore(settings, ControlScript.from_json(""))
+    pilot.phase, pilot.upset = Phase.STABILISED, upset
+    _, controls = run_for(pilot, 0.05, state(V_tas=80.0, theta=10 * DEG, gamma=2 * DEG))
+    assert controls.throttle == [pytest.approx(expected)] * 4     # at the reference speed
+    _, controls = run_for(pilot, 0.05, state(V_tas=85.0, theta=10 * DEG, gamma=2 * DEG), t=0.05)
+    assert controls.throttle[0] == pytest.approx(expected - LawGains().speed_to_throttle * 5.0)   # fast

@@ -7,7 +7,8 @@ Recovery techniques (SCENARIOS.md section 1.2):
   nose down while the stall warning is on,
   briefly reduce thrust on the under-wing engines (not below the windshear
   recognition height), wings level, then recover the
-  flight path within the alpha limit (no secondary stall);
+  flight path within the alpha limit (no secondary stall) at climb thrust
+  (``climb_throttle``, less when fast), as in a go-around;
 * nose high (AURTA 2.6.3.2): nose-down pitch rate, reduce thrust, then level;
 * nose low / high bank (AURTA 2.6.3.4): unload, roll the shortest way to wings
   level, then pull within the load-factor limit (nose low, the pull starts within
@@ -104,6 +105,9 @@ class PilotSettings:
     thrust_reduction_time: float = 4.0    # s of idle thrust at the start of a stall recovery
     asymmetric_thrust_delay: float = 2.0  # s of saturated wheel before using asymmetric thrust
     speedbrake_airspeed: float = 180.0    # m/s EAS: speed brakes out nose low above this (VMO 192.9)
+    #: throttle the pull-out and the stabilised climb are based on after a stall or a windshear (a
+    #: go-around: climb thrust, less when fast); the trim throttle when it is higher
+    climb_throttle: float = 0.9
     trim_relief_column: float = 0.2       # column off trim that makes the pilot trim to relieve it
     alpha_lead_time: float = 1.5          # s: alpha is judged by alpha + lead x alpha rate
     approach_mode: bool = False           # autopilot/autothrottle approach until an upset is acted on
@@ -307,9 +311,12 @@ class PilotCore:
                                        alpha_limit=alpha_limit, nz_max=s.nz_max, nz_min=s.nz_min,
                                        gains=g, aggressiveness=s.aggressiveness, V_tas=state.V_tas,
                                        max_rate=g.max_pullout_rate if nose_low else None)
-            # proportional about the trim setting: continuous through the reference speed (a switch
-            # of the base to full thrust below it made the throttle chatter at the reference)
-            c.throttle = [speed_throttle(s.reference_airspeed, state.V_tas, s.trim_throttle, g)] * 4
+            # proportional about a base setting: continuous through the reference speed (a switch
+            # of the base to full thrust below it made the throttle chatter at the reference); after
+            # a stall or a windshear the base is climb thrust, so the recovered flight path climbs
+            go_around = self.upset in (Upset.STALL, Upset.WINDSHEAR)
+            base = max(s.trim_throttle, s.climb_throttle) if go_around else s.trim_throttle
+            c.throttle = [speed_throttle(s.reference_airspeed, state.V_tas, base, g)] * 4
         c.column = self.column_loop.update(q_cmd - state.q, dt)
         if self.phase == Phase.STALL_UNLOAD and alpha_led > alpha_limit and c.column > s.trim_column:
             c.column = s.trim_column                 # no pull while stalled: at most relax to trim
