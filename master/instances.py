@@ -4,8 +4,8 @@ The runner (:mod:`master.runner`) instantiates every FMU at the start of a run a
 end. Given an :class:`InstancePool`, it parks each healthy instance at the end of a run instead
 (after ``fmi2Terminate``) and the next run of the same FMU takes it back with ``fmi2Reset``, which
 returns it to the *instantiated* state. That skips fmpy's library binding and the FMU's own
-instantiation: about 50 ms per run for the default system of seven units. A trim (about 25
-one-step runs) and a campaign worker (many runs) use one. pythonfmu's reset builds a fresh Python
+instantiation: about 30 ms per run for the default system of seven units (a trim of about 25
+one-step runs: 1.5 -> 0.7 s, ``bench/trim_time.py``). A trim and a campaign worker use one. pythonfmu's reset builds a fresh Python
 slave object, so no state leaks from one run to the next (``tests/campaign/test_campaign_real.py``
 checks byte-identical logs, ``tests/master/test_master_trim.py`` identical trims).
 
