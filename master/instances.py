@@ -5,9 +5,10 @@ end. Given an :class:`InstancePool`, it parks each healthy instance at the end o
 (after ``fmi2Terminate``) and the next run of the same FMU takes it back with ``fmi2Reset``, which
 returns it to the *instantiated* state. That skips fmpy's library binding and the FMU's own
 instantiation: about 30 ms per run for the default system of seven units (a trim of about 25
-one-step runs: 1.5 -> 0.7 s, ``bench/trim_time.py``). A trim and a campaign worker use one. pythonfmu's reset builds a fresh Python
-slave object, so no state leaks from one run to the next (``tests/campaign/test_campaign_real.py``
-checks byte-identical logs, ``tests/master/test_master_trim.py`` identical trims).
+one-step runs: 1.5 -> 0.7 s, ``bench/trim_time.py``). A trim and a campaign worker use one.
+pythonfmu's reset builds a fresh Python slave object, so no state leaks from one run to the next
+(``tests/campaign/test_campaign_real.py`` checks byte-identical logs,
+``tests/system/test_trim_b747.py`` identical trims).
 
 A unit that failed is neither parked nor, for pythonfmu FMUs, freed (see :func:`free_instance`).
 """

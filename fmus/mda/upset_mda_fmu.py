@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 from upset_common.facade import UnitSlave
+from upset_mda.constants import G
 from upset_mda.hexapod import GeometryError
 from upset_mda.parameters import ParameterSetError, load_parameter_set
 from upset_mda.washout import OUTPUT_NAMES, MotionDriveAlgorithm
@@ -19,7 +20,7 @@ from upset_mda.washout import OUTPUT_NAMES, MotionDriveAlgorithm
 _INPUTS: tuple[tuple[str, str, float, str], ...] = (
     ("fx_pilot", "m/s2", 0.0, "specific force at the pilot station, body x"),
     ("fy_pilot", "m/s2", 0.0, "specific force at the pilot station, body y"),
-    ("fz_pilot", "m/s2", -9.80665, "specific force at the pilot station, body z (rest: -g)"),
+    ("fz_pilot", "m/s2", -G, "specific force at the pilot station, body z (rest: -g)"),
     ("p", "rad/s", 0.0, "aircraft body roll rate"),
     ("q", "rad/s", 0.0, "aircraft body pitch rate"),
     ("r", "rad/s", 0.0, "aircraft body yaw rate"),
@@ -32,7 +33,7 @@ _RANGES = {"m/s2": 500.0, "rad/s": 20.0}
 _ANGLE_RANGES = {"phi": math.pi + 1e-6, "theta": 0.5 * math.pi + 1e-6, "psi": 4.0 * math.pi}
 
 #: Start values of the outputs that are not zero at the neutral pose.
-_OUTPUT_STARTS = {"felt_fz": -9.80665, "limit_scale": 1.0}
+_OUTPUT_STARTS = {"felt_fz": -G, "limit_scale": 1.0}
 
 _OUTPUTS: dict[str, tuple[str, str]] = {
     "plat_x": ("m", "platform (upper-joint centroid) excursion from neutral, base x (NED)"),

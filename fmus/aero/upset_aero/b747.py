@@ -33,15 +33,16 @@ from pathlib import Path
 
 import numpy as np
 
+from upset_common.physics import AIR_GAS_CONSTANT, FOOT, ISA_SEA_LEVEL_DENSITY, KNOT, STANDARD_GRAVITY
+
 from .import_b747 import load_database
 from .state import COEFFICIENTS, AeroState, AeroTerms, OutOfDatabase
 from .tables import Axis, OutOfRange, PreLookup, Table
 
 # ---------------------------------------------------------------- constants (SI unless named)
-FT = 0.3048                      #: m per ft
-KNOT = 1852.0 / 3600.0           #: m/s per kt
+FT = FOOT                        #: m per ft
 DEG = math.pi / 180.0            #: rad per deg
-RHO_SL = 1.225                   #: ISA sea-level density [kg/m3]
+RHO_SL = ISA_SEA_LEVEL_DENSITY   #: ISA sea-level density [kg/m3]
 #: Reference geometry of the D6-30643 tables (b747_facts.json geometry.S_ft2, b_ft, cbar_ft).
 S_REF = 5500.0 * FT * FT         #: [m2]
 B_REF = 195.68 * FT              #: [m]
@@ -109,7 +110,7 @@ def density_altitude_ft(rho: float) -> float:
     if rho >= rho_11km:
         h = 44330.77 * (1.0 - (rho / RHO_SL) ** (1.0 / 4.2558797))
     else:
-        h = 11000.0 + 287.05287 * 216.65 / 9.80665 * math.log(rho_11km / rho)
+        h = 11000.0 + AIR_GAS_CONSTANT * 216.65 / STANDARD_GRAVITY * math.log(rho_11km / rho)
     return h / FT
 
 

@@ -47,12 +47,16 @@ def prebuild(data_dir: Path, build_dir: Path) -> list[Path]:
 
 
 def inputs_digest(data_dir: Path) -> str:
-    """sha256 over the ``upset_aero`` sources and every file of the source data folders."""
+    """sha256 over the ``upset_aero`` and ``upset_common`` sources and every file of the source
+    data folders."""
+    import upset_common
+
     digest = hashlib.sha256()
-    package = Path(__file__).resolve().parent
-    sources = sorted(package.glob("*.py"))
-    data = sorted(p for folder in SOURCE_FOLDERS for p in (data_dir / folder).rglob("*") if p.is_file())
-    for root, paths in ((package, sources), (data_dir, data)):
+    packages = [Path(__file__).resolve().parent, Path(upset_common.__file__).resolve().parent]
+    groups = [(package, sorted(package.glob("*.py"))) for package in packages]
+    groups.append((data_dir, sorted(p for folder in SOURCE_FOLDERS for p in (data_dir / folder).rglob("*")
+                                    if p.is_file())))
+    for root, paths in groups:
         for path in paths:
             digest.update(str(path.relative_to(root)).encode())
             digest.update(path.read_bytes())

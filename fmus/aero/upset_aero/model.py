@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from upset_common.physics import FOOT
+
 from .database import AeroDatabase
 from .state import COEFFICIENTS, AeroState
 from .t2 import T2Model, T2Options
@@ -48,7 +50,7 @@ try:  # issue 5 (enhanced, roll), work in progress elsewhere; used only if it of
 except Exception:  # a broken work-in-progress module must not take the other variants down
     enhanced = None
 
-FT = 0.3048  #: m per ft
+FT = FOOT  #: m per ft
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,8 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from upset_common.physics import ISA_SEA_LEVEL_DENSITY
+
 #: Coefficient order of every 6-vector in :class:`AeroTerms` (ICD order).
 COEFFICIENTS: tuple[str, ...] = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
 N_SPOILERS = 12
@@ -56,7 +58,7 @@ class AeroState:
     r: float = 0.0
     alpha_dot: float = 0.0
     beta_dot: float = 0.0
-    rho: float = 1.225
+    rho: float = ISA_SEA_LEVEL_DENSITY
     mach: float = 0.2
     altitude: float = 1000.0
     nz: float = 1.0

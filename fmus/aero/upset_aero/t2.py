@@ -41,13 +41,15 @@ from typing import NamedTuple
 
 import numpy as np
 
+from upset_common.physics import FOOT, KNOT
+
 from .database import AeroDatabase
 from .state import OutOfDatabase
 from .tables import OutOfRange, PreLookup, Table
 
 DEG = 180.0 / math.pi
 #: 1 kt in m/s; GTM_DesignSim clips TAS to [1, 10000] kt before making rates nondimensional.
-KT = 1852.0 / 3600.0
+KT = KNOT
 TAS_MIN = 1.0 * KT
 TAS_MAX = 10000.0 * KT
 #: Rotary-balance rate clip (GTM_DesignSim "Rotary Blended" block), INVENTORY 5.2 step 4.
@@ -90,8 +92,8 @@ class T2Options:
     #: Subtract the forced-oscillation value at zero rate (INVENTORY 8.3). False = GTM_DesignSim.
     subtract_fo_zero_rate: bool = True
     #: Reference span and chord [m] used to make rates nondimensional (B-747: b747_facts geometry).
-    span: float = 195.68 * 0.3048
-    chord: float = 27.31 * 0.3048
+    span: float = 195.68 * FOOT
+    chord: float = 27.31 * FOOT
 
 
 @dataclass(frozen=True)

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+from upset_common.physics import AIR_GAS_CONSTANT, FOOT, ISA_SEA_LEVEL_DENSITY, KNOT, STANDARD_GRAVITY
+
 # ---------------------------------------------------------------- ISA (US Standard Atmosphere 1976 /
 # ICAO Doc 7488, identical below 32 km; MOTION_ENV_QLC.md section 2.1)
-G0 = 9.80665                 # m/s2, standard gravity
-R_AIR = 287.05287            # J/(kg K), specific gas constant of dry air
+G0 = STANDARD_GRAVITY         # m/s2, standard gravity
+R_AIR = AIR_GAS_CONSTANT      # J/(kg K), specific gas constant of dry air
 GAMMA_AIR = 1.4              # ratio of specific heats
 T0 = 288.15                  # K, sea-level temperature
 P0 = 101325.0                # Pa, sea-level pressure
-RHO0 = 1.225                 # kg/m3, sea-level density
+RHO0 = ISA_SEA_LEVEL_DENSITY  # kg/m3, sea-level density
 EARTH_RADIUS = 6356766.0     # m, r0 of the geopotential conversion H = r0 z / (r0 + z)
 #: (base geopotential height m, base temperature K, lapse rate K/m) of the layers used (to 20 km).
 ISA_LAYERS = ((0.0, 288.15, -0.0065), (11000.0, 216.65, 0.0), (20000.0, 216.65, 0.001))
@@ -18,8 +20,8 @@ ISA_H_MIN = -500.0
 ISA_H_MAX = 20000.0
 
 # ---------------------------------------------------------------- units
-FT = 0.3048                  # m per ft (exact)
-KT = 1852.0 / 3600.0         # m/s per knot (exact)
+FT = FOOT                    # m per ft (exact)
+KT = KNOT                    # m/s per knot (exact)
 
 # ---------------------------------------------------------------- turbulence (MIL-F-8785C section 3.7,
 # via MOTION_ENV_QLC.md section 2.2; probability-of-exceedance table as in JSBSim FGWinds.cpp)

@@ -16,9 +16,11 @@ from __future__ import annotations
 
 import math
 
+from upset_common.physics import ISA_SEA_LEVEL_DENSITY, KNOT
+
 DEG = math.pi / 180.0
-KT_TO_MS = 1852.0 / 3600.0
-RHO_SL = 1.225  # ISA sea-level density [kg/m3], for equivalent airspeed
+KT_TO_MS = KNOT
+RHO_SL = ISA_SEA_LEVEL_DENSITY  # for equivalent airspeed
 
 # ---------------------------------------------------------------- position limits, thesis Table 3.1 [deg]
 ELEVATOR_LIMITS_DEG = (-23.0, 17.0)

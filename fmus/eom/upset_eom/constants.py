@@ -9,13 +9,14 @@ Ixz positive per the CR-2144 convention (inertia tensor off-diagonal = -Ixz).
 
 from __future__ import annotations
 
+from upset_common.physics import FOOT, STANDARD_GRAVITY
 from upset_eom.inertia import MassProperties
 
 #: Standard acceleration of gravity [m/s^2] (flat earth, constant).
-GRAVITY = 9.80665
+GRAVITY = STANDARD_GRAVITY
 
 #: Exact conversion factors (international foot and avoirdupois pound).
-FT_TO_M = 0.3048
+FT_TO_M = FOOT
 IN_TO_M = 0.0254
 LB_TO_KG = 0.45359237
 SLUG_TO_KG = 14.593902937206364  # 1 slug = 1 lbf.s^2/ft = LB_TO_KG * GRAVITY / FT_TO_M kg

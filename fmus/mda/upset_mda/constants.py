@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import math
 
+from upset_common.physics import STANDARD_GRAVITY
+
 #: Standard gravity [m/s2] (ISO 80000-3; same value as the ICD's rest specific force).
-G = 9.80665
+G = STANDARD_GRAVITY
 #: Specific force at rest in body axes [m/s2] (docs/icd.md: f = a - g, at rest (0, 0, -g)).
 F_REST = (0.0, 0.0, -G)
 DEG = math.pi / 180.0

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .constants import G
 from .hexapod import HexapodGeometry
 
 PARAMETER_SET_DIR = Path(__file__).resolve().parent / "parameter_sets"
@@ -33,7 +34,7 @@ class Scaling:
     force_gain: Triple = (0.5, 0.5, 0.5)
     rate_gain: Triple = (0.5, 0.5, 0.5)
     #: Soft limit on the aircraft specific-force deviation from (0, 0, -g), before the gain [m/s2].
-    force_limit: Triple = (9.80665, 9.80665, 14.7)
+    force_limit: Triple = (G, G, 14.7)
     #: Soft limit on the aircraft body rates, before the gain [rad/s].
     rate_limit: Triple = (0.6, 0.6, 0.6)
     #: Fraction of the limit up to which the limiter is the identity.

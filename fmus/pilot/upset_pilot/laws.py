@@ -16,9 +16,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from upset_common.physics import ISA_SEA_LEVEL_DENSITY, STANDARD_GRAVITY
+
 DEG = math.pi / 180.0
-G0 = 9.80665                            # m/s2, standard gravity
-RHO_SL = 1.225                          # kg/m3, ISA sea-level density: the airspeed indicator's (EAS)
+G0 = STANDARD_GRAVITY                   # m/s2, standard gravity
+RHO_SL = ISA_SEA_LEVEL_DENSITY          # kg/m3: the airspeed indicator's reference (EAS)
 
 
 def clamp(x: float, low: float, high: float) -> float:

@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import math
 
+from upset_common.physics import AIR_GAS_CONSTANT, FOOT
+
 # ---------------------------------------------------------------- conversions
 LBF_TO_N = 4.4482216152605
-FT_TO_M = 0.3048
+FT_TO_M = FOOT
 IN_TO_M = 0.0254
 DEG_TO_RAD = math.pi / 180.0
 
 # ---------------------------------------------------------------- ISA sea level
 GAMMA_AIR = 1.4
-R_AIR = 287.05287  # J/(kg K), ISA (ICAO Doc 7488)
+R_AIR = AIR_GAS_CONSTANT  # J/(kg K), ISA (ICAO Doc 7488)
 T_SL = 288.15  # K
 P_SL = 101325.0  # Pa
 RHO_SL = P_SL / (R_AIR * T_SL)  # 1.225 kg/m3
