@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -136,3 +137,24 @@ def test_unknown_initial_key_and_missing_scenario(tmp_path):
     assert issue.suggestion == "altitude"
     (issue,) = _issues(tmp_path / "b", CAMPAIGN.replace("base.toml", "nope.toml"))
     assert issue.field == "campaign.scenario" and "not found" in issue.message
+
+
+CAMPAIGN_FILES = sorted((Path(__file__).resolve().parents[2] / "scenarios" / "campaigns").glob("*.toml"))
+
+
+@pytest.fixture(scope="module")
+def built_units():
+    """The unit FMUs, so that campaign targets are checked against their modelDescriptions."""
+    from master.build import build_all
+
+    return build_all()
+
+
+@pytest.mark.parametrize("path", CAMPAIGN_FILES, ids=[p.stem for p in CAMPAIGN_FILES])
+def test_every_committed_campaign_file_loads_and_plans(built_units, path):
+    """The example campaigns stay valid: base scenario found, targets (against the built FMUs),
+    units and values checked."""
+    campaign = load_campaign(path)
+    plans = list(campaign.plan())
+    assert campaign.name and len(plans) == campaign.run_count > 0
+    assert len({plan.run_id for plan in plans}) == len(plans)
