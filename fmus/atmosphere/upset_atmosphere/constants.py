@@ -8,11 +8,11 @@ from upset_common.physics import AIR_GAS_CONSTANT, FOOT, ISA_SEA_LEVEL_DENSITY, 
 # ICAO Doc 7488, identical below 32 km; MOTION_ENV_QLC.md section 2.1)
 G0 = STANDARD_GRAVITY         # m/s2, standard gravity
 R_AIR = AIR_GAS_CONSTANT      # J/(kg K), specific gas constant of dry air
-GAMMA_AIR = 1.4              # ratio of specific heats
-T0 = 288.15                  # K, sea-level temperature
-P0 = 101325.0                # Pa, sea-level pressure
+GAMMA_AIR = 1.4               # ratio of specific heats
+T0 = 288.15                   # K, sea-level temperature
+P0 = 101325.0                 # Pa, sea-level pressure
 RHO0 = ISA_SEA_LEVEL_DENSITY  # kg/m3, sea-level density
-EARTH_RADIUS = 6356766.0     # m, r0 of the geopotential conversion H = r0 z / (r0 + z)
+EARTH_RADIUS = 6356766.0      # m, r0 of the geopotential conversion H = r0 z / (r0 + z)
 #: (base geopotential height m, base temperature K, lapse rate K/m) of the layers used (to 20 km).
 ISA_LAYERS = ((0.0, 288.15, -0.0065), (11000.0, 216.65, 0.0), (20000.0, 216.65, 0.001))
 #: Geopotential range served by the model (m); outside it the unit errors or clamps and flags.
