@@ -234,6 +234,50 @@ def test_t2_zero_sideslip_rows_equal_a_full_evaluation_at_zero_sideslip(folder):
         assert got[rows].tolist() == want[rows].tolist()
 
 
+def b747_regime_states(rng: np.random.Generator, n: int) -> list[AeroState]:
+    """Random states with alpha below the blend band and |beta| below 5 deg (FF = fb = 1), rates,
+    deflections and alpha inside the T2 dynamic data (from alpha 0: below it the T2 rotary data
+    end, which the full evaluation flags and the shortcut, not using them, does not)."""
+    return [replace(st, alpha=R(rng.uniform(0.0, 15.0)), beta=R(rng.uniform(-5.0, 5.0)),
+                    p=0.1 * st.p, q=0.1 * st.q, r=0.1 * st.r)
+            for st in (random_state(rng) for _ in range(n))]
+
+
+@pytest.mark.parametrize("variant", ["enhanced", "roll"])
+def test_b747_regime_shortcut_equals_the_full_blend(folder, variant):
+    """Below the band at small sideslip the enhanced model evaluates only the B-747 build-up and
+    the T2 basic lateral curves; its coefficients, breakdown, forces, moments and flags equal the
+    full evaluation of every term (whose T2 parts are multiplied by zero there), to the rounding
+    of the T2 basic lookup."""
+    kwargs = {"aero_asym": 1} if variant == "roll" else {}
+    short, full = AeroModel(variant, folder, **kwargs), AeroModel(variant, folder, **kwargs)
+    full._b747.b747_regime_shortcut = False
+    rng = np.random.default_rng(17)
+    for i, st in enumerate(b747_regime_states(rng, 300)):
+        got, want = outputs(short, st), outputs(full, st)
+        assert short._b747.last_weights == (1.0, 1.0)
+        for g, w in zip(got[:4], want[:4], strict=True):
+            np.testing.assert_allclose(g, w, rtol=1e-13, atol=1e-16, err_msg=f"state {i}")
+        assert got[4] == want[4], f"state {i}: flags"
+
+
+def test_b747_regime_flags_a_rate_beyond_the_damping_shapes_only(folder):
+    """In the B-747 regime the RATE bit means a rate beyond the T2 forced-oscillation shapes that
+    extend the B-747 damping; the T2 rotary data, which have no weight there and start at alpha 0,
+    are not flagged at small negative alpha."""
+    from upset_aero.state import OutOfDatabase
+
+    model = AeroModel("enhanced", folder)
+    level = AeroState(alpha=R(-2.0), beta=0.0, V_tas=120.0, p=0.0, q=0.0, r=0.0, alpha_dot=0.0,
+                      beta_dot=0.0, rho=1.1, mach=0.36, altitude=1000.0, nz=1.0, elevator=0.0,
+                      stabilizer=0.0, aileron_left_inboard=0.0, aileron_left_outboard=0.0,
+                      aileron_right_inboard=0.0, aileron_right_outboard=0.0, spoilers=(0.0,) * 12,
+                      rudder=0.0, flaps=0.0, gear=0.0)
+    assert not model.evaluate(level).flags & OutOfDatabase.RATE
+    for alpha in (-2.0, 5.0, 20.0):                  # p_hat 0.5, the shapes end at 0.107
+        assert model.evaluate(replace(level, alpha=R(alpha), p=2.0, V_tas=60.0)).flags & OutOfDatabase.RATE
+
+
 def test_b747_slow_groups_follow_a_changed_cg_flaps_or_spoilers(folder):
     """The B-747 groups on flaps, CG and spoilers only are looked up again when one of those
     changes: a model whose CG is moved after use, then fed states with other flaps and spoilers,

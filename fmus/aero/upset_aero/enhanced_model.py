@@ -78,6 +78,7 @@ DEG = math.pi / 180.0
 PITCH_FO_ALPHA_MAX = 50.0
 #: B-747 flags kept in the enhanced model (its alpha/beta envelope is extended, not left).
 B747_FLAGS_KEPT = OutOfDatabase.MACH | OutOfDatabase.ALTITUDE | OutOfDatabase.CONTROL
+_RATE = int(OutOfDatabase.RATE)
 BODY = ("CX", "CY", "CZ", "Cl", "Cm", "Cn")
 GROUPS = ("basic", "dynamic", "elevator", "stabilizer", "aileron", "spoiler", "rudder", "flaps",
           "gear", "other", "cg")
@@ -187,6 +188,10 @@ def _stack(name: str, tables: list[Table], policy) -> Table:
 class EnhancedB747:
     """Enhanced B-747 aerodynamic model; ``coefficients(state) -> AeroTerms`` (stability axes)."""
 
+    #: Take :meth:`_b747_regime` where FF = fb = 1; False evaluates every term everywhere (the
+    #: reference the shortcut is tested against).
+    b747_regime_shortcut: bool = True
+
     def __init__(self, data_dir: Path, variant: str = "enhanced", cg_frac_mac: float = CG_REF_FRAC,
                  aero_asym: int = 0, options: EnhancedOptions | None = None) -> None:
         if variant not in ("enhanced", "roll"):
@@ -225,6 +230,7 @@ class EnhancedB747:
         self._alpha_1d = _Lookup(_stack("alpha_1d", alpha_tables, hold), ("alpha",), reg)
         self._shape = {r: _Lookup(table_of(db, f"shape_{r}", (hold, ext)), ("alpha", f"{r}_hat_s"), reg)
                        for r in "pqr"}
+        self._shape_rate_pls = tuple(lk.pls[1] for lk in self._shape.values())
         self._q_slope_ref = db.constant("q_slope_ref")
         self._q_ref = [float(x) for x in self._q_slope_ref]
         self._control_scale = {"rudder": rudder_fit}
@@ -299,6 +305,8 @@ class EnhancedB747:
         fb = weight(abs(b_deg), o.beta_band)
         self.last_weights = (ff, fb)
         ca, sa = math.cos(state.alpha), math.sin(state.alpha)
+        if ff == 1.0 and fb == 1.0 and self.b747_regime_shortcut:
+            return self._b747_regime(state, a_deg, ca, sa)
         t2_rows, t2_flags = self.t2.evaluate(state)
         t2_body = t2_rows.tolist()
         t2_dyn_body = t2_body[1]
@@ -360,14 +368,9 @@ class EnhancedB747:
         lat_t2 = (lat_raw[0], lat_raw[1] * k_clb, lat_raw[2] * k_cnb) if self.roll else lat_raw
         lat = [(1.0 - ff) * x for x in lat_t2]
         if use_b747:
-            slope_b = self._b747_beta_slopes(v, state.gear)
-            slope_t2 = (slope_t2_cy, slope_t2_cl, slope_t2_cn)
-            band = o.lateral_ratio_band
-            for i, key in enumerate((2, 3, 5)):
-                ratio = slope_b[i] / slope_t2[i] if slope_t2[i] != 0.0 else math.inf
-                lam = weight(abs(ratio), band)               # 1: scaled T2, 0: B-747 data
-                ext1 = b_basic[key] if lam == 0.0 else lam * lat_raw[i] * ratio + (1.0 - lam) * b_basic[key]
-                lat[i] += ff * ext1
+            scaled = self._scaled_lateral(lat_raw, (slope_t2_cy, slope_t2_cl, slope_t2_cn), v, state.gear,
+                                          b_basic)
+            lat = [x + ff * e for x, e in zip(lat, scaled, strict=True)]
         basic[2], basic[3], basic[5] = lat
         if self.roll and self.aero_asym:
             basic[3] += self.aero_asym * asym
@@ -419,6 +422,60 @@ class EnhancedB747:
                                                          bterm[_B_GROUND_EFFECT], strict=True)]
         else:
             other = [0.0] * 6
+        rows, total = self._with_cg_term(basic, dyn, controls, other)
+        return rows, total, flags
+
+    def _b747_regime(self, state: AeroState, a_deg: float, ca: float,
+                     sa: float) -> tuple[list[list[float]], list[float], int]:
+        """:meth:`build_up` where the B-747 data carry all the weight (FF = fb = 1: alpha below the
+        band, |beta| below 5 deg).
+
+        Every T2 term but the basic lateral curves of Pseudo Code #3 has weight zero here, so only
+        those are looked up; the rows equal the general path's, whose T2 parts are multiplied by
+        zero (tests/aero/test_aero_fast_path.py). The flags are those of the data used: the B-747
+        kept flags, the T2 alpha/sideslip bits and a rate beyond the T2 forced-oscillation shapes
+        that extend the B-747 damping (the T2 control and Kalviste-rate bits belong to T2 terms
+        that have no weight here).
+        """
+        bterm, _, b_flags = self.b747.build_up(state)
+        v = self.b747.values
+        t2_b, flags = self.t2.basic_row(state.alpha, state.beta)
+        flags |= b_flags & int(B747_FLAGS_KEPT)
+        self._pl.set("alpha", a_deg)
+        slope_t2_cy, slope_t2_cl, slope_t2_cn, _, _, _, asym = self._alpha_1d.get()
+        b_basic = bterm[_B_BASIC]
+        lat_raw = (t2_b[1], t2_b[3] * ca + t2_b[5] * sa, -t2_b[3] * sa + t2_b[5] * ca)   # eqs 3.17-3.20
+        basic = list(b_basic)                        # CL, CD, Cm: the B-747 data (no T2 sideslip part)
+        basic[2], basic[3], basic[5] = self._scaled_lateral(lat_raw, (slope_t2_cy, slope_t2_cl, slope_t2_cn),
+                                                            v, state.gear, b_basic)
+        if self.roll and self.aero_asym:
+            basic[3] += self.aero_asym * asym
+        controls = [list(bterm[b_row]) for _, b_row, _ in self._control_rows]
+        dyn = self._b747_dynamic(v, state, a_deg, ca, sa)
+        if any(pl.below or pl.above for pl in self._shape_rate_pls):
+            flags |= _RATE
+        other = [a + n + g for a, n, g in zip(bterm[_B_AEROELASTIC], bterm[_B_NZ], bterm[_B_GROUND_EFFECT],
+                                              strict=True)]
+        rows, total = self._with_cg_term(basic, dyn, controls, other)
+        return rows, total, flags
+
+    def _scaled_lateral(self, lat_raw: tuple[float, float, float], slope_t2: tuple[float, float, float],
+                        v: dict[str, float], gear: float, b_basic: list[float]) -> list[float]:
+        """Pseudo Code #3: the T2 CY, Cl, Cn curves (stability axes) times the ratio of the B-747
+        sideslip slope to the T2 one, moving to the B-747 data as |ratio| crosses the
+        :attr:`EnhancedOptions.lateral_ratio_band` (module doc)."""
+        slope_b = self._b747_beta_slopes(v, gear)
+        band = self.options.lateral_ratio_band
+        out = []
+        for i, key in enumerate((2, 3, 5)):
+            ratio = slope_b[i] / slope_t2[i] if slope_t2[i] != 0.0 else math.inf
+            lam = weight(abs(ratio), band)               # 1: scaled T2, 0: B-747 data
+            out.append(b_basic[key] if lam == 0.0 else lam * lat_raw[i] * ratio + (1.0 - lam) * b_basic[key])
+        return out
+
+    def _with_cg_term(self, basic: list[float], dyn: list[float], controls: list[list[float]],
+                      other: list[float]) -> tuple[list[list[float]], list[float]]:
+        """The :data:`GROUPS` rows and their total, with the eq 3.9 CG term (module doc)."""
         flaps = [0.0] * 6
         cg = [0.0] * 6
         elevator, stabilizer, aileron, spoiler, rudder, gear = controls
@@ -430,7 +487,7 @@ class EnhancedB747:
             cg[5] = total[2] * dcg * CBAR_REF / B_REF
             total[4] += cg[4]
             total[5] += cg[5]
-        return rows, total, flags
+        return rows, total
 
     @staticmethod
     def _b747_beta_slopes(v: dict[str, float], gear: float) -> tuple[float, float, float]:

@@ -544,6 +544,7 @@ class T2Model(T2Reference):
         # ranges for the out-of-database bits
         self._dyn_alpha_range = (max(t.axes[0].lower for t in dyn_tables.values()),
                                  min(t.axes[0].upper for t in dyn_tables.values()))
+        self._basic_lookup = self.t_basic.kept_lookup([self.pl_alpha, self.pl_beta])
 
     def evaluate_t2(self, alpha: float, beta: float, V: float, p: float, q: float, r: float,
                     s: T2Surfaces) -> tuple[np.ndarray, int]:
@@ -688,6 +689,25 @@ class T2Model(T2Reference):
         self.rows = rows
         self.flags = flags
         return rows, flags
+
+    def basic_row(self, alpha: float, beta: float) -> tuple[list[float], int]:
+        """The body-axis basic row (row 0 of :meth:`evaluate_t2`) at ``alpha``, ``beta`` [rad] and
+        its alpha/sideslip out-of-database bits, without the control and dynamic terms.
+
+        For callers that give every other T2 term zero weight (the enhanced model's B-747
+        regime); the same bilinear lookup of the same table, so the same values to rounding.
+        """
+        pa, pb = self.pl_alpha, self.pl_beta
+        pa.locate(alpha * DEG)
+        pb.locate(beta * DEG)
+        flags = 0
+        if pa.below:
+            flags |= _ALPHA_LOW
+        elif pa.above:
+            flags |= _ALPHA_HIGH
+        if pb.below or pb.above:
+            flags |= _BETA
+        return self._basic_lookup(), flags
 
     def zero_sideslip_rows(self) -> np.ndarray:
         """Term rows of the state of the last :meth:`evaluate_t2` call at zero sideslip, all but the
