@@ -229,6 +229,8 @@ class B747Original:
         self.cg_frac_mac = float(cg_frac_mac)
         self.alpha_offset_deg = float(alpha_offset_deg)
         tables, self.metadata = load_database(database_path)
+        #: the digitised tables as loaded (key -> table with its variables and breakpoints)
+        self.source_tables = tables
         self.graphs = {k: t.graph for k, t in tables.items()}
         self._axes: dict[tuple[str, tuple[float, ...]], tuple[Axis, PreLookup]] = {}
         self._groups: list[tuple[Table, list[PreLookup], list[str], str]] = []
@@ -349,9 +351,11 @@ class B747Original:
         return ([basic, dynamic, controls, elevator, stabilizer, aileron, spoiler, rudder, [0.0] * 6,
                  gear, other, cg], total, flags)
 
-    def build_up(self, state: AeroState) -> tuple[list[list[float]], list[float], int]:
-        """Eqs 3.7-3.12 in float math: the :data:`TERM_GROUPS` rows, the total and the flags."""
-        state.validate()
+    def build_up(self, state: AeroState, validate: bool = True) -> tuple[list[list[float]], list[float], int]:
+        """Eqs 3.7-3.12 in float math: the :data:`TERM_GROUPS` rows, the total and the flags
+        (``validate=False``: the caller has checked the state already)."""
+        if validate:
+            state.validate()
         st = state
         alpha_w = st.alpha / DEG + self.alpha_offset_deg
         beta_deg = st.beta / DEG

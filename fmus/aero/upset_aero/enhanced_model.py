@@ -68,7 +68,6 @@ from .b747 import ALPHA_OFFSET_DEG, B_REF, CBAR_REF, CG_REF_FRAC, B747Original, 
 from .b747 import TERM_GROUPS as B747_TERM_GROUPS
 from .database import AeroDatabase
 from .enhanced_db import B747_DATABASE, load_enhanced_database, table_of
-from .import_b747 import load_database
 from .state import AeroState, AeroTerms, OutOfDatabase
 from .t2 import T2Model, T2Options, T2SurfaceMap
 from .tables import Axis, OutOfRange, PreLookup, Table, resample_linear
@@ -250,7 +249,7 @@ class EnhancedB747:
         self._t2_q_raw = _Lookup(self.t2.t_q, ("alpha", "q_hat_osc"), reg)
         self._t2_p = _Lookup(self.t2.t_p, ("alpha", "p_hat_osc"), reg)
         # B-747 pitch-rate derivatives on their own (needed where the B-747 build-up is skipped)
-        tables, _ = load_database(data_dir / f"{B747_DATABASE}.npz")
+        tables = self.b747.source_tables
         names = {"mach": "mach", "density_altitude_ft": "rho_alt", "cg_percent_mac": "cg"}
         q_tables = {}
         for k in ("dCLqdot#0", "dCLqdot#1", "Cmq"):
@@ -318,7 +317,7 @@ class EnhancedB747:
             t2[row] = _stability(t2_body[row], ca, sa)
         use_b747 = ff > 0.0
         if use_b747:
-            bterm, _, b_flags = self.b747.build_up(state)      # b747.TERM_GROUPS order
+            bterm, _, b_flags = self.b747.build_up(state, validate=False)      # b747.TERM_GROUPS order
             v = self.b747.values
             flags |= b_flags & int(B747_FLAGS_KEPT)
         # T2 at zero sideslip for the controls' sideslip effect (only where Pseudo Code #2 needs it)
@@ -437,7 +436,7 @@ class EnhancedB747:
         that extend the B-747 damping (the T2 control and Kalviste-rate bits belong to T2 terms
         that have no weight here).
         """
-        bterm, _, b_flags = self.b747.build_up(state)
+        bterm, _, b_flags = self.b747.build_up(state, validate=False)
         v = self.b747.values
         t2_b, flags = self.t2.basic_row(state.alpha, state.beta)
         flags |= b_flags & int(B747_FLAGS_KEPT)
