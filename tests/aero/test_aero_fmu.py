@@ -143,17 +143,12 @@ def test_non_positive_airspeed_is_an_error(aero_fmu, value):
     assert "aero" in message and "'V_tas'" in message
 
 
-def test_issue5_variants_dispatch_or_say_not_built(aero_fmu, monkeypatch, tmp_path):
-    """enhanced/roll run through upset_aero.enhanced.make_variant when it exists, else a clear error."""
-    from upset_aero import model as model_module
-
-    if getattr(model_module.enhanced, "make_variant", None) is not None:
-        out = run(aero_fmu, ["CL", "CD", "Cm", "out_of_database"], variant="enhanced", alpha=R(5))
-        assert 0.2 < out["CL"] < 0.9 and out["CD"] > 0.0
-        assert math.isfinite(run(aero_fmu, ["Cl"], variant="roll", aero_asym=1, alpha=R(30))["Cl"])
-    monkeypatch.setattr(model_module, "enhanced", None)
-    with pytest.raises(model_module.AeroModelError, match="'enhanced' is not built yet"):
-        model_module.AeroModel("enhanced", tmp_path)
+def test_enhanced_variants_dispatch_and_bad_choices_are_named(aero_fmu):
+    """enhanced and roll evaluate through the FMU; an unknown variant, or an asymmetry on a variant
+    other than roll, is an error naming the parameter."""
+    out = run(aero_fmu, ["CL", "CD", "Cm", "out_of_database"], variant="enhanced", alpha=R(5))
+    assert 0.2 < out["CL"] < 0.9 and out["CD"] > 0.0
+    assert math.isfinite(run(aero_fmu, ["Cl"], variant="roll", aero_asym=1, alpha=R(30))["Cl"])
     assert "unknown" in fails(aero_fmu, variant="nonsense")
     message = fails(aero_fmu, variant="t2", aero_asym=1)
     assert "aero_asym" in message and "roll" in message

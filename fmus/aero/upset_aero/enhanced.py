@@ -27,13 +27,12 @@ Controls (thesis 3.4.2, below): :func:`extended_control` extends one control gro
 increment (elevator, stabilizer, aileron, spoiler, rudder) for given deflections with Pseudo
 Code #1 in alpha and #2 in sideslip, deflections matched at equal angle.
 
-Status (issue 5): this module holds the offline Pseudo Code #1-#3 functions on grids (used by
-its tests and for analysis). The variants themselves - Menzies fits, CL sideslip lookup,
-real-time CD, control, spoiler and dynamic blends, roll variant - are in
-:mod:`.enhanced_model` (run time, ``make_variant``, re-exported at the end of this module) and
-:mod:`.enhanced_db` (the stored tables); see docs/aero_enhanced.md. Note: the run-time model
-applies the bands to the body alpha by default (thesis reading), these grid functions to the
-wing alpha (``ExtensionOptions.band_on_wing_alpha``).
+This module holds the offline Pseudo Code #1-#3 functions on grids (used by its tests and
+for analysis). The variants themselves - Menzies fits, CL sideslip lookup, real-time CD,
+control, spoiler and dynamic blends, roll variant - are in :mod:`.enhanced_model` (run time,
+``make_variant``) and :mod:`.enhanced_db` (the stored tables); see docs/aero_enhanced.md.
+Note: the run-time model applies the bands to the body alpha by default (thesis reading),
+these grid functions to the wing alpha (``ExtensionOptions.band_on_wing_alpha``).
 """
 
 from __future__ import annotations
@@ -334,9 +333,3 @@ def extended_control(model: B747Original, t2_model, state: AeroState, group: str
         out[:, :, k] = pseudo_code_2(band_alpha, beta_deg, c1[:, k], b747[:, :, k] - b747[:, j0:j0 + 1, k],
                                      t2[:, :, k] - t2[:, j0:j0 + 1, k], options.band)
     return out
-
-
-# ============================================================================ run-time variants
-# The run-time model (enhanced_model) uses the stored tables of enhanced_db; imported here, at the
-# end, so that upset_aero.model finds ``make_variant`` (eager import: see upset_aero.model).
-from .enhanced_model import EnhancedB747, EnhancedOptions, make_variant  # noqa: E402, F401

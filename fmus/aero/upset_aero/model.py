@@ -14,8 +14,8 @@
 
 Variants: ``t2`` (NASA T2 data applied to the B-747, :mod:`.t2`),
 ``original_hold`` / ``original_extrapolate`` (baseline B-747,
-:class:`upset_aero.b747.B747Original`, when present), ``enhanced`` and
-``roll`` (issue 5: not built yet - an explicit error).
+:class:`upset_aero.b747.B747Original`), ``enhanced`` and ``roll`` (thesis 3.4,
+:class:`upset_aero.enhanced_model.EnhancedB747`).
 
 Reference geometry for every variant: the B-747-100 tables' S = 5500 ft2,
 b = 195.68 ft, cbar = 27.31 ft (b747_facts.json ``geometry``); the thesis
@@ -32,23 +32,15 @@ import numpy as np
 
 from upset_common.physics import FOOT
 
+# Every variant's module is imported here, eagerly: pythonfmu may delete an FMU's extraction
+# folder while its modules stay cached in the interpreter, so nothing may be imported lazily.
+from .b747 import B747Original
 from .database import AeroDatabase
+from .enhanced_model import make_variant
+from .import_b747 import DATABASE_NAME as B747_DATABASE
 from .state import COEFFICIENTS, AeroState
 from .t2 import T2Model, T2Options
 from .tables import OutOfRange
-
-# Imported eagerly: pythonfmu may delete an FMU's extraction folder while its modules stay
-# cached in the interpreter, so nothing may be imported lazily from the package at run time.
-try:
-    from . import b747, import_b747
-    _B747_IMPORT_ERROR: Exception | None = None
-except ImportError as _exc:  # aero-B's part missing or broken: only its variants fail
-    b747 = import_b747 = None
-    _B747_IMPORT_ERROR = _exc
-try:  # issue 5 (enhanced, roll), work in progress elsewhere; used only if it offers make_variant
-    from . import enhanced
-except Exception:  # a broken work-in-progress module must not take the other variants down
-    enhanced = None
 
 FT = FOOT  #: m per ft
 
@@ -81,7 +73,6 @@ _T2_GROUPING[10, 9] = 1.0                                       # other
 _T2_GROUPING[11, :] = 1.0                                       # total (the cg row is filled apart)
 
 VARIANTS = ("t2", "original_hold", "original_extrapolate", "enhanced", "roll")
-NOT_BUILT = ("enhanced", "roll")
 
 #: B-747 term names (upset_aero.b747.TERM_GROUPS) -> breakdown group.
 _B747_GROUP = {"basic": "basic", "dynamic": "dynamic", "cg": "cg", "aeroelastic": "other", "nz": "other",
@@ -149,18 +140,13 @@ class AeroModel:
             raise AeroModelError(f"aero_asym = {aero_asym} must be -1, 0 or +1")
         if aero_asym != 0 and variant != "roll":
             raise AeroModelError(f"aero_asym = {aero_asym} applies to the 'roll' variant only")
-        self._variant_model = _make_issue5_variant(variant, Path(data_dir), cg_frac_mac, aero_asym) \
-            if variant in NOT_BUILT else None
-        if variant in NOT_BUILT and self._variant_model is None:
-            raise AeroModelError(f"variant '{variant}' is not built yet (enhanced B-747 database, "
-                                 "issue 5); available now: t2, original_hold, original_extrapolate")
         self.variant = variant
         self.geometry = geometry
         self.cg_frac_mac = float(cg_frac_mac)
         self.result = AeroResult()
         data_dir = Path(data_dir)
-        if self._variant_model is not None:
-            self._b747 = self._variant_model
+        if variant in ("enhanced", "roll"):
+            self._b747 = make_variant(variant, data_dir, cg_frac_mac=self.cg_frac_mac, aero_asym=aero_asym)
             self._evaluate = self._evaluate_b747
         elif variant == "t2":
             options = t2_options or T2Options(subtract_fo_zero_rate=bool(t2_subtract_fo_zero_rate),
@@ -171,7 +157,8 @@ class AeroModel:
             self._chord_over_span = geometry.chord / geometry.span
             self._evaluate = self._evaluate_t2
         else:
-            self._b747 = _make_b747(variant, data_dir, self.cg_frac_mac)
+            policy = OutOfRange.HOLD if variant == "original_hold" else OutOfRange.EXTRAPOLATE
+            self._b747 = B747Original(data_dir / f"{B747_DATABASE}.npz", policy, cg_frac_mac=self.cg_frac_mac)
             self._evaluate = self._evaluate_b747
 
     # ------------------------------------------------------------------ evaluation
@@ -238,32 +225,3 @@ class AeroModel:
         qs = 0.5 * state.rho * state.V_tas * state.V_tas * g.area
         res.forces[:] = (qs * cx, qs * CY, qs * cz)
         res.moments[:] = (qs * g.span * cl_b, qs * g.chord * Cm, qs * g.span * cn_b)
-
-
-def _make_issue5_variant(variant: str, data_dir: Path, cg_frac_mac: float, aero_asym: int):
-    """The ``enhanced``/``roll`` variant from ``upset_aero.enhanced`` once it provides one.
-
-    Hook for issue 5: ``enhanced.make_variant(variant, data_dir, cg_frac_mac=..., aero_asym=...)``
-    returning an object whose ``coefficients(state) -> AeroTerms`` gives stability-axis terms
-    (eq 3.9 CG term included, group names as :data:`_B747_GROUP` / :data:`CONTROL_GROUPS`).
-    None while it does not exist (the variant is then an explicit "not built yet" error).
-    """
-    if enhanced is None or not hasattr(enhanced, "make_variant"):
-        return None
-    return enhanced.make_variant(variant, data_dir, cg_frac_mac=cg_frac_mac, aero_asym=aero_asym)
-
-
-def _make_b747(variant: str, data_dir: Path, cg_frac_mac: float):
-    """The baseline B-747 variant from :mod:`.b747` (aero-B's part), guarded until it exists.
-
-    Calls ``B747Original(data_dir / "b747_d6_30643.npz", policy, cg_frac_mac=...)`` whose
-    ``coefficients(state) -> AeroTerms`` gives stability-axis terms including the eq 3.9 CG term.
-    """
-    if b747 is None:
-        raise AeroModelError(f"variant '{variant}': the B-747 model is not available "
-                             f"({_B747_IMPORT_ERROR})")
-    if not hasattr(b747, "B747Original"):
-        raise AeroModelError(f"variant '{variant}': upset_aero.b747 has no B747Original yet")
-    policy = OutOfRange.HOLD if variant == "original_hold" else OutOfRange.EXTRAPOLATE
-    name = getattr(import_b747, "DATABASE_NAME", "b747_d6_30643")
-    return b747.B747Original(Path(data_dir) / f"{name}.npz", policy, cg_frac_mac=cg_frac_mac)
