@@ -74,10 +74,6 @@ _T2_GROUPING[11, :] = 1.0                                       # total (the cg 
 
 VARIANTS = ("t2", "original_hold", "original_extrapolate", "enhanced", "roll")
 
-#: B-747 term names (upset_aero.b747.TERM_GROUPS) -> breakdown group.
-_B747_GROUP = {"basic": "basic", "dynamic": "dynamic", "cg": "cg", "aeroelastic": "other", "nz": "other",
-               "ground_effect": "other"}
-
 
 class AeroModelError(ValueError):
     """A variant or parameter cannot be used; the message names it."""
@@ -191,25 +187,14 @@ class AeroModel:
         res.flags = int(flags)
 
     def _evaluate_b747(self, state: AeroState, res: AeroResult) -> None:
-        rows_of = getattr(self._b747, "breakdown_rows", None)
-        if rows_of is not None:   # fast path: rows already in GROUPS order, plain floats
-            rows, total, flags = rows_of(state)
-            flat: list[float] = []
-            for row in rows:
-                flat += row
-            res.breakdown.reshape(-1)[:] = flat     # one flat list converts twice as fast as nested
-            res.coefficients[:] = total
-            res.flags = flags
-            return
-        terms = self._b747.coefficients(state)
-        bd = res.breakdown
-        bd[:] = 0.0
-        for name, vec in terms.terms.items():
-            group = _B747_GROUP.get(name, name if name in CONTROL_GROUPS else "other")
-            bd[_G[group]] += vec
-        bd[2] = bd[3:10].sum(axis=0)
-        res.coefficients[:] = terms.total
-        res.flags = int(terms.flags)
+        """B-747-based variants: rows already in :data:`GROUPS` order, plain floats."""
+        rows, total, flags = self._b747.breakdown_rows(state)
+        flat: list[float] = []
+        for row in rows:
+            flat += row
+        res.breakdown.reshape(-1)[:] = flat     # one flat list converts twice as fast as nested
+        res.coefficients[:] = total
+        res.flags = flags
 
     def _forces(self, state: AeroState, res: AeroResult) -> None:
         """Body coefficients, forces [N] and moments [N.m] about the CG (module doc)."""
