@@ -555,17 +555,9 @@ class T2Model(T2Reference):
         """
         a_deg = alpha * DEG
         b_deg = beta * DEG
-        pa, pb, pbm = self.pl_alpha, self.pl_beta, self.pl_beta_mirror
-        pa.locate(a_deg)
-        pb.locate(b_deg)
+        pa, pbm = self.pl_alpha, self.pl_beta_mirror
+        flags = self._locate_alpha_beta(a_deg, b_deg)
         pbm.locate(-b_deg)
-        flags = 0
-        if pa.below:
-            flags |= _ALPHA_LOW
-        elif pa.above:
-            flags |= _ALPHA_HIGH
-        if pb.below or pb.above:
-            flags |= _BETA
         B = self._b
         n = self._n_rows
         # keys = term * n + slab row; weights alongside
@@ -679,7 +671,7 @@ class T2Model(T2Reference):
         if dyn_out or pbw.below or pbw.above or a_deg < lo or a_deg > hi:
             flags |= _RATE
         # slab values at this alpha/beta, then every term as one weighted sum
-        self.t_main(pa, pb, out=self._out_main)
+        self.t_main(pa, self.pl_beta, out=self._out_main)
         self.t_mirror(pa, pbm, out=self._out_mirror)
         self.t_dyn(pu, out=self._out_dyn)
         weights = np.bincount(np.array(keys), weights=np.array(wts), minlength=10 * n).reshape(10, n)
@@ -697,9 +689,14 @@ class T2Model(T2Reference):
         For callers that give every other T2 term zero weight (the enhanced model's B-747
         regime); the same bilinear lookup of the same table, so the same values to rounding.
         """
+        flags = self._locate_alpha_beta(alpha * DEG, beta * DEG)
+        return self._basic_lookup(), flags
+
+    def _locate_alpha_beta(self, alpha_deg: float, beta_deg: float) -> int:
+        """Locate alpha and beta [deg] on the static (alpha, beta) grid; their out-of-database bits."""
         pa, pb = self.pl_alpha, self.pl_beta
-        pa.locate(alpha * DEG)
-        pb.locate(beta * DEG)
+        pa.locate(alpha_deg)
+        pb.locate(beta_deg)
         flags = 0
         if pa.below:
             flags |= _ALPHA_LOW
@@ -707,7 +704,7 @@ class T2Model(T2Reference):
             flags |= _ALPHA_HIGH
         if pb.below or pb.above:
             flags |= _BETA
-        return self._basic_lookup(), flags
+        return flags
 
     def zero_sideslip_rows(self) -> np.ndarray:
         """Term rows of the state of the last :meth:`evaluate_t2` call at zero sideslip, all but the
