@@ -261,6 +261,21 @@ def test_b747_regime_shortcut_equals_the_full_blend(folder, variant):
         assert got[4] == want[4], f"state {i}: flags"
 
 
+def test_b747_regime_skips_the_full_t2_build_up(folder, monkeypatch):
+    """The shortcut is taken: in the B-747 regime the full T2 build-up is never called."""
+    model = AeroModel("enhanced", folder)
+    t2 = model._b747.t2
+
+    def no_full_build_up(*args, **kwargs):
+        raise AssertionError("full T2 build-up called in the B-747 regime")
+
+    monkeypatch.setattr(t2, "evaluate", no_full_build_up)
+    for st in b747_regime_states(np.random.default_rng(2), 20):
+        model.evaluate(st)
+    with pytest.raises(AssertionError, match="full T2"):
+        model.evaluate(replace(st, alpha=R(20.0)))             # inside the band it is needed
+
+
 def test_b747_regime_flags_a_rate_beyond_the_damping_shapes_only(folder):
     """In the B-747 regime the RATE bit means a rate beyond the T2 forced-oscillation shapes that
     extend the B-747 damping; the T2 rotary data, which have no weight there and start at alpha 0,
