@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from analysis import cueing
 from analysis.figures import qlc_figure, time_history_figure
 from analysis.flight import DEFAULT_QLC_LIMITS, Flight
 from analysis.mda_figures import (
@@ -349,8 +350,6 @@ def cueing_metrics(trace: MdaTrace) -> tuple[list[dict[str, object]], dict[str, 
     factor K (fz as its deviation from 1 g), felt cue as logged, thresholds of
     ``analysis.cueing.THRESHOLDS``.
     """
-    from analysis import cueing
-
     rows: list[dict[str, object]] = []
     for channel in (*FORCE_CHANNELS, *RATE_CHANNELS):
         forces = channel in FORCE_CHANNELS

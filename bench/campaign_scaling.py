@@ -9,7 +9,7 @@ Usage: ``.venv/bin/python bench/campaign_scaling.py [--system real|synthetic] [-
   it is taken (the scenario file itself is not changed): the next aero variant when one does not
   trim and fly; a scripted ``flap_lever`` above the controls unit's 30 deg range is clipped to it;
   when scenario 1 cannot run at all, the synthetic system is used instead.
-* ``synthetic``: the 7-unit pythonfmu stand-in of :mod:`master.campaign.synthetic`.
+* ``synthetic``: the 7-unit pythonfmu stand-in of :mod:`upset.campaign.synthetic`.
 
 The 16 runs vary ``pilot.reaction_delay`` (4 values) x 4 samples (turbulence seed derived from the
 master seed). Every configuration runs the same campaign into a fresh folder; the campaign wall
@@ -50,7 +50,7 @@ sys.path.insert(0, str(ROOT))
 
 from machine import describe  # noqa: E402
 
-from master.campaign import run_campaign  # noqa: E402
+from upset.campaign import run_campaign  # noqa: E402
 
 S1 = ROOT / "scenarios" / "s1_nagoya_deep_stall.toml"
 VARIANTS = ("enhanced", "original_extrapolate", "original_hold")
@@ -73,7 +73,7 @@ trim_ignores = ["pilot.reaction_delay", "seed"]
 
 def _fixed_s1_script() -> str | None:
     """Scenario 1's pilot script with flap_lever clipped to the controls range (or None if fine)."""
-    from master.scenario import load_scenario
+    from upset.scenario import load_scenario
 
     script = load_scenario(S1).parameters.get("pilot", {}).get("script")
     if not script:
@@ -102,7 +102,7 @@ def _campaign_file(folder: Path, scenario: Path, overrides: dict[str, object], r
 def snapshot_scenario_1(folder: Path) -> Path:
     """Scenario 1 on a copy of the built FMUs (other work may rebuild build/fmus meanwhile)."""
     from master.ssp import write_ssd
-    from master.system_file import DEFAULT_TOML, load_system_toml, relative_sources
+    from upset.system_file import DEFAULT_TOML, load_system_toml, relative_sources
 
     fmus = folder / "snapshot" / "build" / "fmus"
     shutil.copytree(ROOT / "build" / "fmus", fmus)
@@ -142,11 +142,11 @@ def prepare_real(folder: Path, runs: int, duration: float) -> tuple[Path, Path, 
 
 
 def prepare_synthetic(folder: Path, runs: int, duration: float) -> tuple[Path, Path | None, str]:
-    from master.campaign.synthetic import build_synthetic_case
+    from upset.campaign.synthetic import build_synthetic_case
 
     scenario = build_synthetic_case(folder / "synthetic", duration=duration, step=0.01, work=20)
     return (_campaign_file(folder, scenario, {}, runs, duration), None,
-            "synthetic 7-unit pythonfmu system (master.campaign.synthetic), NOT the B-747")
+            "synthetic 7-unit pythonfmu system (upset.campaign.synthetic), NOT the B-747")
 
 
 def timed(path: Path, out: Path, trims: Path | None, **backend) -> tuple[float, object]:

@@ -3,7 +3,7 @@
 What it does, in one process:
 
 1. builds the FMUs (only what changed), loads ``scenarios/s1_nagoya_deep_stall.toml`` with
-   :func:`master.scenario.load_scenario`, trims the default system with :func:`master.trim.trim`
+   :func:`upset.scenario.load_scenario`, trims the default system with :func:`upset.trim.trim`
    (aero ``variant = "enhanced"``; when that variant cannot be trimmed or run, the run falls back to
    ``original_extrapolate`` and says so);
 2. flies the scenario for 90 s simulated at 100 Hz with the MCAP log on (no profiler), best of
@@ -47,12 +47,12 @@ if not BLAS_DEFAULT:
 
 from machine import describe  # noqa: E402
 
-from master.build import build_all  # noqa: E402
-from master.cli import initial_parameters  # noqa: E402
 from master.runner import Simulation  # noqa: E402
-from master.scenario import load_scenario  # noqa: E402
 from master.ssp import read_ssd  # noqa: E402
-from master.trim import TrimError, TrimRequest, trim  # noqa: E402
+from upset.build import build_all  # noqa: E402
+from upset.cli import initial_parameters  # noqa: E402
+from upset.scenario import load_scenario  # noqa: E402
+from upset.trim import TrimError, TrimRequest, trim  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "s1_nagoya_deep_stall.toml"
 FALLBACK_VARIANT = "original_extrapolate"

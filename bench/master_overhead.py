@@ -30,10 +30,10 @@ sys.path[:0] = [str(ROOT)]
 
 from machine import describe  # noqa: E402
 
-from master.build import UnitSource, build_unit  # noqa: E402
 from master.instances import new_instance  # noqa: E402
 from master.runner import Simulation  # noqa: E402
 from master.ssp import Component, Connection, System, write_ssp  # noqa: E402
+from upset.build import UnitSource, build_unit  # noqa: E402
 
 UNITS, SIGNALS, STEPS, STEP = 7, 20, 1000, 0.001
 

@@ -24,7 +24,7 @@ from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from machine import describe  # noqa: E402
 
-from master.build import DEFAULT_BUILD_DIR, UnitSource, build_unit  # noqa: E402
+from upset.build import DEFAULT_BUILD_DIR, UnitSource, build_unit  # noqa: E402
 from upset_mda.washout import OUTPUT_NAMES, MotionDriveAlgorithm  # noqa: E402
 
 G = 9.80665

@@ -1,6 +1,6 @@
 """Benchmark: wall time of a trim of the default system, and of ``upset build`` with nothing to do.
 
-A trim (``master.trim.trim``: about 25 one-step co-simulation runs) starts every ``upset run`` and
+A trim (``upset.trim.trim``: about 25 one-step co-simulation runs) starts every ``upset run`` and
 every campaign run without a cached trim. Timed here, in one process, each ``--repeat`` times:
 
 * ``first``: the first trim in the process (it also builds the aero model, about 0.4 s);
@@ -28,11 +28,11 @@ sys.path[:0] = [str(ROOT)]
 
 from machine import describe  # noqa: E402
 
-from master.build import build_all  # noqa: E402
 from master.instances import InstancePool  # noqa: E402
 from master.runner import Simulation  # noqa: E402
 from master.ssp import read_ssd  # noqa: E402
-from master.trim import TrimRequest, trim  # noqa: E402
+from upset.build import build_all  # noqa: E402
+from upset.trim import TrimRequest, trim  # noqa: E402
 
 REQUEST = TrimRequest(altitude=3000.0, airspeed=130.0)
 
@@ -51,7 +51,7 @@ def timed_trim(simulation: Simulation) -> float:
 
 
 def build_seconds() -> float:
-    command = [sys.executable, "-c", "from master.cli import main; raise SystemExit(main(['build']))"]
+    command = [sys.executable, "-c", "from upset.cli import main; raise SystemExit(main(['build']))"]
     t0 = time.perf_counter()
     subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
     return time.perf_counter() - t0

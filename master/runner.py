@@ -284,7 +284,7 @@ class Simulation:
         #: where runs take their FMU instances from and leave them (None: instantiate and free)
         self.instance_pool = instance_pool
         self.parameters = parameters or {}
-        # any objects with these attributes (e.g. master.scenario's TimeTable/Event) are accepted
+        # any objects with these attributes (an application's own time tables and events) are accepted
         self.timetables = [TimeTable(t.component, _rename(swaps, t.component, t.variable), list(t.times),
                                      list(t.values), t.interpolation) for t in timetables]
         self.events = sorted((Event(float(e.time), e.component, _rename(swaps, e.component, e.variable),

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from master.build import DEFAULT_BUILD_DIR, UnitSource, build_unit, fmu_path  # noqa: F401
+from upset.build import DEFAULT_BUILD_DIR, UnitSource, build_unit, fmu_path  # noqa: F401
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 

@@ -1,8 +1,8 @@
-"""Example master script: a small campaign and one hand-made run through ``master.api``.
+"""Example master script: a small campaign and one hand-made run through ``upset.api``.
 
 Usage: ``.venv/bin/python docs/examples/campaign_example.py [OUT_DIR]`` (default: a temporary folder).
 
-It flies the *synthetic* upset system (``master.campaign.synthetic``: seven small pythonfmu units,
+It flies the *synthetic* upset system (``upset.campaign.synthetic``: seven small pythonfmu units,
 built in seconds) so that it runs anywhere; for the B-747 point ``scenario =`` in the campaign
 file at ``scenarios/s1_nagoya_deep_stall.toml`` instead (see ``scenarios/campaigns/``).
 """
@@ -17,8 +17,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from master import api  # noqa: E402
-from master.campaign.synthetic import build_synthetic_case  # noqa: E402
+from upset import api  # noqa: E402
+from upset.campaign.synthetic import build_synthetic_case  # noqa: E402
 
 DEG = 3.141592653589793 / 180.0
 

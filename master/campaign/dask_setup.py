@@ -16,5 +16,5 @@ class FastExitPlugin(WorkerPlugin):
 
 def dask_setup(worker) -> None:  # noqa: ARG001 - Dask's preload interface
     """``dask worker ADDRESS --nthreads 1 --preload master.campaign.dask_setup``: the same exit for
-    workers started by hand for ``upset campaign --scheduler ADDRESS``."""
+    workers started by hand to join a campaign through its scheduler address."""
     exit_without_teardown()

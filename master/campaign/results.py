@@ -1,78 +1,69 @@
-"""The campaign results table (one Parquet row per run) and the campaign figures (matplotlib, Agg).
+"""The campaign results table (one Parquet row per run) and the figure jobs a backend renders.
 
-Columns, in order: ``run_id``, ``index``, ``grid_index``, ``sample``, ``seed``, one column per
-varied target (named like the target, SI values), the metrics of
-:data:`master.campaign.execute.METRICS` (``peak_alpha`` and ``max_bank`` in rad, ``nz_min`` /
-``nz_max`` in g, ``altitude_lost`` in m, ``upset_onset`` / ``recovery_time`` / ``sim_end_time``
-in s, ``recovered`` and ``loss_of_control`` booleans, ``qlc_count`` the number of QLC envelopes
-exceeded, ``mda_limiting_fraction`` the fraction of steps with the MDA limiter active,
-``stopped`` the scenario's stop condition that ended the run early, e.g. ``"ground impact: ..."``),
-then ``success`` (recovered, or never upset, and not stopped early), ``status`` (ok | failed |
-pending), ``error``, ``log_path`` and ``wall_time`` (s, the only column that depends on the machine).
+Columns, in order: ``run_id``, ``index``, ``grid_index``, ``sample``, ``seed``, one column per varied
+target (named like the target), the application's metric columns, its extra columns, then
+``status`` (ok | failed | pending), ``error``, ``log_path`` and ``wall_time`` (s, the only column
+that depends on the machine).
 """
 
 from __future__ import annotations
 
 import json
-import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
-from master.campaign.execute import METRICS
-
-DEG = math.pi / 180.0
 BASE_COLUMNS = ("run_id", "index", "grid_index", "sample", "seed")
-TAIL_COLUMNS = ("success", "status", "error", "log_path", "wall_time")
+TAIL_COLUMNS = ("status", "error", "log_path", "wall_time")
 #: columns that depend on the machine or the moment, not on the campaign
 NONDETERMINISTIC_COLUMNS = ("wall_time",)
 
 
-def _success(record: dict | None) -> bool | None:
-    """Recovered, or never upset (never left the recovery bounds), and not ended by a stop
-    condition (a scenario's [[stop]] marks a final outcome such as ground impact); None for failed
-    and pending runs."""
-    if not record or record.get("status") != "ok":
-        return None
-    metrics = record.get("metrics") or {}
-    if metrics.get("stopped"):
-        return False
-    return bool(metrics.get("recovered")) or metrics.get("upset_onset") is None
+def _row(plan, record: dict | None, targets: list[str], app) -> dict[str, object]:
+    row: dict[str, object] = {"run_id": plan.run_id, "index": plan.index, "grid_index": plan.grid_index,
+                              "sample": plan.sample, "seed": plan.seed}
+    for name in targets:
+        row[name] = plan.values.get(name)
+    metrics = (record or {}).get("metrics") or {}
+    for name in app.metric_names:
+        row[name] = metrics.get(name)
+    if app.row_extras is not None:
+        row.update(app.row_extras(record))
+    row["status"] = record["status"] if record else "pending"
+    for name in ("error", "log_path", "wall_time"):
+        row[name] = (record or {}).get(name)
+    return row
 
 
-def results_frame(records: list[dict], plans: list, targets: list[str]) -> pd.DataFrame:
-    """One row per planned run (sorted by index); runs without a record have status 'pending'."""
-    by_index = {int(r["index"]): r for r in records}
-    rows = []
-    for plan in plans:
-        record = by_index.get(plan.index)
-        row: dict[str, object] = {"run_id": plan.run_id, "index": plan.index, "grid_index": plan.grid_index,
-                                  "sample": plan.sample, "seed": plan.seed}
-        for name in targets:
-            row[name] = plan.values.get(name)
-        metrics = (record or {}).get("metrics") or {}
-        for name in METRICS:
-            row[name] = metrics.get(name)
-        row["success"] = _success(record)
-        row["status"] = record["status"] if record else "pending"
-        row["error"] = (record or {}).get("error")
-        row["log_path"] = (record or {}).get("log_path")
-        row["wall_time"] = (record or {}).get("wall_time")
-        rows.append(row)
-    frame = pd.DataFrame(rows, columns=[*BASE_COLUMNS, *targets, *METRICS, *TAIL_COLUMNS])
-    for name in targets:  # a column of mixed kinds (numbers and strings) is stored as text
+def _as_text_if_mixed(frame: pd.DataFrame, names: list[str]) -> None:
+    """A column of mixed kinds (numbers and strings) is stored as JSON text."""
+    for name in names:
         kinds = {type(v) for v in frame[name] if v is not None}
         if len(kinds) > 1 and not kinds <= {int, float}:
             frame[name] = frame[name].map(lambda v: None if v is None else json.dumps(v))
-    for name in ("peak_alpha", "nz_min", "nz_max", "max_bank", "altitude_lost", "upset_onset",
-                 "recovery_time", "mda_limiting_fraction", "sim_end_time", "wall_time"):
-        frame[name] = pd.to_numeric(frame[name], errors="coerce").astype("float64")
-    frame["qlc_count"] = pd.array(frame["qlc_count"], dtype="Int64")
-    frame["seed"] = pd.array(frame["seed"], dtype="Int64")
-    for name in ("recovered", "loss_of_control", "success"):
-        frame[name] = pd.array(frame[name], dtype="boolean")
+
+
+def _apply_types(frame: pd.DataFrame, types: dict[str, str]) -> None:
+    for name, dtype in types.items():
+        if dtype == "float64":
+            frame[name] = pd.to_numeric(frame[name], errors="coerce").astype("float64")
+        else:
+            frame[name] = pd.array(frame[name], dtype=dtype)
+
+
+def results_frame(records: list[dict], plans: list, targets: list[str], app) -> pd.DataFrame:
+    """One row per planned run (sorted by index); runs without a record have status 'pending'.
+
+    ``app`` (a :class:`~master.campaign.engine.CampaignApp`) gives the metric and extra columns
+    and their dtypes."""
+    by_index = {int(r["index"]): r for r in records}
+    rows = [_row(plan, by_index.get(plan.index), targets, app) for plan in plans]
+    columns = [*BASE_COLUMNS, *targets, *app.metric_names, *app.extra_columns, *TAIL_COLUMNS]
+    frame = pd.DataFrame(rows, columns=columns)
+    _as_text_if_mixed(frame, targets)
+    _apply_types(frame, {"seed": "Int64", "wall_time": "float64", **app.column_types})
     return frame
 
 
@@ -85,115 +76,19 @@ def write_parquet(frame: pd.DataFrame, path: Path) -> Path:
     return path
 
 
-# ------------------------------------------------------------------------------ figures
-def _axis_groups(values: pd.Series, max_bins: int = 8) -> tuple[pd.Series, list[str]]:
-    """Group labels of a varied parameter: each value, or quantile bins for many numeric values."""
-    numeric = pd.to_numeric(values, errors="coerce")
-    distinct = values.dropna().map(lambda v: json.dumps(v) if not isinstance(v, str) else v).unique()
-    if numeric.notna().all() and len(distinct) > max_bins:
-        bins = pd.qcut(numeric, q=max_bins, duplicates="drop")
-        labels = [f"{iv.left:.3g}..{iv.right:.3g}" for iv in bins.cat.categories]
-        return bins.cat.codes.map(lambda c: labels[c] if c >= 0 else None), labels
-    if numeric.notna().all():
-        order = sorted(numeric.unique())
-        labels = [f"{v:.4g}" for v in order]
-        return numeric.map(lambda v: f"{v:.4g}"), labels
-    text = values.map(str)
-    return text, list(dict.fromkeys(text))
-
-
-def success_figure(frame: pd.DataFrame, target: str, path: Path) -> Path:
-    """Success rate (recovered or never upset, over completed runs) against one varied parameter."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    done = frame[frame["status"] == "ok"]
-    groups, labels = _axis_groups(done[target]) if len(done) else (pd.Series(dtype=str), [])
-    rates, counts = [], []
-    for label in labels:
-        members = done[groups == label]
-        counts.append(len(members))
-        success = members["success"].fillna(False).astype(bool)
-        rates.append(float(success.mean()) if len(members) else np.nan)
-    fig, ax = plt.subplots(figsize=(max(4.5, 0.8 * len(labels) + 2), 3.6))
-    x = np.arange(len(labels))
-    ax.bar(x, [100 * r for r in rates], color="tab:blue", alpha=0.8)
-    for xi, rate, count in zip(x, rates, counts, strict=True):
-        if not np.isnan(rate):
-            ax.annotate(f"{100 * rate:.0f}%\nn={count}", (xi, 100 * rate), ha="center", va="bottom",
-                        fontsize=8)
-    crowded = len(labels) > 4
-    ax.set_xticks(x, labels, rotation=30 if crowded else 0, ha="right" if crowded else "center")
-    ax.set_ylim(0, 115)
-    ax.set_ylabel("success [% of completed runs]\n(recovered or never upset)")
-    ax.set_xlabel(f"{target} [SI]")
-    failed = int((frame["status"] == "failed").sum())
-    ax.set_title(f"Success rate against {target}" + (f" ({failed} failed runs left out)" if failed else ""),
-                 fontsize=10)
-    ax.grid(axis="y", alpha=0.3)
-    width, height = fig.get_size_inches()  # fixed margins in inches: tight_layout doubles the cost
-    fig.subplots_adjust(left=1.0 / width, right=1 - 0.2 / width, top=1 - 0.45 / height,
-                        bottom=(1.05 if crowded else 0.6) / height)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
-
-
-def peaks_figure(frame: pd.DataFrame, path: Path) -> Path:
-    """Histograms of the peaks over the completed runs: alpha, bank, nz range, altitude lost."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    done = frame[frame["status"] == "ok"]
-    panels = [("peak_alpha", "peak alpha [deg]", 1 / DEG), ("max_bank", "max |bank| [deg]", 1 / DEG),
-              ("nz_max", "nz max [g]", 1.0), ("nz_min", "nz min [g]", 1.0),
-              ("altitude_lost", "altitude lost [m]", 1.0), ("qlc_count", "QLC envelopes exceeded", 1.0)]
-    fig, axes = plt.subplots(2, 3, figsize=(10, 5.6))
-    for ax, (column, label, scale) in zip(axes.flat, panels, strict=True):
-        values = pd.to_numeric(done[column], errors="coerce").dropna().to_numpy(dtype=float) * scale
-        if values.size:
-            if column == "qlc_count":
-                ax.hist(values, bins=np.arange(-0.5, 6.5, 1.0), color="tab:orange", edgecolor="k")
-            else:
-                ax.hist(values, bins=min(20, max(5, values.size // 2)), color="tab:blue", edgecolor="k")
-        else:
-            ax.text(0.5, 0.5, "no completed runs", ha="center", va="center", transform=ax.transAxes)
-        ax.set_xlabel(label)
-        ax.set_ylabel("runs")
-        ax.grid(alpha=0.3)
-    recovered = int(done["recovered"].fillna(False).astype(bool).sum())
-    success = int(done["success"].fillna(False).astype(bool).sum())
-    fig.suptitle(f"{len(done)} completed runs: {recovered} recovered, {success} successful (recovered or "
-                 f"never upset, not stopped); "
-                 f"{int((frame['status'] == 'failed').sum())} failed", fontsize=11)
-    fig.subplots_adjust(left=0.07, right=0.985, bottom=0.1, top=0.9, wspace=0.3, hspace=0.38)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
-
-
-def _file_safe(name: str) -> str:
-    return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
-
-
 @dataclass(frozen=True, eq=False)
 class FigureJob:
-    """One campaign figure to render: ``target`` set for a success-rate figure, None for the peaks.
+    """One campaign figure to render: ``draw(frame, target, path)`` writes it.
 
-    Picklable, so a backend's worker can render it (:func:`render_figure`). Like a run request
-    it has an ``index``, a ``run_id`` (Dask names its task by it) and a ``result_path`` (the
-    local pool's crash bookkeeping looks for a marker beside it).
+    Picklable (``draw`` is a module-level function), so a backend's worker can render it
+    (:func:`render_figure`). Like a run request it has an ``index``, a ``run_id`` (Dask names its
+    task by it) and a ``result_path`` (the local pool's crash bookkeeping looks for a marker beside it).
     """
 
     index: int
     path: str
     frame: pd.DataFrame
+    draw: Callable[[pd.DataFrame, str | None, Path], Path]
     target: str | None = None
 
     @property
@@ -205,21 +100,6 @@ class FigureJob:
         return self.path
 
 
-def figure_jobs(frame: pd.DataFrame, targets: list[str], out_dir: Path) -> list[FigureJob]:
-    """``success_vs_<target>.png`` per varied target, then ``peaks.png``."""
-    jobs = [FigureJob(i, str(out_dir / f"success_vs_{_file_safe(target)}.png"), frame, target)
-            for i, target in enumerate(targets)]
-    jobs.append(FigureJob(len(targets), str(out_dir / "peaks.png"), frame))
-    return jobs
-
-
-def render_figure(job: FigureJob, _run_function: object = None) -> str:
+def render_figure(job: FigureJob, _payload: object = None) -> str:
     """Render one figure job; returns its path (a backend job: the second argument is unused)."""
-    if job.target is None:
-        return str(peaks_figure(job.frame, Path(job.path)))
-    return str(success_figure(job.frame, job.target, Path(job.path)))
-
-
-def campaign_figures(frame: pd.DataFrame, targets: list[str], out_dir: Path) -> list[Path]:
-    """Write ``success_vs_<target>.png`` per varied target and ``peaks.png`` in this process."""
-    return [Path(render_figure(job)) for job in figure_jobs(frame, targets, out_dir)]
+    return str(job.draw(job.frame, job.target, Path(job.path)))

@@ -17,7 +17,7 @@ def exit_without_teardown() -> None:
 
     * Speed: tearing down a process with seven FMUs' modules and tables loaded takes about 0.6 s,
       and the campaign waits for its workers to end.
-    * Safety: torn down, a Dask worker with FMU instances parked by :mod:`master.campaign.reuse`
+    * Safety: torn down, a Dask worker with FMU instances parked by :mod:`master.reuse`
       aborted in glibc ("free(): corrupted unsorted chunks") after Python had finalised.
 
     Nothing in a worker needs the teardown: each run closes its log and writes its result file

@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_aero.b747 import DEG, B747Original
 from upset_aero.enhanced import (
     ALPHA_GRID_DEG,

@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as hs
 from scipy.optimize import brentq
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_aero.b747 import B_REF, CBAR_REF, DEG, FT, B747Original, density_altitude_ft
 from upset_aero.import_b747 import JSON_RELPATH, import_b747, load_database
 from upset_aero.state import COEFFICIENTS, AeroState, OutOfDatabase, stability_to_body

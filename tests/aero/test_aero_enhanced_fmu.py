@@ -10,7 +10,7 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_aero.model import AeroModel
 from upset_aero.state import COEFFICIENTS, AeroState
 

@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_aero import roll
 from upset_aero.database import AeroDatabase, DatabaseError
 from upset_aero.enhanced_db import ALPHA_DEG, DATABASE_NAME, fitted_curve, t2_basic_stability

@@ -16,7 +16,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_aero.enhanced_model import _stability
 from upset_aero.import_b747 import load_database
 from upset_aero.model import VARIANTS, AeroModel, body_to_stability_matrix

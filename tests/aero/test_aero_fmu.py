@@ -11,7 +11,7 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_aero.import_t2 import MAT_RELATIVE
 from upset_aero.model import B747_GEOMETRY, GROUPS
 from upset_aero.state import COEFFICIENTS

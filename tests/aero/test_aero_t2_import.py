@@ -8,7 +8,7 @@ import shutil
 import numpy as np
 import pytest
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_aero.database import AeroDatabase, DatabaseError
 from upset_aero.import_t2 import KNOWN_SHA256, MAT_RELATIVE, TABLE_LAYOUT, import_t2
 

@@ -9,7 +9,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_aero.database import AeroDatabase, TableRecord
 from upset_aero.import_t2 import MAT_RELATIVE, build_database
 from upset_aero.model import B747_GEOMETRY, AeroModel

@@ -299,8 +299,8 @@ def test_campaign_report_can_link_a_report_per_run(run_log, tmp_path):
 
 
 def test_report_of_a_short_run_of_the_real_default_system(build_fmu, tmp_path):
-    """The real seven-unit system, scenario 1 trimmed and flown for 2 s through ``master.api``."""
-    from master import api
+    """The real seven-unit system, scenario 1 trimmed and flown for 2 s through ``upset.api``."""
+    from upset import api
 
     for unit in ("atmosphere", "eom", "aero", "propulsion", "controls", "mda", "pilot"):
         build_fmu(unit)

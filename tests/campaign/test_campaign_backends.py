@@ -11,16 +11,12 @@ import pandas as pd
 import pytest
 from campaign_fakes import fake_run, register_exit_probes
 
-from master.campaign import load_campaign, run_campaign
-from master.campaign.orchestrate import (
-    DaskBackend,
-    LocalPoolBackend,
-    Progress,
-    SerialBackend,
-    parse_cluster,
-    render_figures,
-)
-from master.campaign.results import NONDETERMINISTIC_COLUMNS, figure_jobs
+from master.campaign.backends import DaskBackend, LocalPoolBackend, Progress, SerialBackend, parse_cluster
+from master.campaign.engine import render_figures
+from master.campaign.results import NONDETERMINISTIC_COLUMNS
+from upset.campaign import load_campaign, run_campaign
+from upset.campaign.figures import figure_jobs
+from upset.campaign.runs import scenario_app
 
 
 def _comparable(table: pd.DataFrame) -> pd.DataFrame:
@@ -111,7 +107,7 @@ def test_a_failing_run_is_isolated(campaign_file, tmp_path):
 
 
 def test_a_changed_campaign_is_not_mixed_into_old_results(campaign_file, tmp_path):
-    from master.campaign import CampaignStateError
+    from master.campaign.engine import CampaignStateError
 
     run_campaign(campaign_file, tmp_path / "out", workers=0, run_function=fake_run, progress=False)
     campaign_file.write_text(campaign_file.read_text().replace("seed = 2024", "seed = 1"))
@@ -180,7 +176,8 @@ def test_a_run_stopped_early_is_never_a_success(serial_reference):
     records = [json.loads(Path(p).read_text()) for p in sorted((reference.out_dir / "runs").glob("*.json"))]
     never_upset = next(r for r in records if r["metrics"]["upset_onset"] is None or r["metrics"]["recovered"])
     never_upset["metrics"]["stopped"] = "ground impact: eom.altitude = -0.1 < 0 at t = 9.000 s"
-    table = results_frame(records, plans, ["pilot.reaction_delay", "aero.cm_scale"]).set_index("run_id")
+    app = scenario_app(load_campaign(_path))
+    table = results_frame(records, plans, ["pilot.reaction_delay", "aero.cm_scale"], app).set_index("run_id")
     assert table.loc[never_upset["run_id"], "success"] == False  # noqa: E712 - pandas boolean
     assert table.loc[never_upset["run_id"], "stopped"].startswith("ground impact")
     others = table.drop(index=never_upset["run_id"])

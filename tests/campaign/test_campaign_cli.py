@@ -1,4 +1,4 @@
-"""``upset campaign`` / ``python -m master.campaign``: dry run, errors with exit code 1."""
+"""``upset campaign`` / ``python -m upset.campaign``: dry run, errors with exit code 1."""
 
 from __future__ import annotations
 
@@ -8,9 +8,13 @@ from pathlib import Path
 
 from campaign_cases import CAMPAIGN, write_case
 
-from master.campaign import campaign_main
+from upset.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
+
+
+def campaign_main(argv: list[str]) -> int:
+    return main(["campaign", *argv])
 
 
 def test_dry_run_lists_the_planned_runs(campaign_file, capsys):
@@ -27,7 +31,7 @@ def test_a_bad_campaign_file_exits_1_with_located_errors(tmp_path, capsys):
 
 
 def test_module_entry_point(campaign_file):
-    done = subprocess.run([sys.executable, "-m", "master.campaign", str(campaign_file), "--dry-run"],
+    done = subprocess.run([sys.executable, "-m", "upset.campaign", str(campaign_file), "--dry-run"],
                           capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert done.returncode == 0 and done.stdout.strip().endswith("9 runs"), done.stderr
 
@@ -41,8 +45,6 @@ def test_backend_options_are_exclusive(campaign_file, capsys):
 
 
 def test_upset_campaign_and_report_subcommands_reach_their_entry_points(campaign_file, tmp_path, capsys):
-    from master.cli import main
-
     assert main(["campaign", str(campaign_file), "--dry-run"]) == 0
     assert "9 runs" in capsys.readouterr().out
     assert main(["report", str(tmp_path / "missing.mcap")]) != 0

@@ -1,4 +1,4 @@
-"""The documented example master script runs (a tiny campaign and one run through master.api)."""
+"""The documented example master script runs (a tiny campaign and one run through upset.api)."""
 
 from __future__ import annotations
 

@@ -13,9 +13,9 @@ import textwrap
 import pandas as pd
 import pytest
 
-from master.campaign import run_campaign
 from master.campaign.results import NONDETERMINISTIC_COLUMNS
-from master.campaign.synthetic import build_synthetic_case
+from upset.campaign import run_campaign
+from upset.campaign.synthetic import build_synthetic_case
 
 CAMPAIGN = """\
 [campaign]
@@ -105,7 +105,7 @@ def test_fmu_failure_is_isolated_and_named(case, tmp_path):
 
 
 def test_values_must_fit_the_fmu_variable_types(case):
-    from master.campaign import CampaignError, load_campaign
+    from upset.campaign import CampaignError, load_campaign
 
     folder, _scenario, _good, _bad = case
     path = folder / "campaign_types.toml"

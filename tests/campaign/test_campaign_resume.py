@@ -14,8 +14,8 @@ import pandas as pd
 import pytest
 from campaign_fakes import fake_run
 
-from master.campaign import run_campaign
 from master.campaign.results import NONDETERMINISTIC_COLUMNS
+from upset.campaign import run_campaign
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
@@ -40,7 +40,7 @@ def test_resume_after_the_campaign_process_is_killed(campaign_file, tmp_path):
         import os, sys
         sys.path[:0] = [{str(ROOT)!r}, {str(HERE)!r}]
         from campaign_fakes import fake_run
-        from master.campaign import run_campaign
+        from upset.campaign import run_campaign
         if __name__ == "__main__":
             run_campaign({str(campaign_file)!r}, {str(out)!r}, workers=2, run_function=fake_run,
                          progress=False, request_extra={{"kill_at": 5, "campaign_pid": os.getpid(),

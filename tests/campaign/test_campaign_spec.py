@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from campaign_cases import CAMPAIGN, write_case
 
-from master.campaign import CampaignError, load_campaign
-from master.campaign.spec import Distribution
+from upset.campaign import CampaignError, load_campaign
+from upset.campaign.spec import Distribution
 
 DEG = math.pi / 180.0
 
@@ -145,7 +145,7 @@ CAMPAIGN_FILES = sorted((Path(__file__).resolve().parents[2] / "scenarios" / "ca
 @pytest.fixture(scope="module")
 def built_units():
     """The unit FMUs, so that campaign targets are checked against their modelDescriptions."""
-    from master.build import build_all
+    from upset.build import build_all
 
     return build_all()
 

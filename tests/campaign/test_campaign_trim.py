@@ -6,9 +6,9 @@ import types
 
 import pytest
 
-import master.trim
-from master.campaign import execute
-from master.scenario import load_scenario
+import upset.trim
+from upset import scenario_run as execute
+from upset.scenario import load_scenario
 
 
 class FakeSimulation:
@@ -26,18 +26,18 @@ def scenario(tmp_path):
 
 @pytest.fixture()
 def trims(monkeypatch):
-    """Replace master.trim.trim by a counter; the fake solution depends on the pilot's gain only."""
+    """Replace the trim solver by a counter; the fake solution depends on the pilot's gain only."""
     calls = []
 
     def fake_trim(simulation, request):
         calls.append(dict(simulation.parameters))
         if simulation.parameters.get("aero", {}).get("variant") == "broken":
-            raise master.trim.TrimError("no steady trim at 77 m/s")
+            raise upset.trim.TrimError("no steady trim at 77 m/s")
         gain = float(simulation.parameters.get("pilot", {}).get("gain", 1.0))
         return types.SimpleNamespace(alpha=0.05 * gain, stabilizer=-0.02, column=0.0, throttle=0.4,
                                      as_display=lambda: {"alpha": f"{0.05 * gain:.3f} rad"})
 
-    monkeypatch.setattr(master.trim, "trim", fake_trim)
+    monkeypatch.setattr(execute, "trim", fake_trim)
     monkeypatch.setattr(execute, "_TRIMS", {})
     return calls
 
@@ -72,7 +72,7 @@ def test_ignored_targets_share_one_trim_and_the_cache_file_is_used(scenario, tri
 def test_a_failed_trim_is_recorded_once(scenario, trims, tmp_path):
     simulation, trimmed = _with(scenario)
     simulation.parameters["aero"] = {"variant": "broken"}
-    with pytest.raises(master.trim.TrimError):
+    with pytest.raises(upset.trim.TrimError):
         execute.trim_simulation(simulation, trimmed, (), tmp_path)
     execute._TRIMS.clear()
     with pytest.raises(execute.CampaignTrimError, match="no steady trim at 77 m/s"):

@@ -7,7 +7,7 @@ import shutil
 
 import pytest
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_controls.bundle import JSON_RELATIVE, XML_RELATIVE, BundleError, extract_tables, prebuild
 from upset_controls.constants import TABLES_FILE_NAME
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from master.build import default_data_dir
+from upset.build import default_data_dir
 from upset_controls import ControlInputs, ControlsModel, ControlsParameters, FcsTables, column_for_elevator
 from upset_controls.bundle import BundleError, extract_tables
 

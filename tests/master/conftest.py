@@ -12,7 +12,7 @@ from master.ssp import Component, Connection, System
 
 @pytest.fixture(scope="session")
 def test_fmus(tmp_path_factory) -> dict[str, Path]:
-    """name -> FMU path for every unit of ``master_test_units`` (built with master.build)."""
+    """name -> FMU path for every unit of ``master_test_units`` (built with upset.build)."""
     root = tmp_path_factory.mktemp("master_units")
     return {name: build_test_unit(name, root, root / "build") for name in ALL_UNITS}
 

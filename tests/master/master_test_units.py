@@ -17,7 +17,7 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
-from master.build import UnitSource, build_unit
+from upset.build import UnitSource, build_unit
 
 HEADER = '''
 import math

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from master.cli import main
 from master.logging import read_log, read_metadata
 from master.ssp import read_ssd, write_ssd
-from master.system_file import DEFAULT_SSD, DEFAULT_TOML, PROJECT_ROOT, load_system_toml, relative_sources
+from upset.cli import main
+from upset.system_file import DEFAULT_SSD, DEFAULT_TOML, PROJECT_ROOT, load_system_toml, relative_sources
 
 ICD = PROJECT_ROOT / "docs" / "icd.md"
 UNITS = ("atmosphere", "eom", "aero", "propulsion", "controls", "mda", "pilot")

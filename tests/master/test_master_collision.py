@@ -22,8 +22,8 @@ from pathlib import Path
 
 import pytest
 
-from master.build import PROJECT_ROOT
 from master.ssp import Component, Connection, System, write_ssd
+from upset.build import PROJECT_ROOT
 
 THIRD_PARTY_SCRIPT = '''
 from pythonfmu import Fmi2Causality, Fmi2Slave, Real
@@ -110,7 +110,7 @@ def test_the_trap_is_real_for_two_fmus_sharing_a_package_name(test_fmus, third_p
                                                               second_third_party_fmu, tmp_path):
     # Control experiment: two third-party FMUs bundling different packages both named
     # upset_common. The second one silently gets the first one's module (10 x, not 100 x) --
-    # what the private rename in master.build protects this project's FMUs from.
+    # what the private rename in upset.build protects this project's FMUs from.
     system = System("trap")
     system.add_component(Component("src", str(test_fmus["tsource"])))
     system.add_component(Component("first", str(third_party_fmu)))

@@ -21,7 +21,7 @@ from libcosimpy.CosimObserver import CosimObserver  # noqa: E402
 
 from master.runner import run_system  # noqa: E402
 from master.ssp import ParameterBinding, ParameterValue, write_ssp  # noqa: E402
-from master.system_file import libcosim_annotation  # noqa: E402
+from upset.system_file import libcosim_annotation  # noqa: E402
 
 STEP, DURATION = 0.01, 2.0
 NS = 1_000_000_000

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from master.scenario import (
+from upset.scenario import (
     Event,
     ScenarioError,
     Stop,

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from master.cli import main, parse_swaps
 from master.runner import Swap, TimeTable, run_system
 from master.ssp import write_ssd
+from upset.cli import main, parse_swaps
 
 LAG_MAP = {"u": "u_in", "x": "x_out"}
 

@@ -7,8 +7,8 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 from master_test_units import ALL_UNITS
 
-from master.build import build_unit
 from master.interface import read_interface
+from upset.build import build_unit
 
 
 @pytest.mark.parametrize("unit", ALL_UNITS)

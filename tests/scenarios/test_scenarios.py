@@ -26,7 +26,7 @@ STALL_UNLOAD, ROLL_TO_LEVEL, WINDSHEAR_ESCAPE, PULL_OUT, STABILISED = 3, 5, 6, 7
 @pytest.fixture(scope="module")
 def fmus_built():
     """Every unit's FMU built from source (rebuilt only when its source changed)."""
-    from master.build import build_all
+    from upset.build import build_all
 
     return build_all()
 
@@ -46,7 +46,7 @@ class Flown:
 
 
 def fly(name: str, tmp_path: Path, **kwargs) -> Flown:
-    from master import api
+    from upset import api
 
     log = tmp_path / f"{name}.mcap"
     run = api.run(SCENARIOS / f"{name}.toml", log, **kwargs)

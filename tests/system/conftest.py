@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from master.system_file import DEFAULT_SSD
+from upset.system_file import DEFAULT_SSD
 
 UNITS = ("atmosphere", "eom", "aero", "propulsion", "controls", "mda", "pilot")
 

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from master import api
 from master.logging import read_log, read_metadata
+from upset import api
 
 S1 = Path(__file__).resolve().parents[2] / "scenarios" / "s1_nagoya_deep_stall.toml"
 #: Turbulence from the start so the seed matters within the short run.

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from master import api
 from master.logging import read_log, read_metadata
+from upset import api
 
 S1 = Path(__file__).resolve().parents[2] / "scenarios" / "s1_nagoya_deep_stall.toml"
 #: Trimmed at 150 m, then the column pushed to 60 % nose-down and held, the pilot never taking over.

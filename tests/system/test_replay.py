@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from master import api
 from master.logging import read_log, read_metadata
 from master.replay import ReplayError, replay
+from upset import api
 
 S1 = Path(__file__).resolve().parents[2] / "scenarios" / "s1_nagoya_deep_stall.toml"
 
@@ -44,7 +44,7 @@ def test_replay_errors_name_the_component_and_the_log(flown, tmp_path):
 
 
 def test_upset_replay_command_writes_the_replayed_log(flown, tmp_path, capsys):
-    from master.cli import main
+    from upset.cli import main
 
     out = tmp_path / "cli.mcap"
     assert main(["replay", str(flown), "--component", "mda", "--out", str(out)]) == 0

@@ -21,7 +21,7 @@ import pytest
 
 from master.runner import Simulation
 from master.ssp import read_ssd
-from master.trim import TrimRequest, trim
+from upset.trim import TrimRequest, trim
 
 DEG = math.pi / 180.0
 ENTRY = TrimRequest(altitude=3000.0, airspeed=130.0, cg_frac_mac=0.30)

@@ -1,6 +1,6 @@
 """Trim through the FMUs against the CR-2144 flight conditions (b747_facts.json), and its limits.
 
-The trim (``master.trim``) solves for angle of attack, stabilizer and throttle so that one
+The trim (``upset.trim``) solves for angle of attack, stabilizer and throttle so that one
 co-simulation step from the trimmed state has nx = sin(theta), nz = cos(theta), q_dot = 0. The
 published conditions are those of NASA CR-2144 Table IX-3 as transcribed in
 ``../shared/data/b747/b747_facts.json`` (``flight_conditions_CR2144``); alpha there is referred to
@@ -18,12 +18,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from master.build import default_data_dir
 from master.checks import SystemCheckError
 from master.instances import InstancePool, new_instance
 from master.runner import Simulation, Swap
 from master.ssp import read_ssd
-from master.trim import TRIM_TOLERANCE, TrimError, TrimRequest, trim
+from upset.build import default_data_dir
+from upset.trim import TRIM_TOLERANCE, TrimError, TrimRequest, trim
 
 DEG = math.pi / 180.0
 FT = 0.3048

@@ -1,6 +1,6 @@
 """Build-time extraction of the flight-control schedules from the source data.
 
-Reads, from the data directory (``master.build.default_data_dir()``),
+Reads, from the data directory (``upset.build.default_data_dir()``),
 
 * ``b747/raw/jsbsim_747-400/747-400.xml`` (the JSBSim 747-400 FCS, Gijsrooy/747-400
   @4cb77847, GPL-2.0, citing Boeing D6-30643): the spoiler command tables of D6-30643

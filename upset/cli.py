@@ -1,10 +1,11 @@
-"""The ``upset`` command line: build the FMUs, write and check systems, run scenarios.
+"""The ``upset`` command line: build the FMUs, write and check systems, run scenarios and systems.
 
 ::
 
     upset build [--force] [--only UNIT ...]          FMUs into build/fmus/, then build/default.ssp
     upset system write [--toml F] [--ssd F]          scenarios/systems/default.ssd from the TOML
     upset check SYSTEM.ssd|.ssp [--use U=F.fmu] [--map F.toml]
+    upset sim SYSTEM.ssd|.ssp [--stop S] [--step H] [--start S] [--set C.V=VALUE ...] [--out LOG.mcap]
     upset run SCENARIO.toml [--variant V] [--seed N] [--duration S] [--use U=F.fmu ...]
               [--map F.toml ...] [--set TARGET=VALUE ...] [--out DIR] [--no-trim] [--no-report]
     upset replay LOG.mcap --component UNIT [--use UNIT=F.fmu] [--out F.mcap]
@@ -22,8 +23,19 @@ import sys
 import tomllib
 from pathlib import Path
 
-from master.build import DEFAULT_BUILD_DIR, PROJECT_ROOT, build_all
-from master.runner import Swap
+from master.checks import SystemCheckError, check_system
+from master.interface import InterfaceError, read_interface
+from master.ordering import AlgebraicLoopError, schedule
+from master.replay import ReplayError, replay
+from master.runner import RunError, SetupError, Swap, apply_swaps, progress_printer, run_system
+from master.ssp import SspError, read_ssd, read_ssp
+from upset.build import BuildError, build_all
+from upset.paths import DEFAULT_BUILD_DIR, OUT_ROOT
+from upset.scenario import ScenarioError, load_scenario
+from upset.scenario_run import CampaignTrimError, apply_values, run_scenario
+from upset.system_file import DEFAULT_SSD, DEFAULT_TOML, write_default_ssd, write_system_ssp
+from upset.targets import value_in_si
+from upset.trim import TrimError
 
 
 def parse_swaps(uses: list[str], maps: list[str]) -> list[Swap]:
@@ -54,14 +66,10 @@ def parse_swaps(uses: list[str], maps: list[str]) -> list[Swap]:
 
 
 def _cmd_build(args) -> int:
-    from master.system_file import DEFAULT_SSD, write_default_ssd, write_system_ssp
-
     built = build_all(DEFAULT_BUILD_DIR, force=args.force, only=args.only or None)
     for unit, path in built.items():
         print(f"{unit:12s} {path}")
     write_default_ssd()
-    from master.ssp import read_ssd
-
     system = read_ssd(DEFAULT_SSD)
     missing = [n for n in system.components if not system.source_path(n).exists()]
     if missing:
@@ -73,8 +81,6 @@ def _cmd_build(args) -> int:
 
 
 def _cmd_system(args) -> int:
-    from master.system_file import DEFAULT_SSD, DEFAULT_TOML, write_default_ssd
-
     if args.action != "write":
         raise SystemExit(f"unknown system action {args.action!r} (write)")
     path = write_default_ssd(args.toml or DEFAULT_TOML, args.ssd or DEFAULT_SSD)
@@ -83,12 +89,6 @@ def _cmd_system(args) -> int:
 
 
 def _cmd_check(args) -> int:
-    from master.checks import check_system
-    from master.interface import read_interface
-    from master.ordering import schedule
-    from master.runner import apply_swaps
-    from master.ssp import read_ssd
-
     system = apply_swaps(read_ssd(args.system), parse_swaps(args.use, args.map))
     fmus = {name: read_interface(system.source_path(name)) for name in system.components}
     report = check_system(system, fmus)
@@ -105,42 +105,13 @@ def _cmd_check(args) -> int:
     return 0
 
 
-#: scenario ``[initial]`` key -> (component, variable) set as a start value (until trim is solved).
-INITIAL_TARGETS = {
-    "altitude": ("eom", "init_altitude"), "airspeed": ("eom", "init_V_tas"),
-    "flight_path": ("eom", "init_theta"), "heading": ("eom", "init_psi"),
-    "north": ("eom", "init_north"), "east": ("eom", "init_east"), "mass": ("eom", "mass"),
-    "cg_frac_mac": ("aero", "cg_frac_mac"),
-}
-
-
-def initial_parameters(initial: dict[str, float], system) -> dict[str, dict[str, object]]:
-    """Start values from a scenario's ``[initial]`` table for the components that have them."""
-    from master.interface import read_interface
-
-    out: dict[str, dict[str, object]] = {}
-    for key, value in initial.items():
-        target = INITIAL_TARGETS.get(key)
-        if target is None or target[0] not in system.components:
-            continue
-        variables = read_interface(system.source_path(target[0])).variables
-        if target[1] in variables:
-            out.setdefault(target[0], {})[target[1]] = float(value)
-    return out
-
-
 def _cmd_run(args) -> int:
     """Trim, fly and log one scenario, then write its report and figures and print the summary."""
-    from master.campaign.execute import _criteria_from_log, apply_values, run_scenario
-    from master.logging import read_metadata
-    from master.runner import progress_printer
-    from master.scenario import load_scenario
-
     scenario = load_scenario(args.scenario)
     values = {} if args.variant is None else {"aero.variant": args.variant}   # --variant: aero's model
     values.update(parse_settings(args.set))
     scenario = apply_values(scenario, values, args.seed, args.duration)
-    out = Path(args.out) if args.out else PROJECT_ROOT / "out" / scenario.name
+    out = Path(args.out) if args.out else OUT_ROOT / scenario.name
     log_path = out / f"{scenario.name}.mcap"
     print(f"run {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, seed {scenario.seed}",
           file=sys.stderr)
@@ -151,41 +122,23 @@ def _cmd_run(args) -> int:
     print(f"log     {log_path}  ({info['steps']} steps in {info['wall_time']:.1f} s)")
     if info.get("stopped"):
         print(f"stopped {info['stopped']}")
-    from master.logging import read_log
+    from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
 
-    tables = read_log(log_path)
-    if "eom" not in tables:
-        print(f"  no 'eom' channel in the log (channels: {', '.join(sorted(tables))}): the flight "
-              "summary and report need the aircraft's state and are skipped")
-        return 0
-    from analysis.flight import Flight
-
-    summary = Flight.from_log(tables).summary(_criteria_from_log(read_metadata(log_path)))
-    if not args.no_report:
-        from analysis.report import write_run_report
-
-        page = write_run_report(log_path, out / "report.html", figure_dir=out / "figures")
-        print(f"figure  {out / 'figures' / 'time_history.png'}")
-        print(f"report  {page}")
-    for name, value in summary.as_display().items():
-        print(f"  {name:<14} {value}")
-    return 0
+    return report_scenario_run(log_path, out, write_report=not args.no_report)
 
 
-def parse_settings(items: list[str]) -> dict[str, object]:
+def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:
     """``--set TARGET=VALUE`` items as campaign-style values (``{"aero.aero_asym": 1}``).
 
     VALUE is read as a TOML value (``1``, ``0.5``, ``true``, ``"enhanced"``), else as a plain
     string; a quantity string (``"2 s"``, ``"45 deg"``) is converted to SI as in scenario files.
     """
-    from master.api import value_in_si
-
     values: dict[str, object] = {}
     for item in items:
         target, sep, text = item.partition("=")
         target, text = target.strip(), text.strip()
         if not sep or not target or not text:
-            raise SystemExit(f"upset run: --set '{item}' is not TARGET=VALUE (e.g. aero.aero_asym=1)")
+            raise SystemExit(f"upset {command}: --set '{item}' is not TARGET=VALUE (e.g. aero.aero_asym=1)")
         try:
             value: object = tomllib.loads(f"v = {text}")["v"]
         except tomllib.TOMLDecodeError:
@@ -193,14 +146,12 @@ def parse_settings(items: list[str]) -> dict[str, object]:
         try:
             values[target] = value_in_si(value, target)
         except ValueError as exc:
-            raise SystemExit(f"upset run: --set '{item}': {exc}") from exc
+            raise SystemExit(f"upset {command}: --set '{item}': {exc}") from exc
     return values
 
 
 def _cmd_replay(args) -> int:
     """Run one component alone over an earlier run's log (e.g. the MDA over a recorded flight)."""
-    from master.replay import replay
-
     out = args.out or args.log.with_name(f"{args.log.stem}_replay_{args.component}.mcap")
     result = replay(args.log, args.component, out, use=tuple(parse_swaps(args.use, args.map)))
     print(f"log     {out}  ({result.steps} steps in {result.wall_time:.1f} s)")
@@ -208,13 +159,94 @@ def _cmd_replay(args) -> int:
 
 
 def _cmd_campaign(args) -> int:
-    from master.campaign import run_from_args
+    """Run or resume a campaign; exit code 2 when runs failed."""
+    import json
 
-    return run_from_args(args)
+    from upset.campaign import CampaignError, CampaignStateError, load_campaign, run_campaign  # pandas
+
+    try:
+        campaign = load_campaign(args.campaign)
+        if args.dry_run:
+            for plan in campaign.plan():
+                print(f"{plan.run_id}  seed={plan.seed}  {json.dumps(plan.values)}")
+            print(f"{campaign.run_count} runs")
+            return 0
+        result = run_campaign(campaign, args.out, workers=args.workers, cluster=args.cluster,
+                              scheduler=args.scheduler, retry_failed=args.retry_failed,
+                              restart=args.restart, reuse=args.reuse, progress=not args.quiet)
+    except (CampaignError, CampaignStateError, ScenarioError, ValueError) as exc:
+        print(f"upset campaign: {exc}", file=sys.stderr)
+        return 1
+    ok = int((result.table["status"] == "ok").sum())
+    recovered = int(result.table["recovered"].fillna(False).astype(bool).sum())
+    print(f"{result.campaign.name}: {ok} ok, {result.failed} failed, {recovered} recovered "
+          f"of {len(result.table)} runs ({len(result.executed)} run now)")
+    print(f"table   {result.table_path}")
+    for path in result.figures:
+        print(f"figure  {path}")
+    return 0 if result.failed == 0 else 2
+
+
+def _cmd_sim(args) -> int:
+    """Run any system (.ssd/.ssp) for a time with a fixed step, logging every output to MCAP."""
+    system = apply_swaps(read_ssp(args.system) if args.system.suffix == ".ssp" else read_ssd(args.system),
+                         parse_swaps(args.use, args.map))
+    stop, step = _experiment(args, system)
+    parameters: dict[str, dict[str, object]] = {}
+    for target, value in parse_settings(args.set, "sim").items():
+        component, _, variable = target.partition(".")
+        parameters.setdefault(component, {})[variable] = value
+    log_path = args.out or Path(f"{system.name or args.system.stem}.mcap")
+    print(f"sim {args.system}: {stop - args.start:g} s at {step:g} s", file=sys.stderr)
+    result = run_system(system, stop - args.start, step, parameters, log_path=Path(log_path),
+                        metadata={"system_file": str(args.system)}, progress=progress_printer(),
+                        **_start_option(args.start))
+    print(f"log     {log_path}  ({result.steps} steps in {result.wall_time:.1f} s)")
+    status = getattr(result, "status", None)
+    if status:
+        print(f"status  {status}")
+    return 0
+
+
+def _experiment(args, system) -> tuple[float, float]:
+    """Stop time and step from the options, else from the system's DefaultExperiment."""
+    experiment = getattr(system, "default_experiment", None)
+    stop = args.stop if args.stop is not None else getattr(experiment, "stop_time", None)
+    step = args.step if args.step is not None else getattr(experiment, "step", None)
+    if stop is None:
+        raise SystemExit(f"upset sim: {args.system} has no DefaultExperiment stopTime; give --stop SECONDS")
+    if step is None:
+        raise SystemExit("upset sim: give --step SECONDS (the communication step)")
+    if not step > 0 or not stop > args.start:
+        raise SystemExit(f"upset sim: need --step > 0 and --stop > --start (got step {step}, "
+                         f"start {args.start}, stop {stop})")
+    return float(stop), float(step)
+
+
+def _start_option(start: float) -> dict[str, float]:
+    """The runner's start-time argument (a start of 0 needs none)."""
+    return {} if start == 0.0 else {"start_time": start}
+
+
+def add_campaign_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``upset campaign``."""
+    parser.add_argument("campaign", type=Path, help="campaign file (TOML)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="N",
+                       help="local process pool of N workers (default: one per core; 0 = in this process)")
+    where.add_argument("--cluster", metavar="local:N", help="start a Dask LocalCluster of N worker processes")
+    where.add_argument("--scheduler", metavar="ADDRESS", help="join a running Dask scheduler")
+    parser.add_argument("--out", type=Path, help="output folder (default out/campaigns/<name>)")
+    parser.add_argument("--retry-failed", action="store_true", help="run the failed runs again")
+    parser.add_argument("--restart", action="store_true", help="discard earlier results in the folder")
+    parser.add_argument("--reuse", choices=["reset", "reinstantiate"], default="reset",
+                        help="keep each worker's FMU instances between runs (fmi2Reset, default) or not")
+    parser.add_argument("--dry-run", action="store_true", help="print the planned runs and stop")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def _cmd_report(args) -> int:
-    from analysis.report import report_main
+    from analysis.report import report_main  # matplotlib: loaded only for reports
 
     return report_main(args.report_args)
 
@@ -262,10 +294,19 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, help="output log (default <log>_replay_<component>.mcap)")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_replay)
+    p = sub.add_parser("sim", help="run any system (.ssd/.ssp) for a time, logging every output")
+    p.add_argument("system", type=Path)
+    p.add_argument("--stop", type=float, metavar="SECONDS",
+                   help="stop time (default: the DefaultExperiment's)")
+    p.add_argument("--step", type=float, metavar="SECONDS", help="communication step")
+    p.add_argument("--start", type=float, default=0.0, metavar="SECONDS", help="start time (default 0)")
+    p.add_argument("--set", action="append", default=[], metavar="COMPONENT.VARIABLE=VALUE",
+                   help="set a parameter or start value (repeatable)")
+    p.add_argument("--out", type=Path, help="the MCAP log (default <system name>.mcap)")
+    _swap_arguments(p)
+    p.set_defaults(func=_cmd_sim)
     p = sub.add_parser("campaign", help="run or resume a campaign (sweeps, Monte Carlo)")
-    from master.campaign import add_arguments
-
-    add_arguments(p)
+    add_campaign_arguments(p)
     p.set_defaults(func=_cmd_campaign)
     p = sub.add_parser("report", help="HTML report of a run log or campaign folder; CSV/Parquet export",
                        add_help=False, prefix_chars="\0")
@@ -277,17 +318,6 @@ def make_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``upset`` command."""
     args = make_parser().parse_args(argv)
-    from master.build import BuildError
-    from master.campaign.execute import CampaignTrimError
-    from master.checks import SystemCheckError
-    from master.interface import InterfaceError
-    from master.ordering import AlgebraicLoopError
-    from master.replay import ReplayError
-    from master.runner import RunError, SetupError
-    from master.scenario import ScenarioError
-    from master.ssp import SspError
-    from master.trim import TrimError
-
     expected: tuple[type[BaseException], ...] = (SystemCheckError, InterfaceError, AlgebraicLoopError,
                                                  RunError, SetupError, SspError, ScenarioError,
                                                  BuildError, TrimError, CampaignTrimError, ReplayError)

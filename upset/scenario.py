@@ -391,7 +391,7 @@ def parse_quantity(text: str, dimension: str | None = None) -> tuple[float, str]
     return float(number) * factor, dimension
 
 
-def _is_quantity_like(text: str) -> bool:
+def is_quantity_like(text: str) -> bool:
     """A string meant as a quantity: a number then one unit word ("12 s", "25 %", "3 sec")."""
     match = _QUANTITY.match(text)
     return bool(match and match.group(2) and " " not in match.group(2))
@@ -529,7 +529,7 @@ def _parameter_value(check: _Checker, raw: object, path: str) -> object:
             check.add(path, f"must be finite, got {raw!r}")
         return raw
     if isinstance(raw, str):
-        if _is_quantity_like(raw):
+        if is_quantity_like(raw):
             return check.quantity(raw, None, path)
         return raw
     if isinstance(raw, list | dict):

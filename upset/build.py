@@ -26,20 +26,11 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-PROJECT_ROOT = Path(__file__).resolve().parent.parent
-FMUS_ROOT = PROJECT_ROOT / "fmus"
+from upset.paths import DATA_DIR_ENV, DEFAULT_BUILD_DIR, FMUS_ROOT, PROJECT_ROOT, default_data_dir
+
 COMMON_PACKAGE = FMUS_ROOT / "common" / "upset_common"
-DEFAULT_BUILD_DIR = PROJECT_ROOT / "build"
-#: Environment variable naming the source-data directory (NASA T2, B-747 tables).
-DATA_DIR_ENV = "UPSET_DATA_DIR"
-
-
-def default_data_dir() -> Path:
-    """``$UPSET_DATA_DIR`` if set, else ``../shared/data`` beside the project."""
-    import os
-
-    env = os.environ.get(DATA_DIR_ENV)
-    return Path(env) if env else PROJECT_ROOT.parent / "shared" / "data"
+__all__ = ["DATA_DIR_ENV", "DEFAULT_BUILD_DIR", "FMUS_ROOT", "PROJECT_ROOT", "BuildError", "UnitSource",
+           "build_all", "build_unit", "default_data_dir", "fmu_path"]
 
 
 class BuildError(RuntimeError):

@@ -2,7 +2,7 @@
 
 The format is documented in ``docs/campaigns.md``. :func:`load_campaign` validates the whole file
 and raises one :class:`CampaignError` listing every problem with file, line, field and the nearest
-valid name (the located-issue helpers of :mod:`master.scenario` are reused). :meth:`Campaign.plan`
+valid name (the located-issue helpers of :mod:`upset.scenario` are reused). :meth:`Campaign.plan`
 expands it into :class:`RunPlan` s, one per run, fully determined by the file and its master seed:
 
 * run ``i`` is grid point ``i // samples`` and sample ``k = i % samples``;
@@ -30,21 +30,24 @@ from pathlib import Path
 
 import numpy as np
 
-from master.scenario import (
+from master.campaign.engine import RunPlan
+from master.interface import read_interface
+from master.ssp import read_ssd
+from upset.scenario import (
     INITIAL_KEYS,
     RECOVERY_KEYS,
-    SCENARIO_KEYS,
     UNITS,
     ScenarioError,
     ScenarioIssue,
-    _is_quantity_like,
     _lookup_line,
     field_lines,
+    is_quantity_like,
     load_scenario,
     nearest,
     parse_quantity,
     suggest_unit,
 )
+from upset.targets import Target, dimension_of
 
 DISTRIBUTIONS = ("uniform", "normal", "choice")
 #: keys of each distribution table (``unit`` converts plain numbers; ``integer`` rounds the draw)
@@ -77,23 +80,6 @@ class CampaignError(ValueError):
 
 
 @dataclass(frozen=True)
-class Target:
-    """Where a varied value goes: ``section`` is scenario | initial | recovery | parameter."""
-
-    name: str  # as written: "pilot.reaction_delay", "initial.altitude", "scenario.seed"
-    section: str
-    component: str
-    variable: str
-
-    @classmethod
-    def parse(cls, name: str) -> Target:
-        head, _, tail = name.partition(".")
-        if head in ("scenario", "initial", "recovery"):
-            return cls(name, head, "", tail)
-        return cls(name, "parameter", head, tail)
-
-
-@dataclass(frozen=True)
 class Distribution:
     """A random distribution over one target; numbers in SI (converted from ``unit``)."""
 
@@ -121,22 +107,6 @@ class Distribution:
         index = int(rng.choice(len(self.values), p=None if self.weights is None else list(self.weights)))
         value = self.values[index]
         return value.item() if isinstance(value, np.generic) else value
-
-
-@dataclass(frozen=True)
-class RunPlan:
-    """One run of a campaign: its index, id, grid point, sample and the values it sets (SI)."""
-
-    index: int
-    run_id: str
-    grid_index: int
-    sample: int
-    values: dict[str, object]  # target name -> value (SI), grid then random, in file order
-    seed: int | None  # run seed for every component's ``seed`` (None: the scenario's own)
-
-    def key(self) -> str:
-        """A stable text of what the run does (for resume checks)."""
-        return json.dumps({"values": self.values, "seed": self.seed}, sort_keys=True)
 
 
 @dataclass
@@ -203,9 +173,6 @@ class Campaign:
     def fmu_identity(self) -> dict[str, str]:
         """GUID of each component's FMU in the base scenario's system ('missing' when not built)."""
         try:
-            from master.interface import read_interface
-            from master.ssp import read_ssd
-
             scenario_system = load_scenario(self.scenario_path, check_files=False).system_path
             system = read_ssd(scenario_system)
         except Exception:  # noqa: BLE001 - no readable system: nothing to identify
@@ -217,6 +184,11 @@ class Campaign:
             except Exception:  # noqa: BLE001
                 identity[name] = "missing"
         return identity
+
+    def state(self) -> dict:
+        """What ``campaign.json`` records besides the plan: the files, the master seed, the samples."""
+        return {"campaign_file": str(self.source_path), "scenario_file": str(self.scenario_path),
+                "master_seed": self.master_seed, "samples": self.samples}
 
     def digest(self) -> str:
         """sha256 of the planned runs, the run settings, the FMUs' GUIDs and the base scenario text
@@ -255,15 +227,11 @@ class _Targets:
     def __init__(self, scenario) -> None:
         self.components: dict[str, dict | None] = {}
         try:
-            from master.ssp import read_ssd
-
             system = read_ssd(scenario.system_path)
         except Exception:  # noqa: BLE001 - an unreadable system is reported when the run starts
             self.system_known = False
             return
         self.system_known = True
-        from master.interface import read_interface
-
         for name in system.components:
             try:
                 variables = read_interface(system.source_path(name)).variables
@@ -306,17 +274,6 @@ def _check_target(check: _Check, name: object, path: str, targets: _Targets) -> 
     return target
 
 
-def _dimension(target: Target) -> str | None:
-    """The dimension a quantity for this target must have (None: any, converted to SI)."""
-    if target.section == "initial":
-        return INITIAL_KEYS[target.variable].dimension
-    if target.section == "recovery":
-        return RECOVERY_KEYS[target.variable].dimension
-    if target.section == "scenario":
-        return SCENARIO_KEYS[target.variable].dimension
-    return None
-
-
 def _value(check: _Check, raw: object, target: Target, path: str, unit_factor: float = 1.0) -> object:
     """A grid value or distribution bound -> SI (numbers scaled by ``unit``, quantities converted)."""
     if isinstance(raw, bool):
@@ -327,14 +284,14 @@ def _value(check: _Check, raw: object, target: Target, path: str, unit_factor: f
             return None
         return raw * unit_factor if unit_factor != 1.0 else raw
     if isinstance(raw, str):
-        if not _is_quantity_like(raw):
+        if not is_quantity_like(raw):
             return raw  # a plain string (String parameter such as a model variant)
         try:
-            value, got = parse_quantity(raw, _dimension(target))
+            value, got = parse_quantity(raw, dimension_of(target))
         except ValueError as exc:
             check.add(path, str(exc), getattr(exc, "suggestion", None))
             return None
-        wanted = _dimension(target)
+        wanted = dimension_of(target)
         if wanted is not None and got != wanted:
             check.add(path, f"'{raw}' is a {got}, expected a {wanted} for {target.name}")
             return None

@@ -24,6 +24,9 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
+from upset.build import UnitSource, build_unit
+from upset.system_file import write_default_ssd
+
 HEADER = '''
 import math
 import numpy as np
@@ -180,7 +183,7 @@ class Synload(UnitSlave):
 
 SYSTEM_TOML = '''
 name = "synthetic"
-description = "synthetic 7-unit upset system (master.campaign.synthetic), not the B-747"
+description = "synthetic 7-unit upset system (upset.campaign.synthetic), not the B-747"
 
 [components.atmosphere]
 source = "{fmus}/Synturb.fmu"
@@ -264,9 +267,7 @@ hold_time = "3 s"
 
 
 def write_units(root: Path) -> list:
-    """Write the four unit sources under ``root``; returns their :class:`master.build.UnitSource` s."""
-    from master.build import UnitSource
-
+    """Write the four unit sources under ``root``; returns their :class:`upset.build.UnitSource` s."""
     units = []
     for name, body in SOURCES.items():
         folder = root / name
@@ -283,9 +284,6 @@ def build_synthetic_case(folder: Path | str, duration: float = 30.0, step: float
 
     Returns the scenario path. FMUs are rebuilt only when their sources change.
     """
-    from master.build import build_unit
-    from master.system_file import write_default_ssd
-
     folder = Path(folder).resolve()
     build_dir = folder / "build"
     for unit in write_units(folder / "src"):

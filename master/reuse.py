@@ -1,8 +1,8 @@
-"""Keep a worker's instantiated FMUs between campaign runs (``fmi2Reset`` instead of re-instantiating).
+"""Keep a worker's instantiated FMUs between runs (``fmi2Reset`` instead of re-instantiating).
 
 :class:`ReusingSimulation` is the runner's :class:`master.runner.Simulation` with the process's
 :class:`master.instances.InstancePool`: each run parks its healthy instances there and the next run
-of the same scenario system takes them back (``tests/campaign/test_campaign_real.py`` checks that
+of the same system takes them back (the campaign tests check that
 logs are byte-identical to fresh instances).
 """
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 from master.instances import InstancePool
 from master.runner import Simulation
 
-#: The instances parked by this worker process's campaign runs.
+#: The instances parked by this process's runs.
 PROCESS_POOL = InstancePool()
 
 

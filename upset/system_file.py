@@ -24,7 +24,6 @@ import tomllib
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-from master.build import DEFAULT_BUILD_DIR, PROJECT_ROOT
 from master.ssp import (
     Component,
     Connection,
@@ -38,6 +37,7 @@ from master.ssp import (
     write_ssd,
     write_ssp,
 )
+from upset.paths import DEFAULT_BUILD_DIR, PROJECT_ROOT
 
 SYSTEMS_DIR = PROJECT_ROOT / "scenarios" / "systems"
 DEFAULT_TOML = SYSTEMS_DIR / "default_system.toml"

@@ -2,7 +2,7 @@
 
 Everything the command line does, for a script or a notebook::
 
-    from master import api
+    from upset import api
 
     scenario = api.load_scenario("scenarios/s1_nagoya_deep_stall.toml")
     scenario = api.set_parameters(scenario, {"pilot.reaction_delay": "3 s", "aero.variant": "original_hold"})
@@ -26,44 +26,33 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from master.campaign import CampaignResult, load_campaign, run_campaign  # noqa: F401 - re-exported
-from master.campaign.execute import apply_values, log_metrics, run_scenario
-from master.campaign.spec import Target
-from master.logging import read_log, read_metadata  # noqa: F401 - re-exported
-from master.scenario import Scenario, load_scenario  # noqa: F401 - re-exported
+from analysis.flight import Flight
+from analysis.recovery import RunSummary
+from master.campaign.engine import CampaignResult  # noqa: F401 - re-exported
+from master.logging import read_log, read_metadata
+from master.runner import Simulation
+from master.ssp import System, read_ssd, read_ssp
+from upset.campaign import load_campaign, run_campaign
+from upset.metrics import criteria_from_log, log_metrics
+from upset.scenario import Scenario, load_scenario
+from upset.scenario_run import apply_values, prepared_simulation, run_scenario
+from upset.system_file import load_system_toml
+from upset.targets import value_in_si
+from upset.trim import TrimRequest, TrimResult
+from upset.trim import trim as solve_trim
 
 __all__ = ["RunOutcome", "flight", "load_campaign", "load_scenario", "load_system", "read_log",
            "read_metadata", "run", "run_campaign", "set_parameters", "summary", "trim", "value_in_si"]
 
 
-def load_system(path: Path | str):
+def load_system(path: Path | str) -> System:
     """A system structure: ``.ssd``, ``.ssp`` (extracted) or the project's TOML system format."""
     path = Path(path)
     if path.suffix == ".ssp":
-        from master.ssp import read_ssp
-
         return read_ssp(path)
     if path.suffix == ".toml":
-        from master.system_file import load_system_toml
-
         return load_system_toml(path)
-    from master.ssp import read_ssd
-
     return read_ssd(path)
-
-
-def value_in_si(value: object, target: str) -> object:
-    """A value for a target: numbers and plain strings as they are, quantity strings in SI."""
-    from master.campaign.spec import _dimension
-    from master.scenario import _is_quantity_like, parse_quantity
-
-    if isinstance(value, str) and _is_quantity_like(value):
-        dimension = _dimension(Target.parse(target))
-        number, got = parse_quantity(value, dimension)
-        if dimension is not None and got != dimension:
-            raise ValueError(f"{target}: '{value}' is a {got}, expected a {dimension}")
-        return number
-    return value
 
 
 def set_parameters(scenario: Scenario, values: dict[str, object], seed: int | None = None) -> Scenario:
@@ -74,26 +63,19 @@ def set_parameters(scenario: Scenario, values: dict[str, object], seed: int | No
     return apply_values(scenario, {name: value_in_si(v, name) for name, v in values.items()}, seed, None)
 
 
-def simulation(scenario: Scenario, reuse: bool = False):
+def simulation(scenario: Scenario, reuse: bool = False) -> Simulation:
     """A :class:`master.runner.Simulation` prepared for the scenario (parameters, inputs, seed)."""
-    from master.campaign.execute import prepared_simulation
-
     return prepared_simulation(scenario, "reset" if reuse else "reinstantiate")
 
 
-def trim(scenario: Scenario):
+def trim(scenario: Scenario) -> TrimResult:
     """Trim the scenario's system for its ``[initial]`` request through the FMUs.
 
-    Returns :class:`master.trim.TrimResult` (alpha, pitch, stabilizer, column, elevator, throttle,
-    residual and the parameters that start a run in trim). Raises ``NotImplementedError`` when
-    ``master.trim`` is not available and ``master.trim.TrimError`` when no trim exists.
+    Returns :class:`upset.trim.TrimResult` (alpha, pitch, stabilizer, column, elevator, throttle,
+    residual and the parameters that start a run in trim). Raises :class:`upset.trim.TrimError`
+    when no trim exists.
     """
-    try:
-        from master.trim import TrimRequest
-        from master.trim import trim as solve
-    except ImportError as exc:  # pragma: no cover - trim is part of the project now
-        raise NotImplementedError("master.trim is not available in this version") from exc
-    return solve(simulation(scenario), TrimRequest.from_mapping(dict(scenario.initial)))
+    return solve_trim(simulation(scenario), TrimRequest.from_mapping(dict(scenario.initial)))
 
 
 @dataclass
@@ -128,15 +110,11 @@ def run(scenario: Scenario | Path | str, log_path: Path | str, *, values: dict[s
     return RunOutcome(log_path, info, log_metrics(log_path))
 
 
-def flight(log_path: Path | str):
+def flight(log_path: Path | str) -> Flight:
     """:class:`analysis.flight.Flight` of a run log (signals on the EOM's time base)."""
-    from analysis.flight import Flight
-
     return Flight.from_log(read_log(log_path))
 
 
-def summary(log_path: Path | str):
+def summary(log_path: Path | str) -> RunSummary:
     """:class:`analysis.recovery.RunSummary` of a run log, with the scenario's recovery criteria."""
-    from master.campaign.execute import _criteria_from_log
-
-    return flight(log_path).summary(_criteria_from_log(read_metadata(log_path)))
+    return flight(log_path).summary(criteria_from_log(read_metadata(log_path)))

@@ -1,0 +1,133 @@
+"""One campaign run inside a worker: the request, the run's record, atomic result files.
+
+A worker process (local pool or Dask) calls :func:`execute_run` for each request with the
+campaign's :class:`~master.campaign.engine.CampaignApp`. It calls the application's run function
+(which writes the run's MCAP log at ``request.log_path``), computes the row of the results table
+from that log with the application's metrics function, and writes ``runs/<run_id>.json``
+atomically (temporary file, then ``os.replace``). A run that raises is recorded with its error;
+``KeyboardInterrupt`` and ``SystemExit`` are not caught (they stop the campaign, which resumes later).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+import traceback
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+RESULT_VERSION = 1
+
+
+@dataclass(frozen=True)
+class RunRequest:
+    """Everything a worker needs for one run (picklable; paths as strings).
+
+    An application subclasses it to add what its run function needs (the file the run is built
+    from, a duration, ...); ``extra`` is free for injected run functions.
+    """
+
+    campaign: str
+    index: int
+    run_id: str
+    values: dict[str, object]
+    seed: int | None
+    log_path: str
+    result_path: str
+    reuse: str = "reset"  # "reset" | "reinstantiate": keep the worker's FMU instances or not
+    extra: dict[str, object] = field(default_factory=dict)
+
+
+#: ``run_function(request)`` writes the run's MCAP log at ``request.log_path``; it may return a dict
+#: of facts about the run (stored as ``run_info`` in the result file), or None.
+RunFunction = Callable[[RunRequest], "dict | None"]
+#: ``metrics_function(log_path)``: the results-table row of one run log.
+MetricsFunction = Callable[[str], "dict[str, object]"]
+
+
+def write_json_atomic(path: Path, data: dict) -> None:
+    """Write ``data`` as JSON to ``path`` atomically (temporary file in the folder, then replace)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "w", encoding="utf-8") as handle:
+        json.dump(data, handle, indent=1, sort_keys=True, allow_nan=False, default=str)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.replace(tmp, path)
+
+
+def error_text(exc: BaseException) -> str:
+    """``Type: message``, cut at 4000 characters (result files stay small)."""
+    text = f"{type(exc).__name__}: {exc}"
+    return text if len(text) < 4000 else text[:4000] + " ..."
+
+
+def plain(value: object) -> object:
+    """A metric value as JSON can hold it (NaN -> None)."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, float) and math.isnan(value):
+        return None
+    return value
+
+
+def started_marker(request) -> Path:
+    """``runs/.<run_id>.started``: exists while the run is in progress (left behind by a crash)."""
+    result = Path(request.result_path)
+    return result.with_name(f".{result.stem}.started")
+
+
+def _record(request: RunRequest, status_error: str | None, trace: str, metrics: dict, wall_time: float | None,
+            info: object) -> dict:
+    return {
+        "version": RESULT_VERSION, "campaign": request.campaign, "index": request.index,
+        "run_id": request.run_id, "values": request.values, "seed": request.seed,
+        "status": "failed" if status_error else "ok", "error": status_error, "traceback": trace,
+        "log_path": request.log_path, "metrics": {k: plain(v) for k, v in metrics.items()},
+        "wall_time": wall_time, "worker_pid": os.getpid() if wall_time is not None else None,
+        "run_info": info if isinstance(info, dict) else None,
+    }
+
+
+def execute_run(request: RunRequest, app) -> dict[str, object]:
+    """Run one request with the application ``app`` (a :class:`~master.campaign.engine.CampaignApp`),
+    compute its metrics, write its result file; returns the record."""
+    marker = started_marker(request)
+    marker.parent.mkdir(parents=True, exist_ok=True)
+    marker.write_text(str(os.getpid()))
+    start = time.perf_counter()
+    error: str | None = None
+    trace = ""
+    info = None
+    try:
+        info = app.run(request)
+    except Exception as exc:  # noqa: BLE001 - a failing run is recorded, the campaign goes on
+        error, trace = error_text(exc), traceback.format_exc(limit=8)
+    metrics: dict[str, object] = dict.fromkeys(app.metric_names)
+    metrics_error = None
+    if Path(request.log_path).exists():
+        try:
+            metrics.update(app.metrics(request.log_path))
+        except Exception as exc:  # noqa: BLE001 - e.g. a run that failed before its first step
+            metrics_error = error_text(exc)
+    elif error is None:
+        metrics_error = f"run function wrote no log at {request.log_path}"
+    if error is None and metrics_error is not None:
+        error = f"metrics: {metrics_error}"
+    record = _record(request, error, trace, metrics, time.perf_counter() - start, info)
+    write_json_atomic(Path(request.result_path), record)
+    marker.unlink(missing_ok=True)
+    return record
+
+
+def crash_record(request: RunRequest, metric_names: tuple[str, ...]) -> dict:
+    """The record of a run whose worker process died every time it ran it (written to its file)."""
+    error = ("the worker process died during this run, alone in its pool (a crash inside an FMU or "
+             "out of memory)")
+    record = _record(request, error, "", dict.fromkeys(metric_names), None, None)
+    record.pop("run_info")
+    write_json_atomic(Path(request.result_path), record)
+    return record
