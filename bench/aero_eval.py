@@ -19,8 +19,10 @@ export with ``master.build.build_unit`` into another build folder). Machine load
 figures by up to 2x: for before/after, alternate the two runs a few times and compare the
 fastest passes.
 
-Last line: ``aero_eval_us: <core median of the slowest variant on the stall path>``.
-Run: ``.venv/bin/python bench/aero_eval.py [--calls N] [--package DIR [--fmu FILE]]``.
+Figures (``key: value``, recorded in ``bench/results/aero_eval.json`` unless ``--no-record``):
+``aero_fmu_us`` (FMU set+step+get median of the slowest variant on the stall path, when the FMU is
+timed), then, last, ``aero_eval_us: <core median of the slowest variant on the stall path>``.
+Run: ``.venv/bin/python bench/aero_eval.py [--calls N] [--package DIR [--fmu FILE]] [--no-record]``.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ _PACKAGE = sys.argv[sys.argv.index("--package") + 1] if "--package" in sys.argv[
 sys.path[:0] = [str(ROOT), _PACKAGE or str(ROOT / "fmus" / "aero"), str(ROOT / "fmus" / "common")]
 
 from machine import describe  # noqa: E402
+from recording import Figures, add_record_option  # noqa: E402
 
 from master.build import UnitSource, build_unit, default_data_dir  # noqa: E402
 from upset_aero.bundle import prebuild  # noqa: E402
@@ -184,6 +187,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=15, help="passes (median)")
     parser.add_argument("--package", help="folder holding another upset_aero to time (cores only)")
     parser.add_argument("--fmu", help="FMU file to time instead of building the current aero unit")
+    add_record_option(parser)
     args = parser.parse_args(argv)
     points = trajectory(args.calls)
     others = {"scenario1": scenario_path(args.calls), "cruise": cruise_path(args.calls)}
@@ -200,6 +204,7 @@ def main(argv: list[str] | None = None) -> int:
         fmu_path = Path(args.fmu)
     else:
         fmu_path = None if args.package else build_unit(UnitSource("aero", ROOT / "fmus" / "aero"))
+    fmu_times: dict[str, float] = {}
     for variant, t_core in available.items():
         extra = "   ".join(f"{k}: {more[(variant, k)]:6.1f} ({BEST[f'core {variant} {k}']:.1f})"
                            for k in others)
@@ -207,14 +212,17 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{variant:22s} core: {t_core:8.1f} us/call (fastest pass {BEST[f'core {variant}']:.1f})"
                   f"   {extra}")
             continue
-        t_fmu = bench_fmu(fmu_path, variant, points, max(3, args.repeats // 3))
+        t_fmu = fmu_times[variant] = bench_fmu(fmu_path, variant, points, max(3, args.repeats // 3))
         print(f"{variant:22s} core: {t_core:8.1f} us/call   FMU set+step+get: {t_fmu:8.1f} us/step   "
               f"(fastest pass: {BEST[f'core {variant}']:.1f} / {BEST[f'fmu {variant}']:.1f})   "
               f"core {extra} us/call")
 
     print(describe())
-    slowest = max(available.values())
-    print(f"aero_eval_us: {slowest:.1f}")
+    figures = Figures("aero_eval")
+    if fmu_times:
+        figures.add("aero_fmu_us", max(fmu_times.values()), 1)
+    figures.add("aero_eval_us", max(available.values()), 1)
+    figures.finish(record=not args.no_record)
     return 0
 
 

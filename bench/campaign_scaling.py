@@ -1,7 +1,7 @@
 """Campaign scaling: 16 runs of a 30 s scenario on 1 and 2 workers, local pool and Dask LocalCluster.
 
 Usage: ``.venv/bin/python bench/campaign_scaling.py [--system real|synthetic] [--runs 16] [--duration 30]
-[--repeat 5] [--dask-repeat 1]``
+[--repeat 5] [--dask-repeat 1] [--no-record]``
 
 * ``real`` (default): scenario 1 (``scenarios/s1_nagoya_deep_stall.toml``) on the default system
   of the built FMUs (a snapshot copy of ``build/fmus``, so a rebuild meanwhile does not mix model
@@ -26,8 +26,9 @@ back; the speedup is the median of the rounds' ratios (the fastest of each is pr
 shared virtual machine the speed drifts by up to 30 % within minutes, which a single pair of
 timings turns into a speedup anywhere from 1.6 to 2.2 (bench/README.md).
 
-Last line: ``campaign_speedup_2w: <median over the rounds of T(local pool, 1 worker) /
-T(local pool, 2 workers)>``.
+Last lines: ``campaign_speedup_2w_dask`` (the same for Dask) and ``campaign_speedup_2w: <median over
+the rounds of T(local pool, 1 worker) / T(local pool, 2 workers)>``, recorded in
+``bench/results/campaign_scaling.json`` unless ``--no-record``.
 """
 
 from __future__ import annotations
@@ -49,6 +50,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from machine import describe  # noqa: E402
+from recording import Figures, add_record_option  # noqa: E402
 
 from master.campaign import run_campaign  # noqa: E402
 
@@ -206,6 +208,7 @@ def main() -> int:
                              "the rounds' ratios counts (default 5: the machine's speed drifts)")
     parser.add_argument("--dask-repeat", type=int, default=1, help="the same for Dask (default 1)")
     parser.add_argument("--keep", action="store_true", help="keep the output folders")
+    add_record_option(parser)
     args = parser.parse_args()
     folder = Path(tempfile.mkdtemp(prefix="campaign_scaling_"))
     print(describe())
@@ -273,8 +276,10 @@ def main() -> int:
         shutil.rmtree(folder, ignore_errors=True)
     else:
         print(f"outputs kept in {folder}")
-    print(f"campaign_speedup_2w_dask: {dask:.2f}")
-    print(f"campaign_speedup_2w: {local:.2f}")
+    figures = Figures("campaign_scaling")
+    figures.add("campaign_speedup_2w_dask", dask)
+    figures.add("campaign_speedup_2w", local)
+    figures.finish(record=not args.no_record)
     return 0
 
 

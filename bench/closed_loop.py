@@ -17,9 +17,13 @@ What it does, in one process:
    90 s at 100 Hz (``set_dt(0.01)``, from a level initial condition at the scenario's altitude and
    airspeed, engines running) and prints its real-time factor for reference.
 
-Last line: ``closed_loop_rtf: <simulated seconds per wall second>``.
+Figures (``key: value``, recorded in ``bench/results/closed_loop.json`` unless ``--no-record``):
+with ``--units``, ``unit_<name>_us`` (wall microseconds per replayed step of each unit alone); then
+``jsbsim_rtf``, ``jsbsim_ratio`` (JSBSim's real-time factor divided by the closed loop's, both measured
+in this process) and, last, ``closed_loop_rtf: <simulated seconds per wall second>``.
 
-Usage: ``.venv/bin/python bench/closed_loop.py [--duration 90] [--profile-duration 30] [--repeat 1]``
+Usage: ``.venv/bin/python bench/closed_loop.py [--duration 90] [--profile-duration 30] [--repeat 1]
+[--units] [--no-record]``
 """
 
 from __future__ import annotations
@@ -46,6 +50,7 @@ if not BLAS_DEFAULT:
         os.environ.setdefault(_variable, "1")
 
 from machine import describe  # noqa: E402
+from recording import Figures, add_record_option  # noqa: E402
 
 from master.build import build_all  # noqa: E402
 from master.cli import initial_parameters  # noqa: E402
@@ -337,7 +342,9 @@ def main() -> None:
     parser.add_argument("--use", action="append", default=[], metavar="UNIT=FMU",
                         help="fly this FMU for a unit (repeatable), e.g. an earlier build for a before/after")
     parser.add_argument("--no-build", action="store_true", help="use build/fmus as it is")
+    add_record_option(parser)
     args = parser.parse_args()
+    figures = Figures("closed_loop")
 
     from master.runner import Swap
 
@@ -386,15 +393,18 @@ def main() -> None:
                 total += us
                 total_cpu += cpu
                 print(f"  {name:<12s} {n_in:3d} {n_out:4d} {us:13.1f} {cpu:12.1f} {bare:16.1f}")
+                figures.add(f"unit_{name}_us", us, 1)
             print(f"  {'sum':<12s} {'':3s} {'':4s} {total:13.1f} {total_cpu:12.1f}")
 
     jsb_rtf, jsb_what = jsbsim_rtf(args.duration, scenario.step, scenario.initial["altitude"],
                                    scenario.initial["airspeed"])
     print(f"jsbsim reference: {jsb_what}: real-time factor {jsb_rtf:.0f}")
-    print(f"ratio jsbsim / closed loop: {jsb_rtf / rtf:.0f}")
     if not math.isfinite(rtf):
         raise SystemExit("no figure")
-    print(f"closed_loop_rtf: {rtf:.2f}")
+    figures.add("jsbsim_rtf", jsb_rtf, 0)
+    figures.add("jsbsim_ratio", jsb_rtf / rtf, 1)
+    figures.add("closed_loop_rtf", rtf)
+    figures.finish(record=not args.no_record)
 
 
 if __name__ == "__main__":

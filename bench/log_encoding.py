@@ -3,11 +3,14 @@
 A system like the full one: 7 unit channels of 40 float64 signals each, 2,000 steps (20 s at 100 Hz),
 zstd chunks of the default size. For each encoding it prints microseconds per write (encode +
 MCAP record + amortised chunk compression and file write), the encode-only part and the file size.
-The last line is the figure of the chosen encoding (ros1: packed float64, see master/logging.py).
+The last line is the figure of the chosen encoding (ros1: packed float64, see master/logging.py),
+``log_write_us``, recorded in ``bench/results/log_encoding.json`` unless ``--no-record``.
+Run: ``.venv/bin/python bench/log_encoding.py [--no-record]``.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 import tempfile
@@ -18,6 +21,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run as `python bench/log_encoding.py`
 from machine import describe  # noqa: E402
+from recording import Figures, add_record_option  # noqa: E402
 
 from master.logging import ENCODING_JSON, ENCODING_ROS1, RunLogger  # noqa: E402
 
@@ -67,7 +71,10 @@ def time_encode_only(encoding: str) -> float:
     return (time.perf_counter() - start) / STEPS * 1e6
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_record_option(parser)
+    args = parser.parse_args(argv)
     print(describe())
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -79,8 +86,10 @@ def main() -> None:
             results[encoding] = per_write
             print(f"{encoding:5s}: {per_write:6.2f} us/write (encode only {encode:5.2f} us), "
                   f"file {size / 1024:7.1f} KiB for {UNITS} units x {SIGNALS} signals x {STEPS} steps")
-    print(f"json/ros1 ratio: {results[ENCODING_JSON] / results[ENCODING_ROS1]:.1f}")
-    print(f"log_write_us: {results[ENCODING_ROS1]:.2f}")
+    figures = Figures("log_encoding")
+    figures.add("json_ros1_ratio", results[ENCODING_JSON] / results[ENCODING_ROS1], 1)
+    figures.add("log_write_us", results[ENCODING_ROS1])
+    figures.finish(record=not args.no_record)
 
 
 if __name__ == "__main__":

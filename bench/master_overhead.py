@@ -13,12 +13,15 @@ Printed, per communication step (1,000 steps, best of 3):
 * ``fmpy``: ``fmpy.ssp.simulate_ssp`` on the same system packed as ``.ssp`` (its loop: one get or
   set call per connector), measured as T(1000 steps) - T(10 steps) to remove instantiation.
 
-Last lines: ``master_overhead_us_per_step: <ours>`` then ``vs_fmpy_ssp_ratio: <ours/fmpy>``.
-Run: ``.venv/bin/python bench/master_overhead.py``.
+Figures (``key: value``, recorded in ``bench/results/master_overhead.json`` unless ``--no-record``):
+``master_overhead_us_per_step: <ours>`` then ``vs_fmpy_ssp_ratio: <ours/fmpy>`` (fmpy measured in
+the same run).
+Run: ``.venv/bin/python bench/master_overhead.py [--no-record]``.
 """
 
 from __future__ import annotations
 
+import argparse
 import ctypes
 import sys
 import tempfile
@@ -29,6 +32,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT)]
 
 from machine import describe  # noqa: E402
+from recording import Figures, add_record_option  # noqa: E402
 
 from master.build import UnitSource, build_unit  # noqa: E402
 from master.instances import new_instance  # noqa: E402
@@ -168,7 +172,10 @@ def fmpy_us(system: System, workdir: Path) -> float:
     return best / (STEPS - 10) * 1e6
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_record_option(parser)
+    args = parser.parse_args(argv)
     print(describe())
     with tempfile.TemporaryDirectory(prefix="bench_master_") as tmp:
         root = Path(tmp)
@@ -188,8 +195,10 @@ def main() -> None:
           f"({(bare - facade) / calls:.2f} us per call: GIL, list building, method lookup)")
     print(f"master's own share:            {ours - bare:8.1f} us/step")
     print(f"fmpy.ssp.simulate_ssp:         {theirs:8.1f} us/step")
-    print(f"master_overhead_us_per_step: {ours:.1f}")
-    print(f"vs_fmpy_ssp_ratio: {ours / theirs:.4f}")
+    figures = Figures("master_overhead")
+    figures.add("master_overhead_us_per_step", ours, 1)
+    figures.add("vs_fmpy_ssp_ratio", ours / theirs, 4)
+    figures.finish(record=not args.no_record)
 
 
 if __name__ == "__main__":

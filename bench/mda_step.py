@@ -4,11 +4,14 @@ The FMU is built (if its sources changed) and stepped at 100 Hz with a mild mano
 specific force and rates that keep the limiter off, the normal case), one fmi2SetReal of the nine
 inputs, one fmi2DoStep, one fmi2GetReal of the 23 Real outputs and one fmi2GetInteger of
 ``limiting_active`` per step, each step timed on its own. Also prints the median of the core step
-alone and of a step while the limiter acts (bisection). Last line: ``mda_step_us: <median>``.
+alone and of a step while the limiter acts (bisection). Last line: ``mda_step_us: <median>``, recorded
+in ``bench/results/mda_step.json`` unless ``--no-record``.
+Run: ``.venv/bin/python bench/mda_step.py [--no-record]``.
 """
 
 from __future__ import annotations
 
+import argparse
 import math
 import shutil
 import statistics
@@ -23,6 +26,7 @@ sys.path[:0] = [str(ROOT), str(ROOT / "fmus" / "common"), str(ROOT / "fmus" / "m
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from machine import describe  # noqa: E402
+from recording import Figures, add_record_option  # noqa: E402
 
 from master.build import DEFAULT_BUILD_DIR, UnitSource, build_unit  # noqa: E402
 from upset_mda.washout import OUTPUT_NAMES, MotionDriveAlgorithm  # noqa: E402
@@ -94,7 +98,10 @@ def time_core(amplitude: float) -> tuple[float, float]:
     return statistics.median(durations) / 1000.0, limited / STEPS
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_record_option(parser)
+    args = parser.parse_args(argv)
     print(describe())
     fmu_path = build_unit(UnitSource("mda", ROOT / "fmus" / "mda"), DEFAULT_BUILD_DIR)
     core_us, core_limited = time_core(1.0)
@@ -103,7 +110,9 @@ def main() -> None:
     print(f"core step (6x manoeuvre, limiter active {hard_limited:.0%} of steps): {hard_us:.1f} us")
     fmu_us = time_fmu(fmu_path)
     print(f"FMU step through fmpy (set 9 inputs, do_step, get 23 Real + 1 Integer): {fmu_us:.1f} us")
-    print(f"mda_step_us: {fmu_us:.1f}")
+    figures = Figures("mda_step")
+    figures.add("mda_step_us", fmu_us, 1)
+    figures.finish(record=not args.no_record)
 
 
 if __name__ == "__main__":

@@ -10,8 +10,9 @@ every campaign run without a cached trim. Timed here, in one process, each ``--r
 * ``build``: ``upset build`` in a new process when nothing changed (median of 3).
 
 Condition: the default system, aero ``enhanced``, 3,000 m, 130 m/s, flaps and gear up.
-Last line: ``trim_s: <median trim wall time>``.
-Run: ``.venv/bin/python bench/trim_time.py [--repeat 5]``.
+Last line: ``trim_s: <median trim wall time>``, recorded in ``bench/results/trim_time.json`` unless
+``--no-record``.
+Run: ``.venv/bin/python bench/trim_time.py [--repeat 5] [--no-record]``.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT)]
 
 from machine import describe  # noqa: E402
+from recording import Figures, add_record_option  # noqa: E402
 
 from master.build import build_all  # noqa: E402
 from master.instances import InstancePool  # noqa: E402
@@ -60,6 +62,7 @@ def build_seconds() -> float:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5, help="trims per figure (median)")
+    add_record_option(parser)
     args = parser.parse_args(argv)
     build_all()
     simulation = Simulation(read_ssd(ROOT / "build" / "default.ssp"), 0.01, {"aero": {"variant": "enhanced"}})
@@ -76,7 +79,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"trim, fresh instances        {statistics.median(fresh):6.2f} s   "
           f"(range {min(fresh):.2f}-{max(fresh):.2f})")
     print(f"upset build, nothing to do   {statistics.median(builds):6.2f} s")
-    print(f"trim_s: {statistics.median(reused):.2f}")
+    figures = Figures("trim_time")
+    figures.add("trim_s", statistics.median(reused))
+    figures.finish(record=not args.no_record)
     return 0
 
 
