@@ -13,7 +13,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-RESULTS = "bench/results"  # recorded figures do not make the code "modified"
+#: recorded figures and the table made of them do not make the code "modified"
+RECORDS = ("bench/results", "bench/README.md")
 
 
 def cpu_model() -> str:
@@ -33,7 +34,7 @@ def utc_now() -> str:
 
 
 def git_commit(root: Path = ROOT) -> str:
-    """Short commit of the checkout, ``+modified`` when tracked files outside bench/results differ."""
+    """Short commit of the checkout, ``+modified`` when tracked files other than the RECORDS differ."""
     def git(*args: str) -> str:
         done = subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, timeout=30)
         if done.returncode != 0:
@@ -42,7 +43,8 @@ def git_commit(root: Path = ROOT) -> str:
 
     try:
         commit = git("rev-parse", "--short=7", "HEAD")
-        changes = git("status", "--porcelain", "--untracked-files=no", "--", ".", f":(exclude){RESULTS}")
+        excluded = [f":(exclude){path}" for path in RECORDS]
+        changes = git("status", "--porcelain", "--untracked-files=no", "--", ".", *excluded)
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return f"{commit}+modified" if changes else commit
