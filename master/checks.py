@@ -129,6 +129,30 @@ def _check_units(connection: Connection, start, end, fmus, system, problems, rep
         report.conversions[connection] = conversion
 
 
+#: the input types each output type may drive
+CONNECTABLE = {"Real": ("Real",), "Integer": ("Integer",), "Boolean": ("Boolean",),
+               "String": ("String",), "Enumeration": ("Enumeration", "Integer")}
+
+
+def _check_types(connection: Connection, start, end, problems: list[str]) -> None:
+    """Both ends exchangeable, of fitting types; an Enumeration's values all known to the end."""
+    for element, variable in ((connection.start_element, start), (connection.end_element, end)):
+        if variable.unsupported:
+            problems.append(f"{element}: '{variable.name}' cannot be connected: {variable.unsupported} "
+                            f"({connection})")
+    if start.unsupported or end.unsupported:
+        return
+    if end.type not in CONNECTABLE.get(start.type, ()):
+        allowed = " or ".join(CONNECTABLE.get(start.type, ()))
+        problems.append(f"{connection}: type {start.type} does not match {end.type}"
+                        + (f" (a {start.type} output drives {allowed} inputs)" if allowed else ""))
+    elif start.type == end.type == "Enumeration" and start.items and end.items:
+        unknown = sorted({value for _, value in start.items} - {value for _, value in end.items})
+        if unknown:
+            problems.append(f"{connection}: Enumeration values {unknown} of the output are not items of "
+                            f"the input ({', '.join(f'{n}={v}' for n, v in end.items)})")
+
+
 def check_connections(system: System, fmus: dict[str, FmuInterface], problems: list[str],
                       report: CheckReport) -> None:
     driven: dict[tuple[str, str], Connection] = {}
@@ -144,10 +168,7 @@ def check_connections(system: System, fmus: dict[str, FmuInterface], problems: l
         if end.causality != "input":
             problems.append(f"{connection.end_element}: '{end.name}' is {_a(end.causality)}, "
                             f"not an input (end of {connection})")
-        if start.type != end.type:
-            problems.append(f"{connection}: type {start.type} does not match {end.type}")
-        elif start.type not in ("Real", "Integer"):
-            problems.append(f"{connection}: {start.type} connections are not supported (Real, Integer)")
+        _check_types(connection, start, end, problems)
         key = (connection.end_element, connection.end_connector)
         if key in driven:
             problems.append(f"{connection.end_element}: input '{end.name}' is driven twice "
@@ -158,7 +179,8 @@ def check_connections(system: System, fmus: dict[str, FmuInterface], problems: l
 
 
 _SETTABLE = {"parameter", "input"}
-_VALUE_TYPES = {"Real": (float, int), "Integer": (int,), "Boolean": (bool, int), "String": (str,)}
+_VALUE_TYPES = {"Real": (float, int), "Integer": (int,), "Boolean": (bool, int), "String": (str,),
+                "Enumeration": (int, str)}
 
 
 def check_value(fmus: dict[str, FmuInterface], component: str, name: str, value: object,
@@ -176,9 +198,28 @@ def check_value(fmus: dict[str, FmuInterface], component: str, name: str, value:
         problems.append(f"{component}: '{name}' is {_a(variable.causality)}; a {what} must target a "
                         "parameter or an input")
         return
+    if variable.unsupported:
+        problems.append(f"{component}: '{name}' cannot be set ({what}): {variable.unsupported}")
+        return
     allowed = _VALUE_TYPES.get(variable.type, (int,))
-    if not isinstance(value, allowed) or (variable.type in ("Real", "Integer") and isinstance(value, bool)):
+    if not isinstance(value, allowed) or (variable.type in ("Real", "Integer", "Enumeration")
+                                          and isinstance(value, bool)):
         problems.append(f"{component}: '{name}' is {variable.type}; {what} value {value!r} does not fit")
+    elif variable.type == "Boolean" and not isinstance(value, bool) and value not in (0, 1):
+        problems.append(f"{component}: '{name}' is Boolean; {what} value {value!r} is not 0, 1, true "
+                        "or false")
+    elif variable.type == "Enumeration" and variable.items:
+        _check_item(component, variable, value, problems, what)
+
+
+def _check_item(component: str, variable, value: int | str, problems: list[str], what: str) -> None:
+    """An Enumeration value must be one of the type's items (by name or value)."""
+    known = (variable.item_value(value) is not None if isinstance(value, str)
+             else any(v == value for _, v in variable.items))
+    if not known:
+        items = ", ".join(f"{n}={v}" for n, v in variable.items)
+        problems.append(f"{component}: '{variable.name}' is an Enumeration; {what} value {value!r} is "
+                        f"not one of its items ({items})")
 
 
 def check_connectors(system: System, fmus: dict[str, FmuInterface], problems: list[str]) -> None:
@@ -201,14 +242,24 @@ def check_connectors(system: System, fmus: dict[str, FmuInterface], problems: li
                                 f"{connector.type} but the FMU has {variable.type}")
 
 
+def check_outputs(fmus: dict[str, FmuInterface], report: CheckReport) -> None:
+    """A warning for every output the master can neither connect nor log."""
+    for component, fmu in fmus.items():
+        for variable in fmu.unsupported_outputs():
+            report.warnings.append(f"{component}: output '{variable.name}' ({variable.fmi_type}) is not "
+                                   f"logged: {variable.unsupported}")
+
+
 def check_system(system: System, fmus: dict[str, FmuInterface],
                  values: dict[str, dict[str, object]] | None = None) -> CheckReport:
     """Check connectors, connections and every value to be set (bindings and ``values``).
 
-    Raises :class:`SystemCheckError` listing every problem; returns conversions and warnings.
+    Raises :class:`SystemCheckError` listing every problem; returns conversions and warnings
+    (among them every output that is not logged).
     """
     problems: list[str] = []
     report = CheckReport()
+    check_outputs({n: f for n, f in fmus.items() if n in system.components}, report)
     for name in system.components:
         if name not in fmus:
             problems.append(f"component '{name}' has no FMU")

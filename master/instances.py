@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import ctypes
 import shutil
 import tempfile
 from collections import deque
@@ -31,11 +32,21 @@ _EXTRACTED: dict[tuple[Path, int, int], str] = {}
 _EXTRACT_ROOT: list[Path] = []
 
 
+def _store(name: str, status: int, text: str) -> None:
+    sink = LOG_SINKS.get(name)
+    if sink is not None:
+        sink.setdefault(name, deque(maxlen=20)).append((status, text))
+
+
 def fmu_callbacks():
     """The one fmi2CallbackFunctions of the process (kept alive for good: FMUs keep its address).
 
     Its logger stores each message under the instance name in the message store of the
     simulation that instantiated it (:data:`LOG_SINKS`), so errors can quote the FMU's own words.
+    The logger FMUs call is fmpy's native proxy (``fmpy/logging``), which expands the printf
+    arguments (``"%s: value %g"`` and its varargs) with ``vsnprintf`` before calling ours: see
+    :func:`_private_logger_proxy`. Where fmpy ships no proxy for the platform, a message arrives
+    as its format string.
     """
     if _CALLBACKS:
         return _CALLBACKS[0]
@@ -43,22 +54,59 @@ def fmu_callbacks():
 
     def on_log(env, instance, status, category, message) -> None:
         name = instance.decode("utf-8", "replace") if instance else "?"
-        text = message.decode("utf-8", "replace") if message else ""
-        sink = LOG_SINKS.get(name)
-        if sink is not None:
-            sink.setdefault(name, deque(maxlen=20)).append((status, text))
+        _store(name, status, message.decode("utf-8", "replace") if message else "")
 
     callbacks = fmi2CallbackFunctions()
     callbacks.logger = fmi2CallbackLoggerTYPE(on_log)
     callbacks.allocateMemory = defaultCallbacks.allocateMemory
     callbacks.freeMemory = defaultCallbacks.freeMemory
-    # No fmpy.logging.addLoggerProxy: it keeps ONE process-wide pointer to the last Python logger
-    # it wrapped, so after any other fmpy user (simulate_fmu, a test) installs its own and frees
-    # it, our FMUs' messages jump into freed memory (seen as a segfault in fmi2SetReal's error
-    # path). Without it the message arrives as the unformatted format string: pythonfmu passes
-    # its text that way; C FMUs using printf arguments show their format string.
-    _CALLBACKS.extend([callbacks, on_log])
+    proxy = _private_logger_proxy()
+    if proxy is not None:
+        proxy(ctypes.byref(callbacks))
+    _CALLBACKS.extend([callbacks, on_log, proxy])
     return callbacks
+
+
+def _private_logger_proxy():
+    """``addLoggerProxy`` of a private copy of fmpy's native logger proxy, or None.
+
+    The proxy (``logMessage(env, instance, status, category, message, ...)``) formats the message
+    with its varargs and calls the logger it replaced, which it keeps in ONE static of the
+    library. fmpy's own copy of the library is shared with every other fmpy user in the process
+    (``fmpy.fmi2`` wraps its default logger at import, ``simulate_fmu`` its own): after another
+    user wraps a Python logger and frees it, FMUs holding the proxy jump into freed memory (a
+    segfault in an FMU's error path). A copy under another path is a separate library with its
+    own static that only this module sets, once, to a callback kept alive for good.
+    """
+    import fmpy
+
+    source = Path(fmpy.__file__).parent / "logging" / fmpy.platform / f"logging{fmpy.sharedLibraryExtension}"
+    if not source.is_file():
+        return None
+    target = _extract_root() / f"upset_logger_proxy{fmpy.sharedLibraryExtension}"
+    shutil.copyfile(source, target)
+    add_proxy = ctypes.CDLL(str(target)).addLoggerProxy
+    add_proxy.argtypes = [ctypes.c_void_p]
+    add_proxy.restype = None
+    return add_proxy
+
+
+def _fmi3_logger(name: str):
+    """The logMessage function of FMI 3.0 instance ``name``: FMI 3.0 passes the message formatted
+    (no varargs) and without the instance name, so each instance gets its own. fmpy's
+    ``FMU3Slave`` keeps the ctypes callback alive with the instance."""
+
+    def on_log(env, status, category, message) -> None:
+        _store(name, status, message.decode("utf-8", "replace") if message else "")
+
+    return on_log
+
+
+def _extract_root() -> Path:
+    if not _EXTRACT_ROOT:
+        _EXTRACT_ROOT.append(Path(tempfile.mkdtemp(prefix="upset_fmus_")))
+        atexit.register(shutil.rmtree, _EXTRACT_ROOT[0], True)
+    return _EXTRACT_ROOT[0]
 
 
 def extract_once(fmu: Path) -> str:
@@ -68,16 +116,23 @@ def extract_once(fmu: Path) -> str:
     stat = fmu.stat()
     key = (fmu, stat.st_size, stat.st_mtime_ns)
     if key not in _EXTRACTED:
-        if not _EXTRACT_ROOT:
-            _EXTRACT_ROOT.append(Path(tempfile.mkdtemp(prefix="upset_fmus_")))
-            atexit.register(shutil.rmtree, _EXTRACT_ROOT[0], True)
-        target = _EXTRACT_ROOT[0] / f"{len(_EXTRACTED)}_{fmu.stem}"
+        target = _extract_root() / f"{len(_EXTRACTED)}_{fmu.stem}"
         _EXTRACTED[key] = extract(str(fmu), unzipdir=str(target))
     return _EXTRACTED[key]
 
 
 def new_instance(name: str, info: FmuInterface, logging_on: bool = True):
-    """A freshly instantiated fmpy ``FMU2Slave`` of ``info``'s FMU named ``name`` (raises on failure)."""
+    """A freshly instantiated fmpy ``FMU2Slave`` (``FMU3Slave`` for FMI 3.0) of ``info``'s FMU
+    named ``name`` (raises on failure). An FMI 3.0 instance runs without event mode and without
+    early return."""
+    if info.fmi_version == "3.0":
+        from fmpy.fmi3 import FMU3Slave
+
+        slave = FMU3Slave(guid=info.guid, unzipDirectory=extract_once(info.path),
+                          modelIdentifier=info.model_identifier, instanceName=name)
+        slave.instantiate(loggingOn=logging_on, eventModeUsed=False, earlyReturnAllowed=False,
+                          logMessage=_fmi3_logger(name))
+        return slave
     from fmpy.fmi2 import FMU2Slave
 
     slave = FMU2Slave(guid=info.guid, unzipDirectory=extract_once(info.path),
@@ -98,7 +153,13 @@ def free_instance(slave, info: FmuInterface, failed: bool) -> None:
     """
     if failed and info.generation_tool.startswith("PythonFMU"):
         return
-    slave.fmi2FreeInstance(slave.component)
+    _free(slave)
+
+
+def _free(slave) -> None:
+    """The FMI freeInstance of ``slave`` (FMI 2.0 or 3.0) without unloading its library."""
+    free = getattr(slave, "fmi3FreeInstance", None) or slave.fmi2FreeInstance
+    free(slave.component)
 
 
 class InstancePool:
@@ -131,7 +192,7 @@ class InstancePool:
         while self._parked:
             _key, slave = self._parked.popitem()
             with contextlib.suppress(Exception):  # best effort: the instances are not used again
-                slave.fmi2FreeInstance(slave.component)
+                _free(slave)
 
     def __enter__(self) -> InstancePool:
         return self

@@ -1,10 +1,22 @@
-"""What the master needs from an FMU's modelDescription: variables, units, direct feedthrough."""
+"""What the master needs from an FMU's modelDescription: variables, units, direct feedthrough.
+
+FMI 2.0 and FMI 3.0 co-simulation FMUs are read alike. An FMI 3.0 variable gets the master's type
+name of its FMI 2.0 counterpart (``Float64`` -> ``Real``, ``Int32`` -> ``Integer``; ``Boolean`` and
+``String`` keep theirs) and its own type name in :attr:`Variable.fmi_type`. A variable the master
+cannot exchange (another FMI 3.0 type, an array, a clock or a clocked variable) keeps its FMI
+type and says why in :attr:`Variable.unsupported`; the checks and the runner refuse to use it.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+
+#: FMI 3.0 types the master exchanges, by the name of their FMI 2.0 counterpart.
+FMI3_TYPES = {"Float64": "Real", "Int32": "Integer", "Boolean": "Boolean", "String": "String"}
+#: The types a connection, a start value or the log can carry (FMI 2.0 names).
+EXCHANGED_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration")
 
 #: SI base units in the order of FMI 2.0 ``BaseUnit`` attributes.
 BASE_UNIT_NAMES = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
@@ -35,6 +47,16 @@ class Variable:
     variability: str
     unit: str | None = None
     start: str | None = None
+    #: Enumeration items as (name, value) pairs, in declaration order (empty for other types)
+    items: tuple[tuple[str, int], ...] = ()
+    #: the type name in the modelDescription (``Float64`` for an FMI 3.0 ``Real``)
+    fmi_type: str = ""
+    #: why the master cannot exchange this variable (None: it can)
+    unsupported: str | None = None
+
+    def item_value(self, name: str) -> int | None:
+        """The value of the Enumeration item ``name``, or None."""
+        return next((value for item, value in self.items if item == name), None)
 
 
 @dataclass
@@ -49,12 +71,20 @@ class FmuInterface:
     #: output name -> input names it depends on directly (all inputs when undeclared).
     feedthrough: dict[str, tuple[str, ...]] = field(default_factory=dict)
     generation_tool: str = ""
+    #: "2.0" or "3.0"
+    fmi_version: str = "2.0"
 
     def names(self, causality: str | None = None) -> list[str]:
         return [n for n, v in self.variables.items() if causality is None or v.causality == causality]
 
     def outputs(self, type_: str) -> list[Variable]:
-        return [v for v in self.variables.values() if v.causality == "output" and v.type == type_]
+        """The outputs of master type ``type_`` that the master can exchange."""
+        return [v for v in self.variables.values()
+                if v.causality == "output" and v.type == type_ and v.unsupported is None]
+
+    def unsupported_outputs(self) -> list[Variable]:
+        """Outputs the master can neither connect nor log."""
+        return [v for v in self.variables.values() if v.causality == "output" and v.unsupported]
 
     @property
     def has_feedthrough(self) -> bool:
@@ -89,11 +119,10 @@ def _read_interface_cached(path: Path, _mtime: int) -> FmuInterface:
         raise InterfaceError(f"FMU {path}: cannot read modelDescription.xml: {exc}") from exc
     if md.coSimulation is None:
         raise InterfaceError(f"FMU {path} does not support co-simulation")
-    variables = {
-        v.name: Variable(v.name, v.valueReference, v.type, v.causality, v.variability,
-                         v.unit if v.type == "Real" else None, v.start)
-        for v in md.modelVariables
-    }
+    version = "3.0" if str(md.fmiVersion).startswith("3") else "2.0"
+    if version == "2.0" and not str(md.fmiVersion).startswith("2"):
+        raise InterfaceError(f"FMU {path}: FMI version {md.fmiVersion} is not supported (2.0, 3.0)")
+    variables = {v.name: _variable(v, version) for v in md.modelVariables}
     inputs = tuple(n for n, v in variables.items() if v.causality == "input")
     feedthrough = {}
     for unknown in md.outputs:
@@ -106,4 +135,36 @@ def _read_interface_cached(path: Path, _mtime: int) -> FmuInterface:
     # a Unit without BaseUnit says nothing about its dimension: leave it to the fallbacks
     units = {u.name: _unit_def(u) for u in md.unitDefinitions if u.baseUnit is not None}
     return FmuInterface(path, md.coSimulation.modelIdentifier, md.guid, variables, units,
-                        feedthrough, md.generationTool or "")
+                        feedthrough, md.generationTool or "", version)
+
+
+def _items(v) -> tuple[tuple[str, int], ...]:
+    declared = getattr(v, "declaredType", None)
+    return tuple((item.name, int(item.value)) for item in getattr(declared, "items", None) or ())
+
+
+def _unsupported(v, version: str) -> str | None:
+    """Why the master cannot exchange the modelDescription variable ``v`` (None: it can)."""
+    if version == "2.0":
+        return None
+    if v.type == "Clock":
+        return "FMI 3.0 clocks are not supported"
+    if getattr(v, "clocks", None):
+        return "FMI 3.0 clocked variables are not supported"
+    if getattr(v, "dimensions", None):
+        return "FMI 3.0 arrays are not supported (scalar variables only)"
+    if v.type == "Enumeration":
+        return "FMI 3.0 Enumeration (Int64) variables are not supported"
+    if v.type not in FMI3_TYPES:
+        return (f"FMI 3.0 type {v.type} is not supported "
+                f"(supported: {', '.join(FMI3_TYPES)})")
+    return None
+
+
+def _variable(v, version: str) -> Variable:
+    """The master's view of one modelDescription variable."""
+    unsupported = _unsupported(v, version)
+    type_ = v.type if version == "2.0" or unsupported else FMI3_TYPES[v.type]
+    return Variable(v.name, v.valueReference, type_, v.causality, v.variability,
+                    v.unit if type_ == "Real" else None,
+                    None if v.start is None else str(v.start), _items(v), v.type, unsupported)

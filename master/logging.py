@@ -86,6 +86,11 @@ SUMMARY_METADATA_NAME = "summary"
 TIME_FIELD = "time"
 ENCODING_ROS1 = "ros1"
 ENCODING_JSON = "json"
+#: topic suffix and channel metadata key of a unit's String channel
+STRINGS_SUFFIX = "/strings"
+STRINGS_OF = "strings_of"
+#: read_log dtype per logged FMI type (Integer stays float64, as logs have always decoded it)
+_DTYPES = {"Enumeration": "int64", "Boolean": "bool"}
 DEFAULT_CHUNK_SIZE = 256 * 1024  # bytes of messages per chunk: about 1 s of the 7-unit system at 100 Hz
 _NS_PER_S = 1_000_000_000
 _MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -379,10 +384,16 @@ class RunLogger:
         self._file.flush()
 
     # -- channels and messages -------------------------------------------------------------
-    def add_channel(self, unit: str, names: list[str], units: list[str]) -> int:
-        """Register the channel of one unit (topic = unit name); returns the id for ``write``."""
+    def add_channel(self, unit: str, names: list[str], units: list[str],
+                    types: list[str] | None = None) -> int:
+        """Register the channel of one unit (topic = unit name); returns the id for ``write``.
+
+        ``types`` (FMI type per variable: Real, Integer, Enumeration, Boolean) go into the channel
+        metadata ``types``; :func:`read_log` gives Enumerations back as int64, Booleans as bool."""
         self._check_open()
         names, units = [str(n) for n in names], [str(u) for u in units]
+        if types is not None and len(types) != len(names):
+            raise LogError(f"unit {unit!r}: {len(names)} names but {len(types)} types")
         if unit in self._topics:
             raise LogError(f"log channel for unit {unit!r} already exists")
         if len(names) != len(units):
@@ -400,11 +411,48 @@ class RunLogger:
             schema_id = self._writer.register_schema(
                 type_name, "jsonschema", json_schema(unit, names, units).encode())
         channel_metadata = {"names": json.dumps(names), "units": json.dumps(units)}
+        if types is not None:
+            channel_metadata["types"] = json.dumps([str(t) for t in types])
         mcap_id = self._writer.register_channel(unit, self.encoding, schema_id, channel_metadata)
         self._file.flush()
         self._topics.add(unit)
         self._channels.append(_Channel(mcap_id, unit, names))
         return len(self._channels) - 1
+
+    def add_string_channel(self, unit: str, names: list[str]) -> int:
+        """Register the String outputs of one unit: topic ``<unit>/strings``, JSON messages written
+        only where a value changes (:meth:`write_strings`); returns the id for ``write_strings``.
+        :func:`read_log` merges them into the unit's frame, held between changes."""
+        self._check_open()
+        topic = f"{unit}{STRINGS_SUFFIX}"
+        names = [str(n) for n in names]
+        if topic in self._topics:
+            raise LogError(f"log channel for the strings of unit {unit!r} already exists")
+        properties = {TIME_FIELD: {"type": "number", "description": "[s] simulation time"}}
+        properties.update({name: {"type": "string"} for name in names})
+        schema = json.dumps({"title": topic, "type": "object", "properties": properties}, sort_keys=True)
+        schema_id = self._writer.register_schema("upset_sim/" + (_TYPE_NAME_BAD.sub("_", unit) or "unit")
+                                                 + "_strings", "jsonschema", schema.encode())
+        metadata = {"names": json.dumps(names), "types": json.dumps(["String"] * len(names)),
+                    STRINGS_OF: unit}
+        mcap_id = self._writer.register_channel(topic, ENCODING_JSON, schema_id, metadata)
+        self._file.flush()
+        self._topics.add(topic)
+        self._channels.append(_Channel(mcap_id, topic, names))
+        return len(self._channels) - 1
+
+    def write_strings(self, channel: int, time: float, values: list[str]) -> None:
+        """Log the String outputs of one unit at simulation time [s] (call it where they change)."""
+        self._check_open()
+        state = self._channels[channel]
+        if len(values) != len(state.names):
+            raise LogError(f"{state.unit!r}: {len(values)} values for {len(state.names)} names")
+        data = json.dumps({TIME_FIELD: time, **dict(zip(state.names, map(str, values), strict=True))})
+        size = self._writer.add_message(state.mcap_id, round(time * _NS_PER_S), data.encode(), state.sequence)
+        state.sequence += 1
+        self._message_count += 1
+        if size >= self._chunk_size:
+            self.flush()
 
     def write(self, channel: int, time: float, values: np.ndarray) -> None:
         """Log one step of one unit: ``values`` (float64, one per name) at simulation time [s]."""
@@ -443,16 +491,19 @@ class RunLogger:
         self._file.flush()
 
     # -- closing -----------------------------------------------------------------------------
-    def close(self, error: str | None = None, stopped: str | None = None) -> None:
+    def close(self, error: str | None = None, stopped: str | None = None,
+              terminated: str | None = None) -> None:
         """Write the pending chunk, the ``summary`` metadata and the footer; idempotent.
 
         ``summary.status`` is ``failed`` (with ``error``), ``stopped`` (a stop condition ended the
-        run early; ``stopped`` says which) or ``completed``."""
+        run early; ``stopped`` says which), ``terminated`` (a unit asked to end the simulation;
+        ``terminated`` says which and when) or ``completed``."""
         if self._closed:
             return
         self._closed = True
         try:
-            status = "failed" if error is not None else "stopped" if stopped is not None else "completed"
+            status = ("failed" if error is not None else "stopped" if stopped is not None
+                      else "terminated" if terminated is not None else "completed")
             summary = {
                 "status": status,
                 "messages": str(self._message_count),
@@ -462,6 +513,8 @@ class RunLogger:
                 summary["error"] = str(error)
             if stopped is not None:
                 summary["stopped"] = str(stopped)
+            if terminated is not None:
+                summary["terminated"] = str(terminated)
             self._writer.flush_chunk()
             self._writer.add_metadata(SUMMARY_METADATA_NAME, summary)
             self._writer.finish()
@@ -545,20 +598,50 @@ def _channel_frame(channel: Channel, messages: list[Message]) -> pd.DataFrame:
 
 
 def read_log(path: Path | str) -> dict[str, pd.DataFrame]:
-    """Every unit channel of a run log: unit name -> DataFrame ('time' [s] + variables, float64)."""
+    """Every unit channel of a run log: unit name -> DataFrame ('time' [s] + variables).
+
+    Reals and Integers are float64, Enumerations int64, Booleans bool (as the channel metadata
+    ``types`` says); String outputs (``<unit>/strings``) are merged in as str columns, each value
+    held from the time it was logged."""
     contents = _scan(path)
     frames = {}
+    strings = []
     for channel_id, channel in sorted(contents.channels.items()):
-        frames[channel.topic] = _channel_frame(channel, contents.messages.get(channel_id, []))
+        if STRINGS_OF in channel.metadata:
+            strings.append((channel, contents.messages.get(channel_id, [])))
+            continue
+        frame = _channel_frame(channel, contents.messages.get(channel_id, []))
+        types = json.loads(channel.metadata.get("types", "[]"))
+        names = json.loads(channel.metadata.get("names", "[]"))
+        for name, type_ in zip(names, types, strict=False):
+            if type_ in _DTYPES:
+                frame[name] = frame[name].astype(_DTYPES[type_])
+        frames[channel.topic] = frame
+    for channel, messages in strings:
+        unit = channel.metadata[STRINGS_OF]
+        if unit in frames:
+            _merge_strings(frames[unit], json.loads(channel.metadata.get("names", "[]")), messages)
     return frames
+
+
+def _merge_strings(frame: pd.DataFrame, names: list[str], messages: list[Message]) -> None:
+    """Add String columns to ``frame``: each logged change held until the next ('' before the first)."""
+    rows = [json.loads(m.data) for m in sorted(messages, key=lambda m: (m.log_time, m.sequence))]
+    times = np.array([row[TIME_FIELD] for row in rows], dtype=np.float64)
+    positions = np.searchsorted(times, frame[TIME_FIELD].to_numpy(), side="right") - 1
+    for name in names:
+        values = [row.get(name, "") for row in rows]
+        frame[name] = [values[i] if i >= 0 else "" for i in positions]
+        frame[name] = frame[name].astype(object)
 
 
 def read_metadata(path: Path | str) -> dict[str, str]:
     """The run metadata merged with the closing summary.
 
     Keys: everything the runner passed, ``version.*``, ``log_encoding``, then ``status``
-    (``completed``, ``failed``, or ``incomplete`` when the file was cut before close),
-    ``messages``, ``end_time`` [s] and, for a failed run, ``error``.
+    (``completed``, ``stopped``, ``terminated``, ``failed``, or ``incomplete`` when the file was
+    cut before close), ``messages``, ``end_time`` [s] and, for a failed run, ``error``; for a
+    stopped one ``stopped``, for a terminated one ``terminated``.
     """
     contents = _scan(path)
     result = dict(contents.metadata.get(RUN_METADATA_NAME, {}))

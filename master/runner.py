@@ -214,6 +214,10 @@ class RunResult:
     loop_time: float = 0.0
     #: why the run ended before its duration (a stop condition held), else None
     stopped: str | None = None
+    #: "terminated by <unit> at t = ... s" when a unit asked to end the simulation, else None
+    terminated: str | None = None
+    #: String outputs where they changed: unit -> {"time": [...], name: [...]}
+    strings: dict[str, dict[str, list]] = field(default_factory=dict)
 
     def frame(self, unit: str):
         """One unit's trajectory as a pandas DataFrame with a ``time`` column."""
@@ -229,35 +233,153 @@ class RunResult:
     def series(self, unit: str, name: str) -> np.ndarray:
         return self.data[unit][:, self.columns[unit].index(name)]
 
+    def string_series(self, unit: str, name: str) -> list[str]:
+        """One String output at every time of :attr:`times` (from its recorded changes)."""
+        changes = self.strings[unit]
+        positions = np.searchsorted(np.asarray(changes["time"]), self.times, side="right") - 1
+        return [changes[name][i] if i >= 0 else "" for i in positions]
+
 
 # --------------------------------------------------------------------------- one unit
 class _Unit:
-    """An instantiated FMU with its prepared buffers."""
+    """An instantiated FMU with its prepared buffers.
+
+    ``get_real(handle, vrs, n, values)`` and its siblings have the FMI 2.0 signature for both FMI
+    versions (FMI 3.0 functions are wrapped: :func:`_bind_fmi3`); ``do_step`` returns the FMI
+    status, or :data:`_TERMINATE` / :data:`_EARLY_RETURN` for an FMI 3.0 step that asked for it.
+    """
 
     def __init__(self, name: str, fmu_interface: FmuInterface, slave, functions: dict) -> None:
         self.name = name
         self.info = fmu_interface
         self.slave = slave
         self.handle = slave.component
-        self.get_real = functions["fmi2GetReal"]
-        self.set_real = functions["fmi2SetReal"]
-        self.get_int = functions["fmi2GetInteger"]
-        self.set_int = functions["fmi2SetInteger"]
-        self.do_step = functions["fmi2DoStep"]
+        self.fmi3 = fmu_interface.fmi_version == "3.0"
+        self.function_prefix = "fmi3" if self.fmi3 else "fmi2"
+        (_bind_fmi3 if self.fmi3 else _bind_fmi2)(self, functions)
         real_out = fmu_interface.outputs("Real")
         int_out = fmu_interface.outputs("Integer") + fmu_interface.outputs("Enumeration")
+        bool_out = fmu_interface.outputs("Boolean")
+        str_out = fmu_interface.outputs("String")
         self.real_out_names = [v.name for v in real_out]
         self.int_out_names = [v.name for v in int_out]
-        self.out_vr = (ctypes.c_uint * len(real_out))(*[v.value_reference for v in real_out])
-        self.int_out_vr = (ctypes.c_uint * len(int_out))(*[v.value_reference for v in int_out])
+        self.bool_out_names = [v.name for v in bool_out]
+        self.str_out_names = [v.name for v in str_out]
+        self.out_vr = _vrs(real_out)
+        self.int_out_vr = _vrs(int_out)
+        self.bool_out_vr = _vrs(bool_out)
+        self.str_out_vr = _vrs(str_out)
         self.n_out, self.n_int_out = len(real_out), len(int_out)
+        self.n_bool_out, self.n_str_out = len(bool_out), len(str_out)
         # filled by the simulation
         self.out_offset = 0
         self.int_out_offset = 0
+        self.bool_out_offset = 0
+        self.str_out_offset = 0
         self.in_names: list[str] = []
         self.int_in_names: list[str] = []
+        self.bool_in_names: list[str] = []
+        self.str_in_names: list[str] = []
         self.terminated = False
         self.failed = False
+
+    def function(self, operation: str) -> str:
+        """The FMI function name of ``operation`` for this unit (``GetReal`` -> ``fmi3GetFloat64``)."""
+        if self.fmi3:
+            operation = {"GetReal": "GetFloat64", "SetReal": "SetFloat64", "GetInteger": "GetInt32",
+                         "SetInteger": "SetInt32"}.get(operation, operation)
+        return self.function_prefix + operation
+
+
+#: ``do_step`` results beyond the FMI statuses (FMI 3.0 output flags of fmi3DoStep)
+_TERMINATE = 16
+_EARLY_RETURN = 17
+_DISCARD = 2
+
+
+def _vrs(variables) -> ctypes.Array:
+    return (ctypes.c_uint * len(variables))(*[v.value_reference for v in variables])
+
+
+def _bind_fmi2(unit: _Unit, functions: dict) -> None:
+    unit.get_real, unit.set_real = functions["fmi2GetReal"], functions["fmi2SetReal"]
+    unit.get_int, unit.set_int = functions["fmi2GetInteger"], functions["fmi2SetInteger"]
+    unit.get_bool, unit.set_bool = functions["fmi2GetBoolean"], functions["fmi2SetBoolean"]
+    unit.get_str, unit.set_str = functions["fmi2GetString"], functions["fmi2SetString"]
+    unit.do_step = functions["fmi2DoStep"]
+
+
+def _with_count(function):
+    """An FMI 3.0 array get/set called with the FMI 2.0 signature (nValues = the number of vrs)."""
+
+    def call(handle, vrs, n, values):
+        return function(handle, vrs, n, values, n)
+
+    return call
+
+
+def _bind_fmi3(unit: _Unit, functions: dict) -> None:
+    unit.get_real, unit.set_real = _with_count(functions["fmi3GetFloat64"]), _with_count(
+        functions["fmi3SetFloat64"])
+    unit.get_int, unit.set_int = _with_count(functions["fmi3GetInt32"]), _with_count(
+        functions["fmi3SetInt32"])
+    unit.get_str, unit.set_str = _with_count(functions["fmi3GetString"]), _with_count(
+        functions["fmi3SetString"])
+    # fmi3Boolean is a C bool (one byte), fmi2Boolean an int: staged through a bool array
+    unit.get_bool = _fmi3_boolean(functions["fmi3GetBoolean"], to_fmu=False)
+    unit.set_bool = _fmi3_boolean(functions["fmi3SetBoolean"], to_fmu=True)
+    unit.do_step = _fmi3_do_step(functions["fmi3DoStep"])
+
+
+def _fmi3_boolean(function, to_fmu: bool):
+    """fmi3Get/SetBoolean with the FMI 2.0 signature: ``values`` points to C ints."""
+
+    def call(handle, vrs, n, values):
+        ints = ctypes.cast(values, ctypes.POINTER(ctypes.c_int * n)).contents
+        staged = (ctypes.c_bool * n)(*ints) if to_fmu else (ctypes.c_bool * n)()
+        status = function(handle, vrs, n, staged, n)
+        if not to_fmu:
+            ints[:] = [int(b) for b in staged]
+        return status
+
+    return call
+
+
+def _fmi3_do_step(function):
+    """fmi3DoStep with the FMI 2.0 signature; its terminateSimulation / earlyReturn flags become
+    :data:`_TERMINATE` / :data:`_EARLY_RETURN` (eventHandlingNeeded: no event mode is used)."""
+    event, terminate, early = ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool()
+    last = ctypes.c_double()
+    flags = ctypes.byref(event), ctypes.byref(terminate), ctypes.byref(early), ctypes.byref(last)
+
+    def step(handle, t, h, _new_step):
+        terminate.value = early.value = False
+        status = function(handle, t, h, True, *flags)
+        if status <= _DISCARD and terminate.value:
+            return _TERMINATE
+        if status <= _WARNING and early.value:
+            return _EARLY_RETURN
+        return status
+
+    return step
+
+
+#: fmpy setter of each master type
+_SETTERS = {"Real": "setReal", "Integer": "setInteger", "Enumeration": "setInteger",
+            "Boolean": "setBoolean", "String": "setString"}
+
+
+def _fmi_value(variable, value: object) -> object:
+    """``value`` as the Python type fmpy sets for ``variable`` (an Enumeration name -> its value)."""
+    if variable.type == "Real":
+        return float(value)
+    if variable.type == "Enumeration" and isinstance(value, str):
+        return variable.item_value(value)
+    if variable.type in ("Integer", "Enumeration"):
+        return int(value)
+    if variable.type == "Boolean":
+        return bool(value)
+    return str(value)
 
 
 def _pointer(array: np.ndarray, kind):
@@ -358,9 +480,10 @@ class Simulation:
             need(component, variable, ("input",), "logged input")
         for stop in self.stops:
             v = need(stop.component, stop.variable, ("output",), f"stop condition '{stop.reason}'")
-            if v is not None and v.causality == "output" and v.type not in ("Real", "Integer", "Enumeration"):
+            if v is not None and v.causality == "output" and (
+                    v.type not in ("Real", "Integer", "Enumeration", "Boolean") or v.unsupported):
                 problems.append(f"{stop.component}: stop condition '{stop.reason}' on '{v.name}' needs a "
-                                f"Real or Integer output, not {v.type}")
+                                f"Real, Integer, Enumeration or Boolean output, not {v.fmi_type or v.type}")
         if problems:
             raise SetupError("run set-up failed:\n  " + "\n  ".join(problems))
 
@@ -407,18 +530,27 @@ class Simulation:
         return " | ".join(" ".join(text.split()) for text in bad[-3:])
 
     def _layout(self, units: dict[str, _Unit], duration_steps: int) -> None:
-        """Allocate the shared buffers and every unit's index arrays."""
-        real_offset = int_offset = 0
+        """Allocate the shared buffers and every unit's index arrays.
+
+        One buffer per exchanged kind: float64 Reals, int32 Integers and Enumerations, int32
+        Booleans (fmi2Boolean), and a list of byte strings for Strings."""
+        real_offset = int_offset = bool_offset = str_offset = 0
         for unit in units.values():
             unit.out_offset, real_offset = real_offset, real_offset + unit.n_out
             unit.int_out_offset, int_offset = int_offset, int_offset + unit.n_int_out
+            unit.bool_out_offset, bool_offset = bool_offset, bool_offset + unit.n_bool_out
+            unit.str_out_offset, str_offset = str_offset, str_offset + unit.n_str_out
         real_slot: dict[tuple[str, str], int] = {}
         int_slot: dict[tuple[str, str], int] = {}
+        bool_slot: dict[tuple[str, str], int] = {}
+        str_slot: dict[tuple[str, str], int] = {}
         for unit in units.values():
-            for i, n in enumerate(unit.real_out_names):
-                real_slot[(unit.name, n)] = unit.out_offset + i
-            for i, n in enumerate(unit.int_out_names):
-                int_slot[(unit.name, n)] = unit.int_out_offset + i
+            for slots, names, first in ((real_slot, unit.real_out_names, unit.out_offset),
+                                        (int_slot, unit.int_out_names, unit.int_out_offset),
+                                        (bool_slot, unit.bool_out_names, unit.bool_out_offset),
+                                        (str_slot, unit.str_out_names, unit.str_out_offset)):
+                for i, n in enumerate(names):
+                    slots[(unit.name, n)] = first + i
         n_real = real_offset
         # extra slots: time tables, event overrides, constant start values of logged inputs
         extra: list[float] = []
@@ -429,15 +561,21 @@ class Simulation:
 
         sources: dict[str, dict[str, tuple[int, float, float]]] = {u: {} for u in units}
         int_sources: dict[str, dict[str, int]] = {u: {} for u in units}
+        bool_sources: dict[str, dict[str, int]] = {u: {} for u in units}
+        str_sources: dict[str, dict[str, int]] = {u: {} for u in units}
         for c in self.system.connections:
             variable = self.fmus[c.end_element].variables[c.end_connector]
+            source = (c.start_element, c.start_connector)
             if variable.type == "Real":
                 conv = self.report.conversions.get(c)
                 scale, offset = (conv.scale, conv.offset) if conv else (1.0, 0.0)
-                sources[c.end_element][c.end_connector] = (real_slot[(c.start_element, c.start_connector)],
-                                                           scale, offset)
+                sources[c.end_element][c.end_connector] = (real_slot[source], scale, offset)
+            elif variable.type == "Boolean":
+                bool_sources[c.end_element][c.end_connector] = bool_slot[source]
+            elif variable.type == "String":
+                str_sources[c.end_element][c.end_connector] = str_slot[source]
             else:
-                int_sources[c.end_element][c.end_connector] = int_slot[(c.start_element, c.start_connector)]
+                int_sources[c.end_element][c.end_connector] = int_slot[source]
         self._tables: list[tuple[int, TimeTable]] = []
         for table in self.timetables:
             slot = new_slot(table.value_at(self.system.start_time))
@@ -454,16 +592,21 @@ class Simulation:
             v = self.fmus[event.component].variables[event.variable]
             if v.type == "Real" and event.variable in sources[event.component]:
                 self._event_plan.append((event, unit, new_slot(float(event.value)), None))
-            elif event.variable in int_sources[event.component]:
-                raise SetupError(f"{event.component}: event on connected Integer input "
+            elif any(event.variable in kind[event.component]
+                     for kind in (int_sources, bool_sources, str_sources)):
+                raise SetupError(f"{event.component}: event on connected {v.type} input "
                                  f"'{event.variable}' is not supported")
             else:
                 self._event_plan.append((event, unit, None, v.value_reference))
         self.values = np.zeros(n_real + len(extra))
         self.values[n_real:] = extra
         self.ints = np.zeros(max(int_offset, 1), dtype=np.int32)
+        self.bools = np.zeros(max(bool_offset, 1), dtype=np.int32)
+        self.strings: list[bytes] = [b""] * str_offset
         for unit in units.values():
-            self._unit_buffers(unit, sources[unit.name], int_sources[unit.name], duration_steps)
+            self._unit_buffers(unit, sources[unit.name], int_sources[unit.name])
+            self._discrete_buffers(unit, bool_sources[unit.name], str_sources[unit.name])
+            self._log_layout(unit, sources[unit.name], duration_steps)
 
     def _start_value(self, component: str, variable: str) -> float:
         assigned = self.parameters.get(component, {})
@@ -475,7 +618,8 @@ class Simulation:
         start = self.fmus[component].variables[variable].start
         return float(start) if start is not None else 0.0
 
-    def _unit_buffers(self, unit: _Unit, sources: dict, int_sources: dict, steps: int) -> None:
+    def _unit_buffers(self, unit: _Unit, sources: dict, int_sources: dict) -> None:
+        """Real and Integer inputs and outputs of ``unit``: index arrays and C pointers."""
         variables = unit.info.variables
         names = list(sources)
         unit.in_names = names
@@ -503,13 +647,50 @@ class Simulation:
         unit.p_int_out_vr = ctypes.cast(unit.int_out_vr, _c_uint_p)
         unit.p_in_vr = ctypes.cast(unit.in_vr, _c_uint_p)
         unit.p_int_in_vr = ctypes.cast(unit.int_in_vr, _c_uint_p)
+
+    def _discrete_buffers(self, unit: _Unit, bool_sources: dict[str, int],
+                          str_sources: dict[str, int]) -> None:
+        """Boolean and String inputs and outputs of ``unit`` (empty for most units)."""
+        variables = unit.info.variables
+        unit.bool_in_names = list(bool_sources)
+        unit.n_bool_in = len(bool_sources)
+        unit.bool_in_vr = _vrs([variables[n] for n in bool_sources])
+        unit.p_bool_in_vr = ctypes.cast(unit.bool_in_vr, _c_uint_p)
+        unit.bool_in_idx = np.array(list(bool_sources.values()), dtype=np.intp)
+        unit.bool_in_vals = np.zeros(unit.n_bool_in, dtype=np.int32)
+        unit.p_bool_in = _pointer(unit.bool_in_vals, _c_int_p)
+        unit.bool_out_view = self.bools[unit.bool_out_offset:unit.bool_out_offset + unit.n_bool_out]
+        unit.p_bool_out = _pointer(unit.bool_out_view, _c_int_p)
+        unit.p_bool_out_vr = ctypes.cast(unit.bool_out_vr, _c_uint_p)
+        unit.str_in_names = list(str_sources)
+        unit.n_str_in = len(str_sources)
+        unit.str_in_vr = _vrs([variables[n] for n in str_sources])
+        unit.p_str_in_vr = ctypes.cast(unit.str_in_vr, _c_uint_p)
+        unit.str_in_idx = list(str_sources.values())
+        unit.str_in_vals = (ctypes.c_char_p * unit.n_str_in)()
+        unit.str_out_vals = (ctypes.c_char_p * unit.n_str_out)()
+        unit.p_str_out_vr = ctypes.cast(unit.str_out_vr, _c_uint_p)
+        unit.str_logged = None
+        unit.discrete_in = bool(unit.n_bool_in or unit.n_str_in)
+        unit.discrete_out = bool(unit.n_bool_out or unit.n_str_out)
+
+    def _log_layout(self, unit: _Unit, sources: dict, steps: int) -> None:
+        """The unit's log row: Real, Integer/Enumeration and Boolean outputs, then logged inputs."""
+        variables = unit.info.variables
+        names = list(sources)
         logged = [v for (c, v) in self.log_inputs if c == unit.name]
         unit.log_in_pos = np.array([names.index(v) for v in logged if v in names], dtype=np.intp)
-        unit.log_columns = unit.real_out_names + unit.int_out_names + [v for v in logged if v in names]
+        logged = [v for v in logged if v in names]
+        unit.log_columns = unit.real_out_names + unit.int_out_names + unit.bool_out_names + logged
         unit.log_units = ([variables[n].unit or "" for n in unit.real_out_names]
-                          + [""] * unit.n_int_out + [variables[v].unit or "" for v in logged if v in names])
+                          + [""] * (unit.n_int_out + unit.n_bool_out)
+                          + [variables[v].unit or "" for v in logged])
+        unit.log_types = (["Real"] * unit.n_out + [variables[n].type for n in unit.int_out_names]
+                          + ["Boolean"] * unit.n_bool_out + ["Real"] * len(logged))
         unit.log_row = np.zeros(len(unit.log_columns))
-        unit.log_in_row = unit.log_row[unit.n_out + unit.n_int_out:]
+        discrete = unit.n_out + unit.n_int_out
+        unit.bool_log_row = unit.log_row[discrete:discrete + unit.n_bool_out]
+        unit.log_in_row = unit.log_row[discrete + unit.n_bool_out:]
         unit.record = np.zeros((steps + 1, len(unit.log_columns))) if self._record else None
 
     # ------------------------------------------------------------------ set-up values
@@ -524,17 +705,15 @@ class Simulation:
         return values
 
     def _set_value(self, unit: _Unit, variable: str, value: object, when: float) -> None:
+        """Set one parameter, start value or input of ``unit`` by its type (an Enumeration by item
+        value or item name)."""
         v = unit.info.variables[variable]
         vr = [v.value_reference]
+        setter, converted = _SETTERS[v.type], _fmi_value(v, value)
+        if unit.fmi3:
+            setter = {"setReal": "setFloat64", "setInteger": "setInt32"}.get(setter, setter)
         try:
-            if v.type == "Real":
-                unit.slave.setReal(vr, [float(value)])
-            elif v.type in ("Integer", "Enumeration"):
-                unit.slave.setInteger(vr, [int(value)])
-            elif v.type == "Boolean":
-                unit.slave.setBoolean(vr, [bool(value)])
-            else:
-                unit.slave.setString(vr, [str(value)])
+            getattr(unit.slave, setter)(vr, [converted])
         except Exception as exc:
             unit.failed = True
             raise RunError(unit.name, when, f"setting {v.causality} '{variable}' = {value!r} failed: {exc}",
@@ -556,6 +735,7 @@ class Simulation:
             raise SetupError(f"duration {duration} s is not a whole number of steps of {self.step} s")
         self._record = record
         self.stopped = None
+        self.terminated = None
         logger = None
         units: dict[str, _Unit] = {}
         error: str | None = None
@@ -565,10 +745,14 @@ class Simulation:
         try:
             units = self._instantiate()
             self._layout(units, steps)
+            self._string_changes = {n: {"time": [], **{s: [] for s in u.str_out_names}}
+                                    for n, u in units.items() if u.n_str_out}
             if log_path is not None:
                 logger = self._open_logger(log_path, metadata, logger_factory, duration)
-                self._channels = {name: logger.add_channel(name, u.log_columns, u.log_units)
+                self._channels = {name: logger.add_channel(name, u.log_columns, u.log_units, u.log_types)
                                   for name, u in units.items()}
+                self._string_channels = {name: logger.add_string_channel(name, u.str_out_names)
+                                         for name, u in units.items() if u.n_str_out}
             self._initialize(units)
             loop_start = _time.perf_counter()
             done = self._loop(units, steps, logger, progress)
@@ -579,12 +763,13 @@ class Simulation:
         finally:
             self._shutdown(units, error)
             if logger is not None:
-                logger.close(error, stopped=self.stopped)
+                logger.close(error, stopped=self.stopped, terminated=self.terminated)
             self._last_steps = done
         times = self.system.start_time + self.step * np.arange(done + 1)
         result = RunResult(times, {n: u.log_columns for n, u in units.items()},
                            {n: u.record[:done + 1] for n, u in units.items()} if record else {},
-                           None, _time.perf_counter() - wall, done, loop_time, self.stopped)
+                           None, _time.perf_counter() - wall, done, loop_time, self.stopped,
+                           self.terminated, self._string_changes)
         return result
 
     def _open_logger(self, log_path, metadata, logger_factory, duration):
@@ -615,12 +800,13 @@ class Simulation:
     def _initialize(self, units: dict[str, _Unit]) -> None:
         t0 = self.system.start_time
         for name, unit in units.items():
-            try:
-                unit.slave.setupExperiment(startTime=t0)
-            except Exception as exc:
-                unit.failed = True
-                raise RunError(name, t0, f"fmi2SetupExperiment failed: {exc}",
-                               self._fmu_message(name)) from exc
+            if not unit.fmi3:  # FMI 3.0 takes the start time in fmi3EnterInitializationMode
+                try:
+                    unit.slave.setupExperiment(startTime=t0)
+                except Exception as exc:
+                    unit.failed = True
+                    raise RunError(name, t0, f"fmi2SetupExperiment failed: {exc}",
+                                   self._fmu_message(name)) from exc
             for variable, value in self._assignments(name).items():
                 self._set_value(unit, variable, value, t0)
         self._for_each(units, "enterInitializationMode", t0)
@@ -643,22 +829,31 @@ class Simulation:
     def _for_each(self, units: dict[str, _Unit], phase: str, t0: float) -> None:
         for name, unit in units.items():
             try:
-                getattr(unit.slave, phase)()
+                if unit.fmi3 and phase == "enterInitializationMode":
+                    unit.slave.enterInitializationMode(startTime=t0)
+                else:
+                    getattr(unit.slave, phase)()
             except Exception as exc:
                 unit.failed = True
-                raise RunError(name, t0, f"fmi2{phase[0].upper()}{phase[1:]} failed: {exc}",
-                               self._fmu_message(name)) from exc
+                raise RunError(name, t0, f"{unit.function_prefix}{phase[0].upper()}{phase[1:]} failed: "
+                               f"{exc}", self._fmu_message(name)) from exc
 
-    def _fail(self, unit: _Unit, function: str, status: int, t: float) -> None:
+    def _fail(self, unit: _Unit, operation: str, status: int, t: float) -> None:
+        """Raise the RunError of FMI call ``operation`` (``GetReal``, ...) that returned ``status``."""
         unit.failed = True
         label = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
-        raise RunError(unit.name, t, f"{function} returned {label}", self._fmu_message(unit.name))
+        raise RunError(unit.name, t, f"{unit.function(operation)} returned {label}",
+                       self._fmu_message(unit.name))
 
     def _transfer_functions(self):
-        """The two hot-path operations on one unit: gather+set its inputs, get its outputs."""
+        """The two hot-path operations on one unit: gather+set its inputs, get its outputs.
+
+        Reals (and Integers) take one call each per unit; Booleans and Strings are handled by
+        :meth:`_set_discrete` / :meth:`_get_discrete`, only for units that have them."""
         values, ints = self.values, self.ints
         take = np.take
         fail = self._fail
+        set_discrete, get_discrete = self._set_discrete, self._get_discrete
 
         def gather_and_set(u: _Unit, t: float) -> None:
             if u.n_in:
@@ -669,24 +864,57 @@ class Simulation:
                     u.in_vals += u.in_offset
                 status = u.set_real(u.handle, u.p_in_vr, u.n_in, u.p_in)
                 if status > _WARNING:
-                    fail(u, "fmi2SetReal", status, t)
+                    fail(u, "SetReal", status, t)
             if u.n_int_in:
                 take(ints, u.int_in_idx, out=u.int_in_vals)
                 status = u.set_int(u.handle, u.p_int_in_vr, u.n_int_in, u.p_int_in)
                 if status > _WARNING:
-                    fail(u, "fmi2SetInteger", status, t)
+                    fail(u, "SetInteger", status, t)
+            if u.discrete_in:
+                set_discrete(u, t)
 
         def get(u: _Unit, t: float) -> None:
             if u.n_out:
                 status = u.get_real(u.handle, u.p_out_vr, u.n_out, u.p_out)
                 if status > _WARNING:
-                    fail(u, "fmi2GetReal", status, t)
+                    fail(u, "GetReal", status, t)
             if u.n_int_out:
                 status = u.get_int(u.handle, u.p_int_out_vr, u.n_int_out, u.p_int_out)
                 if status > _WARNING:
-                    fail(u, "fmi2GetInteger", status, t)
+                    fail(u, "GetInteger", status, t)
+            if u.discrete_out:
+                get_discrete(u, t)
 
         return gather_and_set, get
+
+    def _set_discrete(self, u: _Unit, t: float) -> None:
+        """Set the connected Boolean and String inputs of ``u`` from their sources."""
+        if u.n_bool_in:
+            np.take(self.bools, u.bool_in_idx, out=u.bool_in_vals)
+            status = u.set_bool(u.handle, u.p_bool_in_vr, u.n_bool_in, u.p_bool_in)
+            if status > _WARNING:
+                self._fail(u, "SetBoolean", status, t)
+        if u.n_str_in:
+            strings, staged = self.strings, u.str_in_vals
+            for i, slot in enumerate(u.str_in_idx):
+                staged[i] = strings[slot]
+            status = u.set_str(u.handle, u.p_str_in_vr, u.n_str_in, staged)
+            if status > _WARNING:
+                self._fail(u, "SetString", status, t)
+
+    def _get_discrete(self, u: _Unit, t: float) -> None:
+        """Get the Boolean and String outputs of ``u`` (Strings copied at once: the FMU owns them)."""
+        if u.n_bool_out:
+            status = u.get_bool(u.handle, u.p_bool_out_vr, u.n_bool_out, u.p_bool_out)
+            if status > _WARNING:
+                self._fail(u, "GetBoolean", status, t)
+            np.not_equal(u.bool_out_view, 0, out=u.bool_out_view, casting="unsafe")  # any true -> 1
+        if u.n_str_out:
+            status = u.get_str(u.handle, u.p_str_out_vr, u.n_str_out, u.str_out_vals)
+            if status > _WARNING:
+                self._fail(u, "GetString", status, t)
+            first = u.str_out_offset
+            self.strings[first:first + u.n_str_out] = [text or b"" for text in u.str_out_vals]
 
     def _propagate(self, units: dict[str, _Unit], t: float) -> None:
         """One Gauss-Seidel sweep of every connection at time ``t`` (no stepping)."""
@@ -718,8 +946,8 @@ class Simulation:
         write = logger.write if logger is not None else None
         record = self._record
         report_every = max(1, steps // 100)
-        fail = self._fail
         stops = self._stop_plan(units)
+        with_strings = [u for u in every if u.n_str_out]
 
         gather_and_set, get = self._transfer_functions()
 
@@ -744,12 +972,16 @@ class Simulation:
                 row[:u.n_out] = u.out_view
                 if u.n_int_out:
                     row[u.n_out:u.n_out + u.n_int_out] = u.int_out_view
+                if u.n_bool_out:
+                    u.bool_log_row[:] = u.bool_out_view
                 if u.log_in_pos.size:
                     take(u.in_vals, u.log_in_pos, out=u.log_in_row)
                 if record:
                     u.record[k] = row
                 if write is not None:
                     write(channels[u.name], t, row)
+            for u in with_strings:
+                self._log_strings(u, t, logger)
             if progress is not None and k % report_every == 0:
                 progress(t, t0 + steps * h)
             if stops and self._stop_reached(stops, t):
@@ -760,17 +992,63 @@ class Simulation:
                 break
             for u in every:
                 status = u.do_step(u.handle, t, h, 1)
-                if status > _WARNING:
-                    self._last_k = k
-                    fail(u, "fmi2DoStep", status, t)
+                if status > _WARNING and self._step_ends_run(u, status, t, h):
+                    if progress is not None:
+                        progress(t, t)
+                    return k
         return steps
+
+    def _step_ends_run(self, u: _Unit, status: int, t: float, h: float) -> bool:
+        """After a doStep worse than warning: True (and :attr:`terminated` says why) when the
+        unit asked to terminate the simulation; raises :class:`RunError` otherwise."""
+        function = u.function("DoStep")
+        if status == _TERMINATE or (status == _DISCARD and not u.fmi3 and self._asks_to_terminate(u)):
+            self.terminated = f"terminated by {u.name} at t = {t:.6g} s"
+            return True
+        if status == _EARLY_RETURN:
+            u.failed = True
+            raise RunError(u.name, t, f"{function} returned early (early return is not supported: the "
+                           "unit was instantiated with earlyReturnAllowed = false)",
+                           self._fmu_message(u.name))
+        if status == _DISCARD:
+            u.failed = True
+            asked = ("fmi3DoStep's terminateSimulation is false" if u.fmi3
+                     else "fmi2GetBooleanStatus(fmi2Terminated) is false")
+            raise RunError(u.name, t, f"{function} returned discard: the FMU discarded the step from "
+                           f"t = {t:.6g} s to {t + h:.6g} s and did not ask to terminate ({asked}); a "
+                           "fixed-step master cannot repeat the step", self._fmu_message(u.name))
+        self._fail(u, "DoStep", status, t)
+        return False
+
+    @staticmethod
+    def _asks_to_terminate(u: _Unit) -> bool:
+        """fmi2GetBooleanStatus(fmi2Terminated) of ``u`` (False when the FMU cannot tell)."""
+        value = ctypes.c_int(0)
+        fmi2_terminated = 3  # fmi2StatusKind
+        status = u.slave._functions["fmi2GetBooleanStatus"](u.handle, fmi2_terminated, ctypes.byref(value))
+        return status <= _WARNING and bool(value.value)
+
+    def _log_strings(self, u: _Unit, t: float, logger) -> None:
+        """Record ``u``'s String outputs at ``t`` when they differ from the last recorded ones."""
+        first = u.str_out_offset
+        current = tuple(self.strings[first:first + u.n_str_out])
+        if current == u.str_logged:
+            return
+        u.str_logged = current
+        texts = [text.decode("utf-8", "replace") for text in current]
+        changes = self._string_changes[u.name]
+        changes["time"].append(t)
+        for name, text in zip(u.str_out_names, texts, strict=True):
+            changes[name].append(text)
+        if logger is not None:
+            logger.write_strings(self._string_channels[u.name], t, texts)
 
     def _stop_plan(self, units: dict[str, _Unit]) -> list[tuple[StopCondition, _Unit, int]]:
         """Per stop condition its unit and the column of its output in the unit's log row."""
         plan = []
         for stop in self.stops:
             unit = units[stop.component]
-            names = unit.real_out_names + unit.int_out_names  # the order of log_row's outputs
+            names = unit.real_out_names + unit.int_out_names + unit.bool_out_names  # log_row's order
             plan.append((stop, unit, names.index(stop.variable)))
         return plan
 

@@ -33,3 +33,23 @@ def c_lag_fmu(tmp_path_factory) -> Path:
     from c_lag_fmu import build_c_lag
 
     return build_c_lag(tmp_path_factory.mktemp("c_fmu"))
+
+
+@pytest.fixture(scope="session")
+def c_vendor_fmu(tmp_path_factory) -> Path:
+    """The vendor-like FMI 2.0 FMU compiled from C: every variable type, asks to stop, logs with varargs."""
+    from c_vendor_fmu import build_c_vendor
+
+    return build_c_vendor(tmp_path_factory.mktemp("c_vendor"))
+
+
+@pytest.fixture()
+def vendor_pair(c_vendor_fmu) -> System:
+    """a -> b, both CVendor: every output type of a drives an input of b (Enumeration also an Integer)."""
+    system = System("vendor_pair")
+    for name in ("a", "b"):
+        system.add_component(Component(name, str(c_vendor_fmu)))
+    system.connections += [Connection("a", "x", "b", "u"), Connection("a", "flag", "b", "b_in"),
+                           Connection("a", "mode", "b", "mode_in"), Connection("a", "mode", "b", "k_in"),
+                           Connection("a", "s_out", "b", "s_in")]
+    return system
