@@ -793,6 +793,11 @@ class Simulation:
                                     "fmpy": fmpy.__version__}),
             "schedule": " ".join(self.schedule.order),
         }
+        # outputs the master cannot read are named in the log, not left out silently
+        not_logged = {n: {v.name: v.unsupported for v in f.unsupported_outputs()}
+                      for n, f in self.fmus.items() if f.unsupported_outputs()}
+        if not_logged:
+            meta["not_logged"] = json.dumps(not_logged, sort_keys=True)
         meta.update({k: str(v) for k, v in (metadata or {}).items()})
         Path(log_path).parent.mkdir(parents=True, exist_ok=True)
         return logger_factory(Path(log_path), meta)

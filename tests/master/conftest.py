@@ -53,3 +53,16 @@ def vendor_pair(c_vendor_fmu) -> System:
                            Connection("a", "mode", "b", "mode_in"), Connection("a", "mode", "b", "k_in"),
                            Connection("a", "s_out", "b", "s_in")]
     return system
+
+
+@pytest.fixture(scope="session")
+def c_fmi3_dir(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("c_fmi3")
+
+
+@pytest.fixture(scope="session")
+def c_fmi3_fmu(c_fmi3_dir) -> Path:
+    """The FMI 3.0 co-simulation FMU compiled from C (Float64, Int32, Boolean, String)."""
+    from c_fmi3_fmu import build_c_fmi3
+
+    return build_c_fmi3(c_fmi3_dir)
