@@ -1,6 +1,6 @@
 """MCAP run log: one channel per unit, one message per communication step.
 
-Encoding (chosen with ``bench/log_encoding.py``, see ``bench/README.md``): every channel uses the
+Encoding (chosen with ``bench/log_encoding.py``, see ``bench/README.md``): every unit channel uses the
 well-known MCAP message encoding ``ros1`` with a ``ros1msg`` schema made only of ``float64`` fields,
 ``time`` first and then one field per logged variable, each commented with its unit::
 
@@ -14,7 +14,12 @@ padding, so a message is exactly ``numpy.float64[time, *values].tobytes()``: no 
 work. Standard tools read it without any project code: Foxglove (ros1 is a native MCAP encoding),
 ``mcap cat --json`` (the CLI decodes ``ros1msg``), and Python through ``mcap-ros1-support``'s
 ``DecoderFactory``. The channel metadata keeps the exact variable names (``names``, JSON list; a
-field name that ROS 1 would refuse is sanitised in the schema only) and ``units`` (JSON list).
+field name that ROS 1 would refuse is sanitised in the schema only), ``units`` (JSON list) and
+``types`` (JSON list of FMI types: Integer, Enumeration and Boolean values are logged as float64
+too; :func:`read_log` gives Enumerations back as int64 and Booleans as bool, Integers as float64).
+String outputs have a channel of their own, ``<unit>/strings`` (encoding ``json``, metadata
+``strings_of``), with a message only where a value changes; :func:`read_log` merges them into the
+unit's frame.
 
 Opening a log: Foxglove -> open local file, then e.g. a Plot panel with the message path
 ``eom.alpha``; ``mcap info run.mcap`` lists channels and counts, ``mcap cat --json --topics eom

@@ -34,6 +34,10 @@ def recorded_inputs(tables: dict, metadata: dict[str, str], system: System, comp
     for connection in system.connections:
         if connection.end_element != component:
             continue
+        end = fmus[component].variables[connection.end_connector]
+        if end.type != "Real":
+            raise ReplayError(f"{source}: input '{component}.{connection.end_connector}' is {end.type}; "
+                              "replay drives Real inputs only")
         frame = tables.get(connection.start_element)
         if frame is None or connection.start_connector not in frame:
             raise ReplayError(f"{source}: no logged '{connection.start_element}.{connection.start_connector}'"

@@ -14,14 +14,26 @@ Per communication point ``t`` (see :mod:`master.ordering` for why this order is 
 5. every unit's log row (Real outputs, Integer outputs as floats, chosen inputs) is written;
 6. every unit steps from ``t`` to ``t + h``.
 
-Integer outputs are read with one ``fmi2GetInteger`` per unit that has them; Integer
-connections are copied the same way through an int32 buffer.  The C functions are called
-directly with prepared ``ctypes`` pointers; the loop allocates nothing per step besides the
-ctypes call frames.
+Integer (and Enumeration) outputs are read with one ``fmi2GetInteger`` per unit that has them;
+Integer connections are copied the same way through an int32 buffer.  Boolean outputs and
+inputs go through an int32 buffer of their own and Strings through a list of byte strings, with
+calls only for the units that have them, so a unit of Reals makes one ``fmi2GetReal`` and one
+``fmi2SetReal`` per step.  The C functions are called directly with prepared ``ctypes``
+pointers; the loop allocates nothing per step besides the ctypes call frames (and, for String
+outputs, the strings copied out of the FMU).
 
-Any status worse than ``fmi2Warning`` stops the run with a :class:`RunError` naming the unit,
-the FMI function, the time and the FMU's last logged messages (captured from the logger
-callback).  The log is closed in every case with everything up to the failure.
+FMI 3.0 units (``fmpy.fmi3.FMU3Slave``) take part in the same buffers: their ``fmi3GetFloat64``,
+``fmi3GetInt32``, ``fmi3GetBoolean`` and ``fmi3GetString`` are wrapped to the FMI 2.0 signatures
+(:func:`_bind_fmi3`); they are instantiated without event mode and without early return.
+
+A unit that asks to stop (``fmi2DoStep`` returns ``fmi2Discard`` and
+``fmi2GetBooleanStatus(fmi2Terminated)`` is true, or ``fmi3DoStep`` sets
+``terminateSimulation``) ends the run at the communication point before that step:
+:attr:`RunResult.terminated` and the log's summary say ``terminated by <unit> at t = ... s``.
+Any other status worse than ``fmi2Warning`` stops the run with a :class:`RunError` naming the
+unit, the FMI function, the time and the FMU's last logged messages (captured from the logger
+callback, printf arguments expanded).  The log is closed in every case with everything up to the
+failure.
 """
 
 from __future__ import annotations
@@ -1110,15 +1122,17 @@ def run_system(system: System | Path | str, duration: float, step: float,
     * ``parameters``: ``{component: {variable: value}}`` applied before initialization
       (after the system's parameter bindings; Real/Integer/Boolean/String by the FMU's type).
     * ``timetables`` / ``events``: see :class:`TimeTable` and :class:`Event`.
-    * ``log_path``: MCAP log (one channel per unit: Real outputs, Integer outputs as floats,
-      the inputs named in ``log_inputs`` as ``"component.variable"``); ``metadata`` is added to
+    * ``log_path``: MCAP log (one channel per unit: Real outputs, Integer, Enumeration and
+      Boolean outputs as floats, the inputs named in ``log_inputs`` as ``"component.variable"``;
+      String outputs on a ``<unit>/strings`` channel where they change); ``metadata`` is added to
       the log's metadata record.
     * ``seed``: set into every component's Integer parameter ``seed`` (overrides bindings).
     * ``use``: :class:`Swap` s (or ``{component: fmu_path}``) replacing components' FMUs.
     * ``stops``: :class:`StopCondition` s; the run ends (logged, ``RunResult.stopped`` says why)
       at the first communication point where one holds.
 
-    Returns a :class:`RunResult`; raises :class:`RunError` when an FMU fails (log closed first),
+    Returns a :class:`RunResult` (``terminated`` set when a unit asked to end the simulation);
+    raises :class:`RunError` when an FMU fails (log closed first),
     :class:`master.checks.SystemCheckError`, :class:`master.ordering.AlgebraicLoopError` or
     :class:`SetupError` before the run when the request does not fit.
     """

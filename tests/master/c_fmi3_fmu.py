@@ -46,6 +46,12 @@ typedef struct {
 
 static void update(Step3 *m) { m->on = m->y > m->limit; m->echo = m->k_in + 100.0 * m->b_in; }
 
+static void defaults(Step3 *m) {  /* every variable at its start value, as after instantiation */
+    m->time = m->u = m->y = m->echo = 0.0; m->n = m->k_in = 0; m->on = m->b_in = false;
+    m->gain = 2.0; m->limit = 1.0; m->stop_time = 1e9; m->early_time = 1e9; m->fail_time = 1e9;
+    strcpy(m->label, "none");
+}
+
 const char* fmi3GetVersion(void) { return fmi3Version; }
 fmi3Status fmi3SetDebugLogging(fmi3Instance c, fmi3Boolean on, size_t n, const fmi3String cat[]) { return fmi3OK; }
 
@@ -57,8 +63,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String token, fmi3
     Step3 *m = (Step3 *) calloc(1, sizeof(Step3));
     strncpy(m->name, name, sizeof(m->name) - 1);
     m->env = env; m->log = log;
-    m->gain = 2.0; m->limit = 1.0; m->stop_time = 1e9; m->early_time = 1e9; m->fail_time = 1e9;
-    strcpy(m->label, "none");
+    defaults(m);
     return m;
 }
 void fmi3FreeInstance(fmi3Instance c) { free(c); }
@@ -67,7 +72,7 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean td, fmi3Float
 }
 fmi3Status fmi3ExitInitializationMode(fmi3Instance c) { update((Step3 *) c); return fmi3OK; }
 fmi3Status fmi3Terminate(fmi3Instance c) { return fmi3OK; }
-fmi3Status fmi3Reset(fmi3Instance c) { return fmi3OK; }
+fmi3Status fmi3Reset(fmi3Instance c) { defaults((Step3 *) c); return fmi3OK; }
 
 static double *real_of(Step3 *m, fmi3ValueReference vr) {
     switch (vr) {

@@ -59,6 +59,17 @@ static void update(Vendor *m, double t) {
     copy_text(m->s_out, m->b_in ? m->label : m->s_in);
 }
 
+static void defaults(Vendor *m) {  /* every variable at its start value, as after fmi2Instantiate */
+    const fmi2CallbackFunctions *cb = m->cb;
+    char name[128];
+    memcpy(name, m->name, sizeof(name));
+    memset(m, 0, sizeof(Vendor));
+    m->cb = cb;
+    memcpy(m->name, name, sizeof(name));
+    m->threshold = 0.5; m->stop_time = 1e9; m->fail_time = 1e9; m->terminate_at_stop = 1; m->mode_in = 1;
+    copy_text(m->label, "none");
+}
+
 const char* fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 const char* fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cat[]) { return fmi2OK; }
@@ -69,8 +80,7 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
     Vendor *m = (Vendor *) calloc(1, sizeof(Vendor));
     m->cb = cb;
     strncpy(m->name, name, sizeof(m->name) - 1);
-    m->threshold = 0.5; m->stop_time = 1e9; m->fail_time = 1e9; m->terminate_at_stop = 1; m->mode_in = 1;
-    copy_text(m->label, "none");
+    defaults(m);
     return m;
 }
 void fmi2FreeInstance(fmi2Component c) { free(c); }
@@ -83,7 +93,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     return fmi2OK;
 }
 fmi2Status fmi2Terminate(fmi2Component c) { return fmi2OK; }
-fmi2Status fmi2Reset(fmi2Component c) { return fmi2OK; }
+fmi2Status fmi2Reset(fmi2Component c) { defaults((Vendor *) c); return fmi2OK; }
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
     Vendor *m = c;

@@ -116,3 +116,15 @@ def test_unsupported_fmi3_features_are_named_with_unit_and_variable(c_fmi3_dir, 
             "(", r"\(").replace(")", r"\)")) as caught:
         Simulation(system, STEP)
     assert "library" not in str(caught.value)
+
+
+def test_pooled_fmi3_instance_is_reset_and_gives_the_same_run(c_vendor_fmu, c_fmi3_fmu):
+    from master.instances import InstancePool
+
+    with InstancePool() as pool:
+        simulation = Simulation(_mixed(c_vendor_fmu, c_fmi3_fmu), STEP, PARAMETERS, instance_pool=pool)
+        first = simulation.run(1.0)
+        second = simulation.run(1.0)
+        assert simulation.reused == ["a", "s3", "b"] and len(pool) == 3
+    for unit in first.data:
+        np.testing.assert_array_equal(second.data[unit], first.data[unit])

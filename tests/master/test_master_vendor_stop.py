@@ -68,3 +68,12 @@ def test_fmpy_wrapping_its_own_logger_later_does_not_touch_ours(c_vendor_fmu, tm
     simulate_fmu(str(c_vendor_fmu), stop_time=0.2, output_interval=STEP, fmi_type="CoSimulation",
                  logger=lambda *args: None)
     test_vendor_log_message_arguments_are_expanded_in_the_error(c_vendor_fmu)
+
+
+def test_replay_of_a_unit_with_discrete_inputs_says_which_input(vendor_pair, tmp_path):
+    from master.replay import ReplayError, replay
+
+    log = tmp_path / "pair.mcap"
+    run_system(vendor_pair, 0.3, STEP, log_path=log)
+    with pytest.raises(ReplayError, match=r"input 'b.b_in' is Boolean; replay drives Real inputs only"):
+        replay(log, "b", tmp_path / "replay.mcap", system=vendor_pair)

@@ -109,3 +109,20 @@ def test_units_without_discrete_variables_keep_the_real_fast_path(chain):
         assert not any(u.discrete_in or u.discrete_out for u in units.values())
     finally:
         simulation._shutdown(units, None)
+
+
+def test_log_with_string_channels_is_read_by_the_mcap_package(vendor_pair, tmp_path):
+    import json
+
+    from mcap.reader import make_reader
+
+    log = tmp_path / "vendor.mcap"
+    run_system(vendor_pair, 1.0, STEP, parameters=PARAMETERS, log_path=log)
+    with open(log, "rb") as stream:
+        reader = make_reader(stream)
+        topics = {c.topic: c for c in reader.get_summary().channels.values()}
+        strings = [json.loads(m.data) for _, c, m in reader.iter_messages(topics=["b/strings"])]
+    assert set(topics) == {"a", "b", "a/strings", "b/strings"}
+    assert json.loads(topics["a"].metadata["types"]) == ["Real", "Real", "Integer", "Enumeration", "Boolean"]
+    assert [s["s_out"] for s in strings] == ["alpha", "beta"]  # written only where the value changes
+    assert strings[1]["time"] == pytest.approx(0.4)  # b sees a's flag (raised at 0.3) one step later
