@@ -477,6 +477,9 @@ class Simulation:
             elif v.causality not in causalities:
                 problems.append(f"{component}: '{variable}' is {_a(v.causality)}; {what} needs "
                                 f"{' or '.join(causalities)}")
+            elif v.unsupported:
+                problems.append(f"{component}: '{variable}' cannot be used ({what}): {v.unsupported}")
+                return None
             return v
 
         for table in self.timetables:
@@ -489,7 +492,10 @@ class Simulation:
                 problems.append(f"{event.component}: event at t={event.time:g} sets '{v.name}', a "
                                 f"{v.variability} parameter (only tunable parameters can change in a run)")
         for component, variable in self.log_inputs:
-            need(component, variable, ("input",), "logged input")
+            v = need(component, variable, ("input",), "logged input")
+            if v is not None and v.causality == "input" and v.type != "Real":
+                problems.append(f"{component}: logged input '{variable}' is {v.type}; only Real inputs are "
+                                "logged (a connected one's source output is in its unit's channel)")
         for stop in self.stops:
             v = need(stop.component, stop.variable, ("output",), f"stop condition '{stop.reason}'")
             if v is not None and v.causality == "output" and (

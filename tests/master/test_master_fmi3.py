@@ -11,7 +11,7 @@ from c_fmi3_fmu import build_c_fmi3
 from master.checks import SystemCheckError
 from master.interface import read_interface
 from master.logging import read_log, read_metadata
-from master.runner import RunError, Simulation, run_system
+from master.runner import RunError, SetupError, Simulation, StopCondition, run_system
 from master.ssp import Component, Connection, System
 
 STEP = 0.1
@@ -128,3 +128,10 @@ def test_pooled_fmi3_instance_is_reset_and_gives_the_same_run(c_vendor_fmu, c_fm
         assert simulation.reused == ["a", "s3", "b"] and len(pool) == 3
     for unit in first.data:
         np.testing.assert_array_equal(second.data[unit], first.data[unit])
+
+
+def test_unsupported_fmi3_output_in_a_stop_condition_is_named(c_fmi3_dir):
+    system = _alone(build_c_fmi3(c_fmi3_dir, ("float32",)))
+    with pytest.raises(SetupError, match=r"s3: 'f32' cannot be used \(stop condition 'high'\): FMI 3.0 type "
+                                         r"Float32 is not supported"):
+        Simulation(system, STEP, stops=[StopCondition("s3", "f32", above=1.0, reason="high")])

@@ -126,3 +126,10 @@ def test_log_with_string_channels_is_read_by_the_mcap_package(vendor_pair, tmp_p
     assert json.loads(topics["a"].metadata["types"]) == ["Real", "Real", "Integer", "Enumeration", "Boolean"]
     assert [s["s_out"] for s in strings] == ["alpha", "beta"]  # written only where the value changes
     assert strings[1]["time"] == pytest.approx(0.4)  # b sees a's flag (raised at 0.3) one step later
+
+
+def test_logging_a_discrete_input_is_refused_not_dropped(vendor_pair):
+    from master.runner import SetupError
+
+    with pytest.raises(SetupError, match=r"b: logged input 'b_in' is Boolean; only Real inputs are logged"):
+        Simulation(vendor_pair, STEP, log_inputs=["b.b_in", "b.u"])
