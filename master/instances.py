@@ -27,7 +27,8 @@ from master.interface import FmuInterface
 
 #: instance name -> the message store of the simulation that owns it (see fmu_callbacks).
 LOG_SINKS: dict[str, dict[str, deque]] = {}
-_CALLBACKS: list = []
+#: expand_arguments -> (fmi2CallbackFunctions, ctypes logger, Python logger, proxy) of fmu_callbacks
+_CALLBACKS: dict[bool, tuple] = {}
 _EXTRACTED: dict[tuple[Path, int, int], str] = {}
 _EXTRACT_ROOT: list[Path] = []
 
@@ -38,18 +39,20 @@ def _store(name: str, status: int, text: str) -> None:
         sink.setdefault(name, deque(maxlen=20)).append((status, text))
 
 
-def fmu_callbacks():
-    """The one fmi2CallbackFunctions of the process (kept alive for good: FMUs keep its address).
+def fmu_callbacks(expand_arguments: bool = True):
+    """The fmi2CallbackFunctions of the process (two: with and without ``expand_arguments``; kept
+    alive for good: FMUs keep their address).
 
-    Its logger stores each message under the instance name in the message store of the
+    Their logger stores each message under the instance name in the message store of the
     simulation that instantiated it (:data:`LOG_SINKS`), so errors can quote the FMU's own words.
-    The logger FMUs call is fmpy's native proxy (``fmpy/logging``), which expands the printf
-    arguments (``"%s: value %g"`` and its varargs) with ``vsnprintf`` before calling ours: see
-    :func:`_private_logger_proxy`. Where fmpy ships no proxy for the platform, a message arrives
-    as its format string.
+    With ``expand_arguments`` the logger FMUs call is fmpy's native proxy (``fmpy/logging``),
+    which expands the printf arguments (``"%s: value %g"`` and its varargs) with ``vsnprintf``
+    before calling ours (see :func:`_private_logger_proxy`); where fmpy ships no proxy for the
+    platform, a message arrives as its format string. Without, the message is taken as it comes:
+    for FMUs that pass their text as the format string (pythonfmu), whose '%' must stay a '%'.
     """
-    if _CALLBACKS:
-        return _CALLBACKS[0]
+    if expand_arguments in _CALLBACKS:
+        return _CALLBACKS[expand_arguments][0]
     from fmpy.fmi2 import defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
     def on_log(env, instance, status, category, message) -> None:
@@ -57,13 +60,14 @@ def fmu_callbacks():
         _store(name, status, message.decode("utf-8", "replace") if message else "")
 
     callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(on_log)
+    logger = fmi2CallbackLoggerTYPE(on_log)
+    callbacks.logger = logger
     callbacks.allocateMemory = defaultCallbacks.allocateMemory
     callbacks.freeMemory = defaultCallbacks.freeMemory
-    proxy = _private_logger_proxy()
-    if proxy is not None:
+    proxy = _private_logger_proxy() if expand_arguments else None
+    if proxy is not None:  # callbacks.logger becomes the proxy, which calls ``logger``
         proxy(ctypes.byref(callbacks))
-    _CALLBACKS.extend([callbacks, on_log, proxy])
+    _CALLBACKS[expand_arguments] = (callbacks, logger, on_log, proxy)
     return callbacks
 
 
@@ -137,7 +141,8 @@ def new_instance(name: str, info: FmuInterface, logging_on: bool = True):
 
     slave = FMU2Slave(guid=info.guid, unzipDirectory=extract_once(info.path),
                       modelIdentifier=info.model_identifier, instanceName=name)
-    slave.instantiate(callbacks=fmu_callbacks(), loggingOn=logging_on)
+    pythonfmu = info.generation_tool.startswith("PythonFMU")
+    slave.instantiate(callbacks=fmu_callbacks(expand_arguments=not pythonfmu), loggingOn=logging_on)
     return slave
 
 

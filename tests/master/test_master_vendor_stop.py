@@ -77,3 +77,30 @@ def test_replay_of_a_unit_with_discrete_inputs_says_which_input(vendor_pair, tmp
     run_system(vendor_pair, 0.3, STEP, log_path=log)
     with pytest.raises(ReplayError, match=r"input 'b.b_in' is Boolean; replay drives Real inputs only"):
         replay(log, "b", tmp_path / "replay.mcap", system=vendor_pair)
+
+
+PERCENT_UNIT = """
+class Tpercent(UnitSlave):
+    unit_name = "tpercent"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.add_output("y", 0.0, "m")
+
+    def do_step(self, current_time, step_size):
+        if current_time >= 0.2 - 1e-12:
+            self.fail("load at 100% of %s %d %n")
+        return True
+"""
+
+
+def test_pythonfmu_messages_keep_their_percent_signs(tmp_path):
+    """pythonfmu passes its text as the logger's format string: it must not be expanded."""
+    from master_test_units import build_test_unit
+
+    fmu = build_test_unit("tpercent", tmp_path, tmp_path / "build", PERCENT_UNIT)
+    system = System("percent")
+    system.add_component(Component("p", str(fmu)))
+    with pytest.raises(RunError) as caught:
+        run_system(system, 1.0, STEP)
+    assert "load at 100% of %s %d %n" in caught.value.fmu_message
