@@ -8,7 +8,7 @@ import pytest
 from master.checks import SystemCheckError
 from master.logging import read_log, read_metadata
 from master.runner import Simulation, StopCondition, run_system
-from master.ssp import Component, Connection, ParameterBinding, ParameterValue, System
+from master.ssp import Component, Connection, ParameterBinding, ParameterValue, System, read_ssd, write_ssd
 
 STEP = 0.1
 PARAMETERS = {"a": {"threshold": 0.25, "b_in": True, "label": "alpha"},
@@ -51,15 +51,19 @@ def test_log_gives_every_type_back_with_its_dtype(vendor_pair, tmp_path):
     assert read_metadata(log)["status"] == "completed"
 
 
-def test_enumeration_by_item_name_and_string_from_ssd_binding(c_vendor_fmu):
+def test_enumeration_by_item_name_and_string_from_ssd_binding(c_vendor_fmu, tmp_path):
     system = System("one")
     binding = ParameterBinding([ParameterValue("label", "String", "from the ssd"),
-                                ParameterValue("b_in", "Boolean", True)])
+                                ParameterValue("b_in", "Boolean", True),
+                                ParameterValue("mode_in", "Integer", 2)])
     system.add_component(Component("a", str(c_vendor_fmu), bindings=[binding]))
-    result = run_system(system, 0.2, STEP, parameters={"a": {"mode_in": "cruise", "k_in": 4}})
-    # echo = k_in + 10 mode_in + 100 b_in with cruise = 3
+    ssd = read_ssd(write_ssd(system, tmp_path / "one.ssd"))  # through the file: ssv:String, ssv:Boolean, ...
+    bound = run_system(ssd, 0.2, STEP)
+    np.testing.assert_array_equal(bound.series("a", "echo")[1:], [120.0, 120.0])  # 10 x climb (2) + 100 b_in
+    assert bound.string_series("a", "s_out")[-1] == "from the ssd"
+    # the run's parameters override the binding; an Enumeration by item name (cruise = 3)
+    result = run_system(ssd, 0.2, STEP, parameters={"a": {"mode_in": "cruise", "k_in": 4}})
     np.testing.assert_array_equal(result.series("a", "echo")[1:], [134.0, 134.0])
-    assert result.string_series("a", "s_out")[-1] == "from the ssd"
 
 
 def test_stop_condition_on_a_boolean_output(vendor_pair):
