@@ -129,21 +129,37 @@ def new_instance(name: str, info: FmuInterface, logging_on: bool = True):
     """A freshly instantiated fmpy ``FMU2Slave`` (``FMU3Slave`` for FMI 3.0) of ``info``'s FMU
     named ``name`` (raises on failure). An FMI 3.0 instance runs without event mode and without
     early return."""
+    unzipped = extract_once(info.path)
+    _check_binary(info, Path(unzipped))
     if info.fmi_version == "3.0":
         from fmpy.fmi3 import FMU3Slave
 
-        slave = FMU3Slave(guid=info.guid, unzipDirectory=extract_once(info.path),
+        slave = FMU3Slave(guid=info.guid, unzipDirectory=unzipped,
                           modelIdentifier=info.model_identifier, instanceName=name)
         slave.instantiate(loggingOn=logging_on, eventModeUsed=False, earlyReturnAllowed=False,
                           logMessage=_fmi3_logger(name))
         return slave
     from fmpy.fmi2 import FMU2Slave
 
-    slave = FMU2Slave(guid=info.guid, unzipDirectory=extract_once(info.path),
+    slave = FMU2Slave(guid=info.guid, unzipDirectory=unzipped,
                       modelIdentifier=info.model_identifier, instanceName=name)
     pythonfmu = info.generation_tool.startswith("PythonFMU")
     slave.instantiate(callbacks=fmu_callbacks(expand_arguments=not pythonfmu), loggingOn=logging_on)
     return slave
+
+
+def _check_binary(info: FmuInterface, unzipped: Path) -> None:
+    """Raise a clear error when the FMU has no binary for this platform (FMI 2.0 ``linux64``,
+    FMI 3.0 ``x86_64-linux`` style folder names), naming the platforms it has."""
+    import fmpy
+
+    platform = fmpy.platform_tuple if info.fmi_version == "3.0" else fmpy.platform
+    library = unzipped / "binaries" / platform / f"{info.model_identifier}{fmpy.sharedLibraryExtension}"
+    if not library.is_file():
+        found = sorted(p.name for p in (unzipped / "binaries").glob("*") if p.is_dir())
+        raise RuntimeError(f"{info.path.name} (FMI {info.fmi_version}) has no binary for platform "
+                           f"{platform} (binaries/{platform}/{library.name}); it has: "
+                           f"{', '.join(found) or 'no binaries'}")
 
 
 def free_instance(slave, info: FmuInterface, failed: bool) -> None:

@@ -267,7 +267,7 @@ class _Unit:
         self.slave = slave
         self.handle = slave.component
         self.fmi3 = fmu_interface.fmi_version == "3.0"
-        self.function_prefix = "fmi3" if self.fmi3 else "fmi2"
+        self.function_prefix = _prefix(fmu_interface)
         (_bind_fmi3 if self.fmi3 else _bind_fmi2)(self, functions)
         real_out = fmu_interface.outputs("Real")
         int_out = fmu_interface.outputs("Integer") + fmu_interface.outputs("Enumeration")
@@ -307,6 +307,11 @@ class _Unit:
 _TERMINATE = 16
 _EARLY_RETURN = 17
 _DISCARD = 2
+
+
+def _prefix(info: FmuInterface) -> str:
+    """``fmi2`` or ``fmi3``: the prefix of the FMI functions of ``info``'s FMU."""
+    return "fmi3" if info.fmi_version == "3.0" else "fmi2"
 
 
 def _vrs(variables) -> ctypes.Array:
@@ -532,13 +537,15 @@ class Simulation:
             try:
                 slave.reset()
             except Exception as exc:  # the instance is leaked: its state is unknown
-                raise RunError(name, t0, f"fmi2Reset failed: {exc}", self._fmu_message(name)) from exc
+                raise RunError(name, t0, f"{_prefix(info)}Reset failed: {exc}",
+                               self._fmu_message(name)) from exc
             self.reused.append(name)
             return slave
         try:
             slave = new_instance(name, info)
         except Exception as exc:
-            raise RunError(name, t0, f"fmi2Instantiate failed: {exc}", self._fmu_message(name)) from exc
+            function = "fmi3InstantiateCoSimulation" if info.fmi_version == "3.0" else "fmi2Instantiate"
+            raise RunError(name, t0, f"{function} failed: {exc}", self._fmu_message(name)) from exc
         self.fresh.append(name)
         return slave
 
@@ -1103,13 +1110,13 @@ class Simulation:
                     unit.slave.terminate()
             except Exception as exc:  # noqa: BLE001 - report, keep freeing the others
                 unit.failed = True
-                problems.append(f"{name}: fmi2Terminate failed: {exc}")
+                problems.append(f"{name}: {unit.function_prefix}Terminate failed: {exc}")
             if not unit.failed and pool is not None and pool.park(name, unit.info, unit.slave):
                 continue
             try:
                 free_instance(unit.slave, unit.info, unit.failed)
             except Exception as exc:  # noqa: BLE001
-                problems.append(f"{name}: fmi2FreeInstance failed: {exc}")
+                problems.append(f"{name}: {unit.function_prefix}FreeInstance failed: {exc}")
         if problems and error is None:
             raise RunError(problems[0].split(":")[0], math.nan, "; ".join(problems))
 

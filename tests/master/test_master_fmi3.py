@@ -135,3 +135,17 @@ def test_unsupported_fmi3_output_in_a_stop_condition_is_named(c_fmi3_dir):
     with pytest.raises(SetupError, match=r"s3: 'f32' cannot be used \(stop condition 'high'\): FMI 3.0 type "
                                          r"Float32 is not supported"):
         Simulation(system, STEP, stops=[StopCondition("s3", "f32", above=1.0, reason="high")])
+
+
+def test_fmu_without_a_binary_for_this_platform_says_which_it_has(c_fmi3_fmu, tmp_path):
+    import zipfile
+
+    windows_only = tmp_path / "CStep3.fmu"
+    with zipfile.ZipFile(c_fmi3_fmu) as source, zipfile.ZipFile(windows_only, "w") as target:
+        for item in source.infolist():
+            name = item.filename.replace("x86_64-linux/CStep3.so", "x86_64-windows/CStep3.dll")
+            target.writestr(name, source.read(item))
+    with pytest.raises(RunError, match=r"unit 's3' failed at t=0 s: fmi3InstantiateCoSimulation failed: "
+                                       r"CStep3.fmu \(FMI 3.0\) has no binary for platform x86_64-linux .*; "
+                                       r"it has: x86_64-windows"):
+        run_system(_alone(windows_only), 0.1, STEP)
