@@ -84,6 +84,10 @@ class ReportError(RuntimeError):
     """A report cannot be written; the message names the file or the missing piece."""
 
 
+class NoAircraftStateError(ReportError):
+    """The log holds no aircraft state (an ``eom`` channel): it is a log, but not of a flight."""
+
+
 # -- HTML helpers ------------------------------------------------------------------------------
 def _esc(value: object) -> str:
     return html.escape(str(value), quote=True)
@@ -413,7 +417,7 @@ def write_run_report(log_path: Path | str, out_path: Path | str, *, figure_dir: 
     tables = read_log(log_path)
     metadata = read_metadata(log_path)
     if "eom" not in tables or tables["eom"].empty:
-        raise ReportError(f"run log {log_path}: no 'eom' channel with samples "
+        raise NoAircraftStateError(f"run log {log_path}: no 'eom' channel with samples "
                           f"(channels: {', '.join(sorted(tables)) or 'none'})")
     flight = Flight.from_log(tables)
     title = str(metadata.get("scenario") or log_path.stem)
@@ -576,6 +580,21 @@ def find_results_table(folder: Path) -> Path:
 
 
 # -- exports and command line ------------------------------------------------------------------
+def _run_report_and_exports(log_path: Path, args: argparse.Namespace) -> list[Path]:
+    """The exports of any log, then its flight report; a log of no flight (no aircraft state) is
+    exported only, with a note, when exports were asked for."""
+    written = export_run(log_path, args.csv, args.parquet)
+    try:
+        page = write_run_report(log_path, args.out or log_path.with_suffix(".html"), figure_dir=args.figures,
+                                mda=args.mda)
+    except NoAircraftStateError as exc:
+        if not written:
+            raise
+        print(f"upset report: {exc}: no flight report, the channels are exported", file=sys.stderr)
+        return written
+    return [page, *written]
+
+
 def export_run(log_path: Path | str, csv_dir: Path | str | None = None,
                parquet_dir: Path | str | None = None) -> list[Path]:
     """One CSV and/or Parquet file per unit channel of a run log (``master.logging`` exports)."""
@@ -631,9 +650,7 @@ def report_main(argv: Sequence[str] | None = None) -> int:
             if args.csv or args.parquet:
                 written += _export_results(results, args.csv, args.parquet)
         else:
-            out = args.out or target.with_suffix(".html")
-            written = [write_run_report(target, out, figure_dir=args.figures, mda=args.mda)]
-            written += export_run(target, args.csv, args.parquet)
+            written = _run_report_and_exports(target, args)
     except (ReportError, OSError, ValueError) as exc:
         print(f"upset report: {exc}", file=sys.stderr)
         return 1

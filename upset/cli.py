@@ -120,8 +120,9 @@ def _cmd_run(args) -> int:
     if info.get("trim"):
         print("trim    " + ", ".join(f"{k} {v}" for k, v in info["trim"].items()))
     print(f"log     {log_path}  ({info['steps']} steps in {info['wall_time']:.1f} s)")
-    if info.get("stopped"):
-        print(f"stopped {info['stopped']}")
+    for key in ("stopped", "terminated"):
+        if info.get(key):
+            print(f"{key:<7} {info[key]}")
     from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
 
     return report_scenario_run(log_path, out, write_report=not args.no_report)
@@ -202,9 +203,9 @@ def _cmd_sim(args) -> int:
                         metadata={"system_file": str(args.system)}, progress=progress_printer(),
                         **_start_option(args.start))
     print(f"log     {log_path}  ({result.steps} steps in {result.wall_time:.1f} s)")
-    status = getattr(result, "status", None)
-    if status:
-        print(f"status  {status}")
+    for ended in (result.stopped, result.terminated):
+        if ended:
+            print(f"ended   {ended}")
     return 0
 
 

@@ -3,8 +3,9 @@
 SI units: ``peak_alpha`` and ``max_bank`` in rad, ``nz_min`` / ``nz_max`` in g, ``altitude_lost``
 in m, ``upset_onset`` / ``recovery_time`` / ``sim_end_time`` in s, ``recovered`` and
 ``loss_of_control`` booleans, ``qlc_count`` the number of QLC envelopes exceeded,
-``mda_limiting_fraction`` the fraction of steps with the MDA limiter active, ``stopped`` the
-scenario's stop condition that ended the run early (e.g. ``"ground impact: ..."``). The table adds
+``mda_limiting_fraction`` the fraction of steps with the MDA limiter active, ``stopped`` what
+ended the run early: the scenario's stop condition (e.g. ``"ground impact: ..."``) or a unit that
+asked to terminate (``"terminated by <unit> at t = ... s"``). The table adds
 ``success``: recovered, or never upset, and not stopped early.
 """
 
@@ -83,5 +84,6 @@ def log_metrics(log_path: Path | str) -> dict[str, object]:
         "loss_of_control": bool(qlc.loss_of_control),
         "mda_limiting_fraction": float(limiting.mean()) if limiting.size else 0.0,
         "sim_end_time": float(flight.time[-1]),
-        "stopped": meta.get("stopped") or None,  # the [[stop]] that ended the run, e.g. ground impact
+        # what ended the run early: a [[stop]] (e.g. ground impact) or a unit that asked to terminate
+        "stopped": meta.get("stopped") or meta.get("terminated") or None,
     }

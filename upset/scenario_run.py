@@ -206,6 +206,7 @@ def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = Non
     meta.update(metadata or {})
     result = simulation.run(scenario.duration, Path(log_path), meta, record=False, progress=progress)
     return {"wall_time": result.wall_time, "steps": result.steps, "stopped": result.stopped,
+            "terminated": result.terminated,
             "reused_fmus": len(simulation.reused), "fresh_fmus": simulation.fresh,
             "simulation": type(simulation).__name__, "trim": trimmed}
 
