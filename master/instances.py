@@ -11,12 +11,20 @@ pythonfmu's reset builds a fresh Python slave object, so no state leaks from one
 ``tests/system/test_trim_b747.py`` identical trims).
 
 A unit that failed is neither parked nor, for pythonfmu FMUs, freed (see :func:`free_instance`).
+
+At interpreter exit :func:`release_fmu_library_states` empties pythonfmu's process-wide interpreter
+state in every FMU library of the process (ours and any other host's, e.g. libcosim's) before the
+C++ static destructors run: pythonfmu 0.7 otherwise releases that state twice at exit (its static
+``shared_ptr`` destructor, then its library destructor ``onLibraryUnload`` on the destroyed
+object), a write into freed heap that glibc reports as ``free(): corrupted unsorted chunks``.
 """
 
 from __future__ import annotations
 
 import atexit
 import contextlib
+import ctypes
+import os
 import shutil
 import tempfile
 from collections import deque
@@ -29,6 +37,10 @@ LOG_SINKS: dict[str, dict[str, deque]] = {}
 _CALLBACKS: list = []
 _EXTRACTED: dict[tuple[Path, int, int], str] = {}
 _EXTRACT_ROOT: list[Path] = []
+#: shared-library files of the FMUs this process instantiated (for the exit-time release)
+_LIBRARIES: set[str] = set()
+#: pythonfmu 0.7's exported function that drops its library's process-wide interpreter state
+PYTHONFMU_STATE_RELEASE = "finalizePythonInterpreter"
 
 
 def fmu_callbacks():
@@ -82,8 +94,53 @@ def new_instance(name: str, info: FmuInterface, logging_on: bool = True):
 
     slave = FMU2Slave(guid=info.guid, unzipDirectory=extract_once(info.path),
                       modelIdentifier=info.model_identifier, instanceName=name)
+    _LIBRARIES.add(slave.dll._name)
     slave.instantiate(callbacks=fmu_callbacks(), loggingOn=logging_on)
     return slave
+
+
+def loaded_fmu_libraries() -> list[str]:
+    """Every FMU binary mapped in this process (``.../binaries/<platform>/<id>.so``, whoever loaded
+    it), read from ``/proc/self/maps``; elsewhere only the libraries this master loaded."""
+    found = set(_LIBRARIES)
+    with contextlib.suppress(OSError), open("/proc/self/maps", encoding="utf-8", errors="replace") as maps:
+        for line in maps:
+            name = _mapped_path(line)
+            if name.endswith(".so") and Path(name).parent.parent.name == "binaries":
+                found.add(name)
+    return sorted(found)
+
+
+def _mapped_path(maps_line: str) -> str:
+    """The file of one ``/proc/self/maps`` line ('' for anonymous mappings), without ' (deleted)'."""
+    start = maps_line.find("/")
+    name = maps_line[start:].rstrip("\n") if start >= 0 else ""
+    return name.removesuffix(" (deleted)")
+
+
+def release_fmu_library_states() -> int:
+    """Call pythonfmu's :data:`PYTHONFMU_STATE_RELEASE` in every loaded FMU library that exports it.
+
+    Run at interpreter exit (registered below). It drops the library's own reference to its
+    interpreter state (live instances keep theirs), so the C++ static destructor and the library
+    destructor that both release it at process exit find it empty. Returns how many libraries
+    were released; a library no longer loaded is skipped.
+    """
+    released = 0
+    for path in loaded_fmu_libraries():
+        try:
+            library = ctypes.CDLL(path, mode=os.RTLD_NOLOAD | os.RTLD_LAZY)
+            release = getattr(library, PYTHONFMU_STATE_RELEASE)
+        except (OSError, AttributeError):  # unloaded since, or not a pythonfmu binary
+            continue
+        release.restype = None
+        release.argtypes = []
+        release()
+        released += 1
+    return released
+
+
+atexit.register(release_fmu_library_states)
 
 
 def free_instance(slave, info: FmuInterface, failed: bool) -> None:
