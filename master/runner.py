@@ -45,7 +45,7 @@ from master.checks import CheckReport, SystemCheckError, _a, check_system, check
 from master.instances import LOG_SINKS, InstancePool, free_instance, new_instance
 from master.interface import FmuInterface, read_interface
 from master.ordering import Schedule, schedule
-from master.ssp import Component, Connection, ParameterBinding, ParameterValue, System
+from master.ssp import Component, Connection, ParameterBinding, System, convert_parameter_units
 
 _STATUS = ["ok", "warning", "discard", "error", "fatal", "pending"]
 #: Connection sweeps in initialization mode before fmi2ExitInitializationMode: at least the first,
@@ -155,8 +155,8 @@ def apply_swaps(system: System, swaps: Iterable[Swap]) -> System:
             components[name] = c
             continue
         connectors = [replace(k, name=s.rename(k.name)) for k in c.connectors]
-        bindings = [ParameterBinding([ParameterValue(s.rename(v.name[len(b.prefix):]), v.type, v.value)
-                                      for v in b.values], None, "", b.name) for b in c.bindings]
+        bindings = [ParameterBinding([replace(v, name=s.rename(v.name[len(b.prefix):])) for v in b.values],
+                                     None, "", b.name, b.units) for b in c.bindings]
         components[name] = Component(name, str(Path(s.fmu).resolve()), connectors, bindings, c.type)
 
     def end(element: str, connector: str) -> str:
@@ -272,12 +272,12 @@ class Simulation:
                  timetables: Iterable[TimeTable] = (), events: Iterable[Event] = (),
                  log_inputs: Iterable[str] = (), seed: int | None = None,
                  use: Iterable[Swap] = (), stops: Iterable[StopCondition] = (),
-                 instance_pool: InstancePool | None = None) -> None:
+                 instance_pool: InstancePool | None = None, start_time: float | None = None) -> None:
         if not (step > 0 and math.isfinite(step)):
             raise SetupError(f"communication step {step!r} must be a positive number of seconds")
         swaps = {s.component: s for s in use}
         self._swaps = swaps
-        self.system = apply_swaps(system, swaps.values())
+        self.system = apply_swaps(_with_start_time(system, start_time), swaps.values())
         self.swapped = bool(swaps)
         self.step = float(step)
         self.seed = seed
@@ -300,6 +300,7 @@ class Simulation:
         #: why the last run ended before its duration (a stop condition), else None
         self.stopped: str | None = None
         self.fmus = {name: read_interface(self.system.source_path(name)) for name in self.system.components}
+        self.system = convert_parameter_units(self.system, self.fmus)
         self.report: CheckReport = check_system(self.system, self.fmus, self.parameters)
         self._check_run_inputs()
         self.schedule: Schedule = schedule(self.fmus, self.system.connections)
@@ -541,14 +542,17 @@ class Simulation:
                            self._fmu_message(unit.name)) from exc
 
     # ------------------------------------------------------------------ the run
-    def run(self, duration: float, log_path: Path | None = None, metadata: dict[str, str] | None = None,
-            record: bool = True, progress: Callable[[float, float], None] | None = None,
+    def run(self, duration: float | None = None, log_path: Path | None = None,
+            metadata: dict[str, str] | None = None, record: bool = True,
+            progress: Callable[[float, float], None] | None = None,
             logger_factory: Callable | None = None) -> RunResult:
-        """Step the system for ``duration`` seconds; log to ``log_path`` (MCAP) when given.
+        """Step the system for ``duration`` seconds (None: to the system's ``DefaultExperiment``
+        stop time); log to ``log_path`` (MCAP) when given.
 
         Raises :class:`RunError` on an FMU failure, after closing the log with the error recorded.
         The returned :class:`RunResult` holds the trajectories when ``record``.
         """
+        duration = self._default_duration() if duration is None else duration
         if not (duration >= 0 and math.isfinite(duration)):
             raise SetupError(f"duration {duration!r} must be a finite number of seconds >= 0")
         steps = int(round(duration / self.step))
@@ -586,6 +590,13 @@ class Simulation:
                            {n: u.record[:done + 1] for n, u in units.items()} if record else {},
                            None, _time.perf_counter() - wall, done, loop_time, self.stopped)
         return result
+
+    def _default_duration(self) -> float:
+        """The system's ``DefaultExperiment`` stopTime - startTime [s] (a run without a duration)."""
+        if self.system.stop_time is None:
+            raise SetupError(f"system '{self.system.name}': no duration given and its "
+                             "ssd:DefaultExperiment has no stopTime")
+        return self.system.stop_time - self.system.start_time
 
     def _open_logger(self, log_path, metadata, logger_factory, duration):
         if logger_factory is None:
@@ -813,17 +824,29 @@ class Simulation:
             raise RunError(problems[0].split(":")[0], math.nan, "; ".join(problems))
 
 
-def run_system(system: System | Path | str, duration: float, step: float,
+def _with_start_time(system: System, start_time: float | None) -> System:
+    """``system`` starting at ``start_time`` [s] (None: its own ``DefaultExperiment`` startTime)."""
+    if start_time is None:
+        return system
+    if not math.isfinite(start_time):
+        raise SetupError(f"start time {start_time!r} must be a finite number of seconds")
+    return replace(system, start_time=float(start_time))
+
+
+def run_system(system: System | Path | str, duration: float | None, step: float,
                parameters: dict[str, dict[str, object]] | None = None,
                timetables: Iterable[TimeTable] = (), events: Iterable[Event] = (),
                log_path: Path | None = None, metadata: dict[str, str] | None = None,
                log_inputs: Iterable[str] = (), seed: int | None = None,
                use: Iterable[Swap] | dict[str, Path] = (), record: bool = True,
                progress: Callable[[float, float], None] | None = None,
-               logger_factory: Callable | None = None, stops: Iterable[StopCondition] = ()) -> RunResult:
+               logger_factory: Callable | None = None, stops: Iterable[StopCondition] = (),
+               start_time: float | None = None) -> RunResult:
     """Check, order and run a system with a fixed communication ``step`` for ``duration`` seconds.
 
     * ``system``: a :class:`System` or the path of a ``.ssd``/``.ssp``.
+    * ``duration`` / ``start_time`` [s]: None takes the system's ``ssd:DefaultExperiment``
+      (``stopTime - startTime`` / ``startTime``; a missing startTime is 0).
     * ``parameters``: ``{component: {variable: value}}`` applied before initialization
       (after the system's parameter bindings; Real/Integer/Boolean/String by the FMU's type).
     * ``timetables`` / ``events``: see :class:`TimeTable` and :class:`Event`.
@@ -845,7 +868,8 @@ def run_system(system: System | Path | str, duration: float, step: float,
         system = read_ssd(system)
     if isinstance(use, dict):
         use = [Swap(c, Path(p)) for c, p in use.items()]
-    simulation = Simulation(system, step, parameters, timetables, events, log_inputs, seed, use, stops)
+    simulation = Simulation(system, step, parameters, timetables, events, log_inputs, seed, use, stops,
+                            start_time=start_time)
     return simulation.run(duration, log_path, metadata, record, progress, logger_factory)
 
 

@@ -3,14 +3,21 @@
 Supported subset of SSP 1.0 (``SystemStructure.ssd``, zipped ``.ssp``):
 
 * one top-level ``ssd:System`` with ``ssd:Component`` elements (FMU ``source``), their
-  ``ssd:Connectors`` (kind, type ``ssc:Real``/``Integer``/``Boolean``/``String``, Real ``unit``)
-  and ``ssd:ParameterBindings`` (inline ``ssd:ParameterValues`` holding an ``ssv:ParameterSet``,
-  or an external ``.ssv`` file named by ``source``; optional ``prefix``);
+  ``ssd:Connectors`` (kind, type ``ssc:Real``/``Integer``/``Boolean``/``String``/``Enumeration``,
+  Real ``unit``, Enumeration ``name``) and ``ssd:ParameterBindings`` (inline
+  ``ssd:ParameterValues`` holding an ``ssv:ParameterSet``, or an external ``.ssv`` file named by
+  ``source``; optional ``prefix``; Real values may carry a ``unit``, defined in the set's
+  ``ssv:Units`` or the system's ``ssd:Units``, see :func:`convert_parameter_units`);
 * ``ssd:Connections`` between component connectors;
-* ``ssd:Units`` (``ssc:Unit`` with ``ssc:BaseUnit``) and ``ssd:DefaultExperiment``.
+* ``ssd:Units`` (``ssc:Unit`` with ``ssc:BaseUnit``), ``ssd:Enumerations`` and
+  ``ssd:DefaultExperiment`` (start and stop time).
 
-Nested systems, system-level connectors, signal dictionaries and connection transformations
-are rejected with an error naming the element (the project's systems do not need them).
+Informative content that other tools write is read past: geometry (``ssd:ElementGeometry``,
+``ssd:ConnectorGeometry``, ``ssd:ConnectionGeometry``, ``ssd:SystemGeometry``), graphical
+elements, ``ssd:Annotations``, ``ssc:Description`` and meta data, system-level connectors that no
+connection uses. Rejected with an error naming the element: nested systems, connections to
+system-level connectors, signal dictionaries, non-FMU components, parameter mappings and
+connection transformations (``ssc:LinearTransformation`` and the mapping transformations).
 
 Component ``source`` is resolved relative to the directory of the ``.ssd`` (for an ``.ssp``:
 the root of the extracted archive), as SSP specifies.
@@ -35,6 +42,11 @@ for _prefix, _uri in NS.items():
 
 FMU_TYPE = "application/x-fmu-sharedlibrary"
 VALUE_TYPES = ("Real", "Integer", "Boolean", "String")
+#: connector types: the value types and FMI enumerations (``ssc:Enumeration name=...``)
+CONNECTOR_TYPES = (*VALUE_TYPES, "Enumeration")
+#: connection children that change the value; the master copies values unchanged (or unit-converted)
+TRANSFORMATIONS = ("LinearTransformation", "BooleanMappingTransformation",
+                   "IntegerMappingTransformation", "EnumerationMappingTransformation")
 CONNECTOR_KINDS = ("input", "output", "parameter", "calculatedParameter", "inout")
 SSD_NAME = "SystemStructure.ssd"
 
@@ -54,8 +66,10 @@ class Connector:
 
     name: str
     kind: str  # input, output, parameter, calculatedParameter, inout
-    type: str = "Real"  # Real, Integer, Boolean, String
+    type: str = "Real"  # Real, Integer, Boolean, String, Enumeration
     unit: str | None = None
+    #: the ``ssc:Enumeration`` type name of an Enumeration connector (``ssd:Enumerations``)
+    enumeration: str | None = None
 
 
 @dataclass
@@ -65,6 +79,8 @@ class ParameterValue:
     name: str
     type: str
     value: float | int | bool | str
+    #: unit of a Real value (None: the FMU variable's own unit)
+    unit: str | None = None
 
 
 @dataclass
@@ -75,6 +91,8 @@ class ParameterBinding:
     source: str | None = None
     prefix: str = ""
     name: str = "parameters"
+    #: the set's own unit definitions (``ssv:Units``), looked up before the system's
+    units: dict[str, Unit] = field(default_factory=dict)
 
 
 @dataclass
@@ -94,7 +112,7 @@ class Component:
             for value in binding.values:
                 name = value.name[len(binding.prefix):] if value.name.startswith(binding.prefix) \
                     else value.name
-                merged[name] = ParameterValue(name, value.type, value.value)
+                merged[name] = ParameterValue(name, value.type, value.value, value.unit)
         return merged
 
     def connector(self, name: str) -> Connector | None:
@@ -123,6 +141,13 @@ class Unit:
     factor: float = 1.0
     offset: float = 0.0
 
+    def definition(self):
+        """This unit as a :class:`master.interface.UnitDef` (exponents in FMI ``BaseUnit`` order)."""
+        from master.interface import BASE_UNIT_NAMES, UnitDef
+
+        return UnitDef(self.name, tuple(self.exponents.get(n, 0) for n in BASE_UNIT_NAMES),
+                       self.factor, self.offset)
+
 
 @dataclass
 class System:
@@ -136,6 +161,8 @@ class System:
     start_time: float = 0.0
     stop_time: float | None = None
     description: str = ""
+    #: ``ssd:Enumerations``: enumeration name -> its (item name, value) pairs
+    enumerations: dict[str, list[tuple[str, int]]] = field(default_factory=dict)
 
     def source_path(self, component: str) -> Path:
         """The FMU file of a component (absolute when the system has a base directory)."""
@@ -195,26 +222,35 @@ def python_type_name(value: object) -> str:
 
 
 # --------------------------------------------------------------------------- reading
-def _read_parameter_set(node: ET.Element, where: str) -> tuple[str, list[ParameterValue]]:
+def _local(node: ET.Element) -> str:
+    """The tag without its namespace."""
+    return node.tag.split("}")[-1]
+
+
+def _read_parameter_set(node: ET.Element, where: str) -> ParameterBinding:
+    """An ``ssv:ParameterSet`` as a binding (name, values, its ``ssv:Units``); no source or prefix yet."""
     if node.tag != _q("ssv", "ParameterSet"):
         raise SspError(f"{where}: expected ssv:ParameterSet, found {node.tag}")
-    name = node.get("name", "parameters")
     values = []
     parameters = node.find("ssv:Parameters", NS)
     for parameter in [] if parameters is None else parameters.findall("ssv:Parameter", NS):
         pname = parameter.get("name")
-        typed = next((child for child in parameter if child.tag.split("}")[-1] in VALUE_TYPES), None)
+        typed = next((child for child in parameter if _local(child) in VALUE_TYPES), None)
+        if pname is not None and typed is None and any(_local(c) == "Enumeration" for c in parameter):
+            raise SspError(f"{where}: parameter '{pname}' has an Enumeration value; not supported "
+                           "(give the item's value as ssv:Integer)")
         if pname is None or typed is None:
             raise SspError(f"{where}: parameter {pname!r} has no name or no "
                            "Real/Integer/Boolean/String value")
-        type_ = typed.tag.split("}")[-1]
-        values.append(ParameterValue(pname, type_, _parse_value(type_, typed.get("value"),
-                                                                f"{where}, parameter '{pname}'")))
-    return name, values
+        type_ = _local(typed)
+        value = _parse_value(type_, typed.get("value"), f"{where}, parameter '{pname}'")
+        values.append(ParameterValue(pname, type_, value, typed.get("unit") if type_ == "Real" else None))
+    return ParameterBinding(values, name=node.get("name", "parameters"),
+                            units=_read_units(node.find("ssv:Units", NS), where))
 
 
-def read_ssv(path: Path) -> tuple[str, list[ParameterValue]]:
-    """Read an SSP parameter-values file: (set name, values)."""
+def read_ssv(path: Path) -> ParameterBinding:
+    """Read an SSP parameter-values file as a binding (set name, values, units; no source)."""
     try:
         root = ET.parse(path).getroot()
     except (ET.ParseError, OSError) as exc:
@@ -229,10 +265,11 @@ def _read_connectors(node: ET.Element, where: str) -> list[Connector]:
         name, kind = connector.get("name"), connector.get("kind")
         if not name or kind not in CONNECTOR_KINDS:
             raise SspError(f"{where}: connector {name!r} has invalid kind {kind!r}")
-        typed = next((c for c in connector if c.tag.split("}")[-1] in VALUE_TYPES), None)
-        type_ = "Real" if typed is None else typed.tag.split("}")[-1]
-        unit = typed.get("unit") if typed is not None else None
-        connectors.append(Connector(name, kind, type_, unit))
+        typed = next((c for c in connector if _local(c) in CONNECTOR_TYPES), None)
+        type_ = "Real" if typed is None else _local(typed)
+        unit = typed.get("unit") if typed is not None and type_ == "Real" else None
+        enumeration = typed.get("name") if typed is not None and type_ == "Enumeration" else None
+        connectors.append(Connector(name, kind, type_, unit, enumeration))
     return connectors
 
 
@@ -240,32 +277,49 @@ def _read_bindings(node: ET.Element, base_dir: Path, where: str) -> list[Paramet
     bindings = []
     holder = node.find("ssd:ParameterBindings", NS)
     for binding in [] if holder is None else holder.findall("ssd:ParameterBinding", NS):
-        prefix = binding.get("prefix", "")
         source = binding.get("source")
         if binding.find("ssd:ParameterMapping", NS) is not None:
             raise SspError(f"{where}: ParameterMapping is not supported")
         if source is not None:
-            name, values = read_ssv(base_dir / source)
+            read = read_ssv(base_dir / source)
         else:
             inline = binding.find("ssd:ParameterValues", NS)
             if inline is None or len(inline) == 0:
                 raise SspError(f"{where}: ParameterBinding has neither source nor ParameterValues")
-            name, values = _read_parameter_set(inline[0], where)
-        bindings.append(ParameterBinding(values, source, prefix, name))
+            read = _read_parameter_set(inline[0], where)
+        read.source, read.prefix = source, binding.get("prefix", "")
+        bindings.append(read)
     return bindings
 
 
-def _read_units(root: ET.Element) -> dict[str, Unit]:
+def _read_units(holder: ET.Element | None, where: str) -> dict[str, Unit]:
+    """``ssc:Unit`` definitions of an ``ssd:Units`` or ``ssv:Units`` element."""
     units = {}
-    holder = root.find("ssd:Units", NS)
     for unit in [] if holder is None else holder.findall("ssc:Unit", NS):
         base = unit.find("ssc:BaseUnit", NS)
         attrs = dict(base.attrib) if base is not None else {}
-        factor = float(attrs.pop("factor", 1.0))
-        offset = float(attrs.pop("offset", 0.0))
-        units[unit.get("name")] = Unit(unit.get("name"), {k: int(v) for k, v in attrs.items()},
-                                       factor, offset)
+        try:
+            factor = float(attrs.pop("factor", 1.0))
+            offset = float(attrs.pop("offset", 0.0))
+            exponents = {k: int(v) for k, v in attrs.items()}
+        except ValueError as exc:
+            raise SspError(f"{where}: unit '{unit.get('name')}' has a malformed BaseUnit: {exc}") from exc
+        units[unit.get("name")] = Unit(unit.get("name"), exponents, factor, offset)
     return units
+
+
+def _read_enumerations(root: ET.Element, where: str) -> dict[str, list[tuple[str, int]]]:
+    enumerations = {}
+    holder = root.find("ssd:Enumerations", NS)
+    for enumeration in [] if holder is None else holder.findall("ssc:Enumeration", NS):
+        try:
+            items = [(item.get("name"), int(item.get("value")))
+                     for item in enumeration.findall("ssc:Item", NS)]
+        except (TypeError, ValueError) as exc:
+            raise SspError(f"{where}: enumeration '{enumeration.get('name')}' has an item without an "
+                           f"integer value: {exc}") from exc
+        enumerations[enumeration.get("name")] = items
+    return enumerations
 
 
 def read_ssd(path: Path | str, base_dir: Path | None = None) -> System:
@@ -280,6 +334,39 @@ def read_ssd(path: Path | str, base_dir: Path | None = None) -> System:
     return _parse_ssd(root, base_dir or path.resolve().parent, str(path))
 
 
+def _read_component(element: ET.Element, base_dir: Path, where: str) -> Component:
+    tag, name = _local(element), element.get("name")
+    if tag == "System":
+        raise SspError(f"{where}: element '{name}' is a nested ssd:System; nested systems are not "
+                       "supported (flatten it: its components and connections into the top system)")
+    if tag != "Component":
+        raise SspError(f"{where}: element '{name}' is a {tag}; only Component is supported")
+    source, type_ = element.get("source"), element.get("type", FMU_TYPE)
+    if not name or not source:
+        raise SspError(f"{where}: a component lacks 'name' or 'source'")
+    if type_ != FMU_TYPE:
+        raise SspError(f"{where}: component '{name}' has type '{type_}' ({source}); only FMUs "
+                       f"({FMU_TYPE}) are supported")
+    cwhere = f"{where}, component '{name}'"
+    return Component(name, source, _read_connectors(element, cwhere),
+                     _read_bindings(element, base_dir, cwhere), type_)
+
+
+def _read_connection(node: ET.Element, where: str) -> Connection:
+    attrs = [node.get(a) for a in ("startElement", "startConnector", "endElement", "endConnector")]
+    label = f"{attrs[0] or '<system>'}.{attrs[1]} -> {attrs[2] or '<system>'}.{attrs[3]}"
+    if None in (attrs[1], attrs[3]):
+        raise SspError(f"{where}: connection {label} must name both connectors")
+    if None in attrs:
+        raise SspError(f"{where}: connection {label} connects a system-level connector; "
+                       "system-level connectors are not supported")
+    transformation = next((_local(c) for c in node if _local(c) in TRANSFORMATIONS), None)
+    if transformation is not None:
+        raise SspError(f"{where}: connection {label} has an ssc:{transformation}; connection "
+                       "transformations are not supported (values are copied, with unit conversion)")
+    return Connection(*attrs)
+
+
 def _parse_ssd(root: ET.Element, base_dir: Path, where: str) -> System:
     if root.tag != _q("ssd", "SystemStructureDescription"):
         raise SspError(f"{where}: root element is {root.tag}, not ssd:SystemStructureDescription")
@@ -287,37 +374,34 @@ def _parse_ssd(root: ET.Element, base_dir: Path, where: str) -> System:
     if system_node is None:
         raise SspError(f"{where}: no ssd:System element")
     system = System(system_node.get("name") or root.get("name", "system"), base_dir=base_dir,
-                    description=system_node.get("description", ""), units=_read_units(root))
-    if system_node.find("ssd:Connectors", NS) is not None:
-        raise SspError(f"{where}: system-level connectors are not supported")
+                    description=system_node.get("description", ""),
+                    units=_read_units(root.find("ssd:Units", NS), where),
+                    enumerations=_read_enumerations(root, where))
+    if system_node.find("ssd:SignalDictionaries", NS) is not None:
+        raise SspError(f"{where}: system '{system.name}' has ssd:SignalDictionaries; not supported")
     elements = system_node.find("ssd:Elements", NS)
     for element in [] if elements is None else list(elements):
-        tag = element.tag.split("}")[-1]
-        if tag != "Component":
-            raise SspError(f"{where}: element '{element.get('name')}' is a {tag}; "
-                           "only Component is supported")
-        name, source = element.get("name"), element.get("source")
-        if not name or not source:
-            raise SspError(f"{where}: a component lacks 'name' or 'source'")
-        cwhere = f"{where}, component '{name}'"
-        system.add_component(Component(name, source, _read_connectors(element, cwhere),
-                                       _read_bindings(element, base_dir, cwhere),
-                                       element.get("type", FMU_TYPE)))
+        system.add_component(_read_component(element, base_dir, where))
     connections = system_node.find("ssd:Connections", NS)
     for node in [] if connections is None else connections.findall("ssd:Connection", NS):
-        attrs = [node.get(a) for a in ("startElement", "startConnector", "endElement", "endConnector")]
-        if None in attrs:
-            raise SspError(f"{where}: connection {attrs} must name both elements and connectors "
-                           "(system-level connectors are not supported)")
-        if len(node):
-            raise SspError(f"{where}: connection {'.'.join(attrs[:2])} has a transformation; not supported")
-        system.connections.append(Connection(*attrs))
+        system.connections.append(_read_connection(node, where))
     experiment = root.find("ssd:DefaultExperiment", NS)
     if experiment is not None:
-        system.start_time = float(experiment.get("startTime", 0.0))
-        stop = experiment.get("stopTime")
-        system.stop_time = float(stop) if stop is not None else None
+        system.start_time, system.stop_time = _read_experiment(experiment, where)
     return system
+
+
+def _read_experiment(node: ET.Element, where: str) -> tuple[float, float | None]:
+    """``ssd:DefaultExperiment``: (startTime [s], stopTime [s] or None)."""
+    try:
+        start = float(node.get("startTime", 0.0))
+        stop = node.get("stopTime")
+        stop_time = float(stop) if stop is not None else None
+    except ValueError as exc:
+        raise SspError(f"{where}: ssd:DefaultExperiment has a malformed time: {exc}") from exc
+    if stop_time is not None and stop_time < start:
+        raise SspError(f"{where}: ssd:DefaultExperiment stopTime {stop_time} is before startTime {start}")
+    return start, stop_time
 
 
 def read_ssp(path: Path | str, extract_dir: Path | None = None) -> System:
@@ -336,12 +420,31 @@ def read_ssp(path: Path | str, extract_dir: Path | None = None) -> System:
 
 
 # --------------------------------------------------------------------------- writing
+def _units_element(units: dict[str, Unit], tag: ET.Element | str) -> ET.Element:
+    """``ssd:Units`` / ``ssv:Units`` holding one ``ssc:Unit`` per definition."""
+    holder = tag if isinstance(tag, ET.Element) else ET.Element(tag)
+    for unit in units.values():
+        unode = ET.SubElement(holder, _q("ssc", "Unit"), {"name": unit.name})
+        attrs = {k: str(v) for k, v in unit.exponents.items()}
+        if unit.factor != 1.0:
+            attrs["factor"] = repr(unit.factor)
+        if unit.offset != 0.0:
+            attrs["offset"] = repr(unit.offset)
+        ET.SubElement(unode, _q("ssc", "BaseUnit"), attrs)
+    return holder
+
+
 def _parameter_set_element(binding: ParameterBinding, tag: str = "ParameterSet") -> ET.Element:
     node = ET.Element(_q("ssv", tag), {"version": "1.0", "name": binding.name})
     parameters = ET.SubElement(node, _q("ssv", "Parameters"))
     for value in binding.values:
         parameter = ET.SubElement(parameters, _q("ssv", "Parameter"), {"name": value.name})
-        ET.SubElement(parameter, _q("ssv", value.type), {"value": _format_value(value.value, value.type)})
+        attrs = {"value": _format_value(value.value, value.type)}
+        if value.unit and value.type == "Real":
+            attrs["unit"] = value.unit
+        ET.SubElement(parameter, _q("ssv", value.type), attrs)
+    if binding.units:
+        node.append(_units_element(binding.units, _q("ssv", "Units")))
     return node
 
 
@@ -354,6 +457,8 @@ def _component_element(component: Component) -> ET.Element:
             cnode = ET.SubElement(holder, _q("ssd", "Connector"), {"name": connector.name,
                                                                    "kind": connector.kind})
             attrs = {"unit": connector.unit} if connector.unit and connector.type == "Real" else {}
+            if connector.enumeration and connector.type == "Enumeration":
+                attrs = {"name": connector.enumeration}
             ET.SubElement(cnode, _q("ssc", connector.type), attrs)
     if component.bindings:
         holder = ET.SubElement(node, _q("ssd", "ParameterBindings"))
@@ -382,16 +487,14 @@ def ssd_element(system: System, annotations: list[ET.Element] | None = None) -> 
             ET.SubElement(holder, _q("ssd", "Connection"), {
                 "startElement": c.start_element, "startConnector": c.start_connector,
                 "endElement": c.end_element, "endConnector": c.end_connector})
+    if system.enumerations:
+        holder = ET.SubElement(root, _q("ssd", "Enumerations"))
+        for name, items in system.enumerations.items():
+            enode = ET.SubElement(holder, _q("ssc", "Enumeration"), {"name": name})
+            for item, value in items:
+                ET.SubElement(enode, _q("ssc", "Item"), {"name": item, "value": str(value)})
     if system.units:
-        holder = ET.SubElement(root, _q("ssd", "Units"))
-        for unit in system.units.values():
-            unode = ET.SubElement(holder, _q("ssc", "Unit"), {"name": unit.name})
-            attrs = {k: str(v) for k, v in unit.exponents.items()}
-            if unit.factor != 1.0:
-                attrs["factor"] = repr(unit.factor)
-            if unit.offset != 0.0:
-                attrs["offset"] = repr(unit.offset)
-            ET.SubElement(unode, _q("ssc", "BaseUnit"), attrs)
+        _units_element(system.units, ET.SubElement(root, _q("ssd", "Units")))
     experiment = {"startTime": repr(system.start_time)}
     if system.stop_time is not None:
         experiment["stopTime"] = repr(system.stop_time)
@@ -425,6 +528,60 @@ def write_ssd(system: System, path: Path | str, annotations: list[ET.Element] | 
     return path
 
 
+def convert_parameter_units(system: System, fmus: dict) -> System:
+    """A copy of ``system`` whose Real parameter values with a ``unit`` are in their FMU variable's unit.
+
+    ``fmus``: component -> :class:`master.interface.FmuInterface`. The value's unit is looked up in
+    its set's ``ssv:Units``, then as for connections (:mod:`master.checks`: the FMU's unit
+    definitions, ``ssd:Units``, the known units). A value for a variable without a unit, or not of
+    the FMU, is left to the system check. Raises :class:`master.checks.SystemCheckError` naming
+    every parameter whose unit is undefined or not convertible, with both units.
+    """
+    from master.checks import SystemCheckError
+
+    problems: list[str] = []
+    components = {}
+    for name, component in system.components.items():
+        fmu = fmus.get(name)
+        bindings = [_binding_in_fmu_units(binding, name, fmu, system, problems) if fmu else binding
+                    for binding in component.bindings]
+        components[name] = Component(name, component.source, component.connectors, bindings, component.type)
+    if problems:
+        raise SystemCheckError(problems)
+    return System(system.name, components, system.connections, system.units, system.base_dir,
+                  system.start_time, system.stop_time, system.description, system.enumerations)
+
+
+def _binding_in_fmu_units(binding: ParameterBinding, component: str, fmu, system: System,
+                          problems: list[str]) -> ParameterBinding:
+    from master.checks import _unit_def, unit_conversion
+
+    values = []
+    for value in binding.values:
+        name = value.name[len(binding.prefix):] if value.name.startswith(binding.prefix) else value.name
+        variable = fmu.variables.get(name)
+        if not value.unit or value.type != "Real" or variable is None or not variable.unit \
+                or variable.unit == value.unit:
+            values.append(value)
+            continue
+        given = binding.units[value.unit].definition() if value.unit in binding.units \
+            else _unit_def(value.unit, fmu, system)
+        wanted = _unit_def(variable.unit, fmu, system)
+        where = f"{component}: parameter '{name}' ({binding.source or 'inline parameter set'})"
+        conversion = unit_conversion(given, wanted) if given and wanted else None
+        if given is None or wanted is None:
+            missing = value.unit if given is None else variable.unit
+            problems.append(f"{where}: unit '{missing}' has no definition; cannot convert "
+                            f"'{value.unit}' to the FMU's '{variable.unit}'")
+        elif conversion is None:
+            problems.append(f"{where}: unit '{value.unit}' is not convertible to the FMU's "
+                            f"'{variable.unit}'")
+        else:
+            converted = conversion.scale * float(value.value) + conversion.offset
+            values.append(ParameterValue(value.name, value.type, converted, variable.unit))
+    return ParameterBinding(values, binding.source, binding.prefix, binding.name, binding.units)
+
+
 def declare_connectors(system: System, fmus: dict | None = None) -> None:
     """Declare a connector for every connected variable that has none (some masters, e.g.
     libcosim, resolve connections through connectors only).  With ``fmus``
@@ -449,7 +606,7 @@ def write_ssp(system: System, path: Path | str, annotations: list[ET.Element] | 
     ``resources/<file>.fmu`` (component sources are rewritten to point there)."""
     path = Path(path)
     packed = System(system.name, {}, list(system.connections), dict(system.units), None,
-                    system.start_time, system.stop_time, system.description)
+                    system.start_time, system.stop_time, system.description, dict(system.enumerations))
     fmus: dict[str, Path] = {}
     for name, component in system.components.items():
         fmu = system.source_path(name)

@@ -136,7 +136,9 @@ def test_write_ssp_packs_fmus_and_reads_back(tmp_path, test_fmus):
 
 @pytest.mark.parametrize("snippet, message", [
     ('<ssd:System name="s"><ssd:Elements><ssd:System name="inner"/></ssd:Elements></ssd:System>',
-     "only Component is supported"),
+     "element 'inner' is a nested ssd:System; nested systems are not supported"),
+    ('<ssd:System name="s"><ssd:Elements><ssd:SignalDictionaryReference name="d"/></ssd:Elements>'
+     '</ssd:System>', "element 'd' is a SignalDictionaryReference; only Component is supported"),
     ('<ssd:System name="s"><ssd:Elements><ssd:Component name="c"/></ssd:Elements></ssd:System>',
      "lacks 'name' or 'source'"),
     ('<ssd:System name="s"><ssd:Connections><ssd:Connection startConnector="x" endElement="c" '
