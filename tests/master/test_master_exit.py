@@ -31,24 +31,30 @@ RUNS = 20
 SCENARIO = PROJECT_ROOT / "scenarios" / "s1_nagoya_deep_stall.toml"
 HAS_API = importlib.util.find_spec("master.api") is not None
 
+#: each fresh process flies the default system for 0.1 s one way: runner, Simulation, scenario API
 SCRIPT = textwrap.dedent('''
     import sys
     from pathlib import Path
 
-    from master.runner import Simulation, run_system
-    from master.ssp import read_ssd
-
-    ssd, out = sys.argv[1], Path(sys.argv[2])
+    way, ssd, out = sys.argv[1], sys.argv[2], Path(sys.argv[3])
     start = {"eom": {"init_V_tas": 200.0, "init_altitude": 3000.0}}
-    result = run_system(ssd, 0.1, 0.01, start)
-    assert result.steps == 10, result.steps
-    Simulation(read_ssd(ssd), 0.01, start).run(0.05, out / "sim.mcap")
-    if len(sys.argv) > 3:
+    if way == "run_system":
+        from master.runner import run_system
+
+        assert run_system(ssd, 0.1, 0.01, start).steps == 10
+    elif way == "simulation":
+        from master.runner import Simulation
+        from master.ssp import read_ssd
+
+        assert Simulation(read_ssd(ssd), 0.01, start).run(0.1, out / "run.mcap").steps == 10
+    else:
         from master import api
 
-        api.run(sys.argv[3], out / "api.mcap", duration=0.1, trim=False)
+        api.run(sys.argv[4], out / "api.mcap", duration=0.1, trim=False)
     print("finished")
 ''')
+WAYS = ("run_system", "simulation") + (("api",) if HAS_API else ())
+PARALLEL = 2
 
 
 @pytest.fixture(scope="module")
@@ -58,19 +64,24 @@ def default_ssd(build_fmu) -> Path:
     return DEFAULT_SSD
 
 
+def _start(script: Path, way: str, ssd: Path, out: Path) -> subprocess.Popen:
+    out.mkdir()
+    env = dict(os.environ, PYTHONPATH=str(PROJECT_ROOT))
+    return subprocess.Popen([sys.executable, str(script), way, str(ssd), str(out), str(SCENARIO)], cwd=out,
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
 def test_a_script_running_the_default_system_exits_cleanly_every_time(default_ssd, tmp_path):
     script = tmp_path / "fly.py"
     script.write_text(SCRIPT)
-    env = dict(os.environ, PYTHONPATH=str(PROJECT_ROOT))
-    arguments = [sys.executable, str(script), str(default_ssd), str(tmp_path)]
-    if HAS_API:
-        arguments.append(str(SCENARIO))
     failures = []
-    for run in range(RUNS):
-        done = subprocess.run(arguments, cwd=tmp_path, env=env, capture_output=True, text=True,
-                              timeout=300)
-        if done.returncode != 0 or "finished" not in done.stdout:
-            failures.append(f"run {run}: exit code {done.returncode}: {done.stderr[-400:]}")
+    for first in range(0, RUNS, PARALLEL):
+        batch = [(run, WAYS[run % len(WAYS)]) for run in range(first, min(first + PARALLEL, RUNS))]
+        started = [(run, way, _start(script, way, default_ssd, tmp_path / f"run{run}")) for run, way in batch]
+        for run, way, process in started:
+            stdout, stderr = process.communicate(timeout=300)
+            if process.returncode != 0 or "finished" not in stdout:
+                failures.append(f"run {run} ({way}): exit code {process.returncode}: {stderr[-400:]}")
     assert not failures, f"{len(failures)} of {RUNS} runs failed:\n" + "\n".join(failures)
 
 
