@@ -17,6 +17,12 @@ state in every FMU library of the process (ours and any other host's, e.g. libco
 C++ static destructors run: pythonfmu 0.7 otherwise releases that state twice at exit (its static
 ``shared_ptr`` destructor, then its library destructor ``onLibraryUnload`` on the destroyed
 object), a write into freed heap that glibc reports as ``free(): corrupted unsorted chunks``.
+
+pythonfmu FMUs share the process's one interpreter and ``sys.modules``: an FMU that another host
+(libcosim, ``fmpy.simulate_fmu``) extracted, ran and removed leaves its modules cached with their
+files gone, and a later instance of the same FMU would run that copy (with its data files
+missing). :func:`forget_removed_modules` drops such modules before each instantiation, so the
+instance imports its own extracted copy.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ import contextlib
 import ctypes
 import os
 import shutil
+import sys
 import tempfile
 from collections import deque
 from pathlib import Path
@@ -92,11 +99,41 @@ def new_instance(name: str, info: FmuInterface, logging_on: bool = True):
     """A freshly instantiated fmpy ``FMU2Slave`` of ``info``'s FMU named ``name`` (raises on failure)."""
     from fmpy.fmi2 import FMU2Slave
 
-    slave = FMU2Slave(guid=info.guid, unzipDirectory=extract_once(info.path),
+    unzipdir = extract_once(info.path)
+    forget_removed_modules(unzipdir)
+    slave = FMU2Slave(guid=info.guid, unzipDirectory=unzipdir,
                       modelIdentifier=info.model_identifier, instanceName=name)
     _LIBRARIES.add(slave.dll._name)
     slave.instantiate(callbacks=fmu_callbacks(), loggingOn=logging_on)
     return slave
+
+
+def forget_removed_modules(unzipdir: str) -> list[str]:
+    """Drop the cached modules of a removed copy of this pythonfmu FMU; returns their names.
+
+    When the FMU's slave module (``resources/slavemodule.txt``) is already imported from a file
+    that no longer exists, every module imported from that folder (the slave module, its bundled
+    packages) leaves ``sys.modules``; pythonfmu then imports this extraction's copy. Modules whose
+    files exist (this master's extractions, a source tree) are kept. Live objects of the removed
+    copy keep their module objects.
+    """
+    marker = Path(unzipdir) / "resources" / "slavemodule.txt"
+    if not marker.is_file():
+        return []
+    slave_module = sys.modules.get(marker.read_text(encoding="utf-8").strip())
+    origin = getattr(slave_module, "__file__", None)
+    if not origin or Path(origin).exists():
+        return []
+    folder = Path(origin).parent
+    stale = [name for name, module in list(sys.modules.items())
+             if _file_under(getattr(module, "__file__", None), folder)]
+    for name in stale:
+        del sys.modules[name]
+    return stale
+
+
+def _file_under(file: str | None, folder: Path) -> bool:
+    return bool(file) and Path(file).is_relative_to(folder)
 
 
 def loaded_fmu_libraries() -> list[str]:
