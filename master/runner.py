@@ -596,6 +596,9 @@ class Simulation:
         if self.system.stop_time is None:
             raise SetupError(f"system '{self.system.name}': no duration given and its "
                              "ssd:DefaultExperiment has no stopTime")
+        if self.system.stop_time < self.system.start_time:
+            raise SetupError(f"system '{self.system.name}': start time {self.system.start_time:g} s is "
+                             f"after its ssd:DefaultExperiment stopTime {self.system.stop_time:g} s")
         return self.system.stop_time - self.system.start_time
 
     def _open_logger(self, log_path, metadata, logger_factory, duration):

@@ -123,6 +123,9 @@ def test_no_duration_and_no_stop_time_is_an_error_naming_the_system(test_fmus, t
     with pytest.raises(SetupError, match="system 'root': no duration given and its ssd:DefaultExperiment "
                                          "has no stopTime"):
         run_system(path, None, 0.01)
+    path.write_text(omsimulator_ssd(test_fmus))
+    with pytest.raises(SetupError, match="start time 2 s is after its ssd:DefaultExperiment stopTime 1 s"):
+        run_system(path, None, 0.01, start_time=2.0)
 
 
 @pytest.mark.parametrize("transformation", [
