@@ -11,6 +11,18 @@ pythonfmu's reset builds a fresh Python slave object, so no state leaks from one
 ``tests/system/test_trim_b747.py`` identical trims).
 
 A unit that failed is neither parked nor, for pythonfmu FMUs, freed (see :func:`free_instance`).
+
+At interpreter exit :func:`release_fmu_library_states` empties pythonfmu's process-wide interpreter
+state in every FMU library of the process (ours and any other host's, e.g. libcosim's) before the
+C++ static destructors run: pythonfmu 0.7 otherwise releases that state twice at exit (its static
+``shared_ptr`` destructor, then its library destructor ``onLibraryUnload`` on the destroyed
+object), a write into freed heap that glibc reports as ``free(): corrupted unsorted chunks``.
+
+pythonfmu FMUs share the process's one interpreter and ``sys.modules``: an FMU that another host
+(libcosim, ``fmpy.simulate_fmu``) extracted, ran and removed leaves its modules cached with their
+files gone, and a later instance of the same FMU would run that copy (with its data files
+missing). :func:`forget_removed_modules` drops such modules before each instantiation, so the
+instance imports its own extracted copy.
 """
 
 from __future__ import annotations
@@ -18,7 +30,9 @@ from __future__ import annotations
 import atexit
 import contextlib
 import ctypes
+import os
 import shutil
+import sys
 import tempfile
 from collections import deque
 from pathlib import Path
@@ -31,6 +45,10 @@ LOG_SINKS: dict[str, dict[str, deque]] = {}
 _CALLBACKS: dict[bool, tuple] = {}
 _EXTRACTED: dict[tuple[Path, int, int], str] = {}
 _EXTRACT_ROOT: list[Path] = []
+#: shared-library files of the FMUs this process instantiated (for the exit-time release)
+_LIBRARIES: set[str] = set()
+#: pythonfmu 0.7's exported function that drops its library's process-wide interpreter state
+PYTHONFMU_STATE_RELEASE = "finalizePythonInterpreter"
 
 
 def _store(name: str, status: int, text: str) -> None:
@@ -141,8 +159,10 @@ def new_instance(name: str, info: FmuInterface, logging_on: bool = True):
         return slave
     from fmpy.fmi2 import FMU2Slave
 
+    forget_removed_modules(unzipped)
     slave = FMU2Slave(guid=info.guid, unzipDirectory=unzipped,
                       modelIdentifier=info.model_identifier, instanceName=name)
+    _LIBRARIES.add(slave.dll._name)
     pythonfmu = info.generation_tool.startswith("PythonFMU")
     slave.instantiate(callbacks=fmu_callbacks(expand_arguments=not pythonfmu), loggingOn=logging_on)
     return slave
@@ -160,6 +180,78 @@ def _check_binary(info: FmuInterface, unzipped: Path) -> None:
         raise RuntimeError(f"{info.path.name} (FMI {info.fmi_version}) has no binary for platform "
                            f"{platform} (binaries/{platform}/{library.name}); it has: "
                            f"{', '.join(found) or 'no binaries'}")
+
+
+def forget_removed_modules(unzipdir: str) -> list[str]:
+    """Drop the cached modules of a removed copy of this pythonfmu FMU; returns their names.
+
+    When the FMU's slave module (``resources/slavemodule.txt``) is already imported from a file
+    that no longer exists, every module imported from that folder (the slave module, its bundled
+    packages) leaves ``sys.modules``; pythonfmu then imports this extraction's copy. Modules whose
+    files exist (this master's extractions, a source tree) are kept. Live objects of the removed
+    copy keep their module objects.
+    """
+    marker = Path(unzipdir) / "resources" / "slavemodule.txt"
+    if not marker.is_file():
+        return []
+    slave_module = sys.modules.get(marker.read_text(encoding="utf-8").strip())
+    origin = getattr(slave_module, "__file__", None)
+    if not origin or Path(origin).exists():
+        return []
+    folder = Path(origin).parent
+    stale = [name for name, module in list(sys.modules.items())
+             if _file_under(getattr(module, "__file__", None), folder)]
+    for name in stale:
+        del sys.modules[name]
+    return stale
+
+
+def _file_under(file: str | None, folder: Path) -> bool:
+    return bool(file) and Path(file).is_relative_to(folder)
+
+
+def loaded_fmu_libraries() -> list[str]:
+    """Every FMU binary mapped in this process (``.../binaries/<platform>/<id>.so``, whoever loaded
+    it), read from ``/proc/self/maps``; elsewhere only the libraries this master loaded."""
+    found = set(_LIBRARIES)
+    with contextlib.suppress(OSError), open("/proc/self/maps", encoding="utf-8", errors="replace") as maps:
+        for line in maps:
+            name = _mapped_path(line)
+            if name.endswith(".so") and Path(name).parent.parent.name == "binaries":
+                found.add(name)
+    return sorted(found)
+
+
+def _mapped_path(maps_line: str) -> str:
+    """The file of one ``/proc/self/maps`` line ('' for anonymous mappings), without ' (deleted)'."""
+    start = maps_line.find("/")
+    name = maps_line[start:].rstrip("\n") if start >= 0 else ""
+    return name.removesuffix(" (deleted)")
+
+
+def release_fmu_library_states() -> int:
+    """Call pythonfmu's :data:`PYTHONFMU_STATE_RELEASE` in every loaded FMU library that exports it.
+
+    Run at interpreter exit (registered below). It drops the library's own reference to its
+    interpreter state (live instances keep theirs), so the C++ static destructor and the library
+    destructor that both release it at process exit find it empty. Returns how many libraries
+    were released; a library no longer loaded is skipped.
+    """
+    released = 0
+    for path in loaded_fmu_libraries():
+        try:
+            library = ctypes.CDLL(path, mode=os.RTLD_NOLOAD | os.RTLD_LAZY)
+            release = getattr(library, PYTHONFMU_STATE_RELEASE)
+        except (OSError, AttributeError):  # unloaded since, or not a pythonfmu binary
+            continue
+        release.restype = None
+        release.argtypes = []
+        release()
+        released += 1
+    return released
+
+
+atexit.register(release_fmu_library_states)
 
 
 def free_instance(slave, info: FmuInterface, failed: bool) -> None:

@@ -192,16 +192,16 @@ def _cmd_sim(args) -> int:
     """Run any system (.ssd/.ssp) for a time with a fixed step, logging every output to MCAP."""
     system = apply_swaps(read_ssp(args.system) if args.system.suffix == ".ssp" else read_ssd(args.system),
                          parse_swaps(args.use, args.map))
-    stop, step = _experiment(args, system)
+    start, stop, step = _experiment(args, system)
     parameters: dict[str, dict[str, object]] = {}
     for target, value in parse_settings(args.set, "sim").items():
         component, _, variable = target.partition(".")
         parameters.setdefault(component, {})[variable] = value
     log_path = args.out or Path(f"{system.name or args.system.stem}.mcap")
-    print(f"sim {args.system}: {stop - args.start:g} s at {step:g} s", file=sys.stderr)
-    result = run_system(system, stop - args.start, step, parameters, log_path=Path(log_path),
+    print(f"sim {args.system}: {start:g} to {stop:g} s at {step:g} s", file=sys.stderr)
+    result = run_system(system, stop - start, step, parameters, log_path=Path(log_path),
                         metadata={"system_file": str(args.system)}, progress=progress_printer(),
-                        **_start_option(args.start))
+                        start_time=start)
     print(f"log     {log_path}  ({result.steps} steps in {result.wall_time:.1f} s)")
     for ended in (result.stopped, result.terminated):
         if ended:
@@ -209,24 +209,19 @@ def _cmd_sim(args) -> int:
     return 0
 
 
-def _experiment(args, system) -> tuple[float, float]:
-    """Stop time and step from the options, else from the system's DefaultExperiment."""
-    experiment = getattr(system, "default_experiment", None)
-    stop = args.stop if args.stop is not None else getattr(experiment, "stop_time", None)
-    step = args.step if args.step is not None else getattr(experiment, "step", None)
+def _experiment(args, system) -> tuple[float, float, float]:
+    """Start, stop and step [s] from the options, else start and stop from the system's
+    ``ssd:DefaultExperiment``."""
+    start = args.start if args.start is not None else system.start_time
+    stop = args.stop if args.stop is not None else system.stop_time
     if stop is None:
         raise SystemExit(f"upset sim: {args.system} has no DefaultExperiment stopTime; give --stop SECONDS")
-    if step is None:
+    if args.step is None:
         raise SystemExit("upset sim: give --step SECONDS (the communication step)")
-    if not step > 0 or not stop > args.start:
-        raise SystemExit(f"upset sim: need --step > 0 and --stop > --start (got step {step}, "
-                         f"start {args.start}, stop {stop})")
-    return float(stop), float(step)
-
-
-def _start_option(start: float) -> dict[str, float]:
-    """The runner's start-time argument (a start of 0 needs none)."""
-    return {} if start == 0.0 else {"start_time": start}
+    if not args.step > 0 or not stop > start:
+        raise SystemExit(f"upset sim: need --step > 0 and a stop after the start (got step {args.step}, "
+                         f"start {start}, stop {stop})")
+    return float(start), float(stop), float(args.step)
 
 
 def add_campaign_arguments(parser: argparse.ArgumentParser) -> None:
@@ -300,7 +295,8 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--stop", type=float, metavar="SECONDS",
                    help="stop time (default: the DefaultExperiment's)")
     p.add_argument("--step", type=float, metavar="SECONDS", help="communication step")
-    p.add_argument("--start", type=float, default=0.0, metavar="SECONDS", help="start time (default 0)")
+    p.add_argument("--start", type=float, metavar="SECONDS",
+                   help="start time (default: the DefaultExperiment's, else 0)")
     p.add_argument("--set", action="append", default=[], metavar="COMPONENT.VARIABLE=VALUE",
                    help="set a parameter or start value (repeatable)")
     p.add_argument("--out", type=Path, help="the MCAP log (default <system name>.mcap)")

@@ -47,8 +47,19 @@ def test_sim_runs_an_ssd_without_a_scenario_and_logs_every_output(lag_system, tm
 def test_sim_needs_a_stop_time_and_a_positive_step(lag_system, tmp_path):
     with pytest.raises(SystemExit, match="--stop"):
         main(["sim", str(lag_system), "--step", "0.1", "--out", str(tmp_path / "x.mcap")])
-    with pytest.raises(SystemExit, match="step > 0"):
+    with pytest.raises(SystemExit, match="--step > 0"):
         main(["sim", str(lag_system), "--stop", "1", "--step", "0", "--out", str(tmp_path / "x.mcap")])
+
+
+def test_sim_takes_start_and_stop_from_the_default_experiment(c_lag_fmu, tmp_path):
+    system = System("lag_experiment", start_time=1.0, stop_time=1.5)
+    system.add_component(Component("lag", str(c_lag_fmu)))
+    ssd = write_ssd(system, tmp_path / "experiment.ssd")
+    log = tmp_path / "experiment.mcap"
+    assert main(["sim", str(ssd), "--step", "0.1", "--set", "lag.u_in=1", "--out", str(log)]) == 0
+    lag = read_log(log)["lag"]
+    assert lag["time"].iloc[0] == pytest.approx(1.0) and lag["time"].iloc[-1] == pytest.approx(1.5)
+    assert lag["x_out"].iloc[-1] == pytest.approx(1.0 - math.exp(-0.5 / 0.5))
 
 
 def test_sim_names_a_wrong_parameter(lag_system, tmp_path, capsys):
