@@ -6,7 +6,8 @@ A unit folder ``fmus/<unit>/`` holds
 * ``upset_<unit>/``: the plain-Python core package;
 * optionally ``documentation/``: copied into the FMU's documentation folder;
 * optionally a ``prebuild(data_dir, build_dir) -> list[Path]`` function in
-  ``upset_<unit>/bundle.py`` that writes derived data (e.g. aero tables) and
+  ``upset_<unit>_build/bundle.py`` (offline code beside the core, not bundled;
+  or ``upset_<unit>/bundle.py``) that writes derived data (e.g. aero tables) and
   returns files or folders to bundle as resources.
 
 The shared package ``fmus/common/upset_common`` is staged into each FMU as
@@ -120,7 +121,9 @@ def _stage(unit: UnitSource, stage_dir: Path) -> tuple[Path, list[Path]]:
 
 
 def _prebuild(unit: UnitSource, data_dir: Path | None, build_dir: Path) -> list[Path]:
-    hook = unit.core / "bundle.py"
+    hook = unit.folder / f"upset_{unit.name}_build" / "bundle.py"
+    if not hook.exists():
+        hook = unit.core / "bundle.py"
     if not hook.exists():
         return []
     spec = importlib.util.spec_from_file_location(f"_prebuild_{unit.name}", hook)

@@ -1,7 +1,10 @@
-"""Aerodynamic database of the upset-sim B-747 model (thesis chapter 3).
+"""Aerodynamic database of the upset-sim B-747 model (thesis chapter 3): what the aero FMU runs.
 
-Plain-Python core of the aero unit: table engine (:mod:`.tables`), the NASA T2
-model (:mod:`.t2`), the baseline B-747 model (:mod:`.b747`), the database
-container (:mod:`.database`) and the variant dispatch (:mod:`.model`).
-No FMI import here.
+Plain-Python core of the aero unit, one module per physical job: the table engine
+(:mod:`.tables`), the database files (:mod:`.database`), the inputs and flags (:mod:`.state`), the
+B-747 build-up (:mod:`.b747_build_up`), the NASA T2 build-up (:mod:`.t2_build_up`), thesis
+Pseudo Codes #1-#3 (:mod:`.pseudo_codes`), the dynamic terms (:mod:`.dynamic`), the five variants
+(:mod:`.variants`) and the model with forces and moments (:mod:`.model`). No FMI import here;
+the importers, the offline build of the enhanced tables and the figures are in
+``upset_aero_build`` (not bundled).
 """

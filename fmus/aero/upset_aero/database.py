@@ -1,5 +1,10 @@
 """The project's own aerodynamic database container (written to ``build/data/aero/``).
 
+Database names (file stems in the folder): :data:`T2_DATABASE` (NASA T2, ``upset_aero_build.import_t2``),
+:data:`B747_DATABASE` (the digitised D6-30643 tables, ``upset_aero_build.import_b747``, read by
+:func:`load_b747_tables`) and :data:`ENHANCED_DATABASE` (the enhanced tables derived from both,
+``upset_aero_build.enhanced_tables``).
+
 An :class:`AeroDatabase` is a set of gridded tables (named axes, stacked
 outputs), constant vectors and a provenance record. On disk it is two files:
 
@@ -30,6 +35,9 @@ import numpy as np
 from .tables import Axis, OutOfRange, Table
 
 FORMAT_VERSION = 1
+T2_DATABASE = "t2"
+B747_DATABASE = "b747_d6_30643"
+ENHANCED_DATABASE = "enhanced_b747"
 
 
 class DatabaseError(RuntimeError):
@@ -204,3 +212,39 @@ class AeroDatabase:
             for cname in meta["constants"]:
                 db.add_constant(cname, arrays[f"{cname}__const"])
         return db
+
+
+@dataclass
+class B747Table:
+    """One table of the B-747 database: its D6-30643 graph, axis variables, breakpoints and data."""
+
+    key: str
+    function: str
+    graph: str
+    variables: list[str]
+    breakpoints: list[np.ndarray]
+    data: np.ndarray
+    notes: list[str] = field(default_factory=list)
+
+
+def load_b747_tables(npz_path: Path) -> tuple[dict[str, B747Table], dict]:
+    """Read the B-747 database (``b747_d6_30643.npz`` and its ``.json`` sidecar): tables by key and
+    the sidecar metadata."""
+    npz_path = Path(npz_path)
+    meta_path = npz_path.with_suffix(".json")
+    for p in (npz_path, meta_path):
+        if not p.is_file():
+            raise DatabaseError(f"B-747 database file missing: {p}; rebuild the aero FMU "
+                                "(master/build.py runs the importers)")
+    try:
+        meta = json.loads(meta_path.read_text())
+        with np.load(npz_path) as arrays:
+            tables = {}
+            for entry in meta["tables"]:
+                key = entry["key"]
+                bps = [np.asarray(arrays[f"{key}|bp{k}"]) for k in range(len(entry["variables"]))]
+                tables[key] = B747Table(key, entry["function"], entry["graph"], list(entry["variables"]),
+                                        bps, np.asarray(arrays[f"{key}|data"]), list(entry.get("notes", [])))
+    except (KeyError, ValueError, OSError) as exc:
+        raise DatabaseError(f"B-747 database {npz_path} is corrupt ({exc}); rebuild it") from exc
+    return tables, meta

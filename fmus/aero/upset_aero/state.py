@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from upset_common.frames import stability_to_body_coefficients
 from upset_common.physics import ISA_SEA_LEVEL_DENSITY
 
 #: Coefficient order of every 6-vector in :class:`AeroTerms` (ICD order).
@@ -150,18 +151,6 @@ class AeroTerms:
 
     def body_coefficients(self, alpha: float) -> np.ndarray:
         """Body-axis (CX, CY, CZ, Cl, Cm, Cn): inverse of eqs 3.15-3.20 at angle of attack alpha [rad]."""
-        return stability_to_body(self.total, alpha)
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        return np.array(stability_to_body_coefficients([float(v) for v in self.total], ca, sa))
 
-
-def stability_to_body(c: np.ndarray, alpha: float) -> np.ndarray:
-    """(CL CD CY Cl Cm Cn) in stability axes -> (CX CY CZ Cl Cm Cn) in body axes (inverse eqs 3.15-3.20)."""
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    CL, CD, CY, Cl_s, Cm, Cn_s = (float(v) for v in c)
-    return np.array([
-        CL * sa - CD * ca,
-        CY,
-        -CL * ca - CD * sa,
-        Cl_s * ca - Cn_s * sa,
-        Cm,
-        Cl_s * sa + Cn_s * ca,
-    ])

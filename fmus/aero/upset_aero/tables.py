@@ -10,7 +10,9 @@ module provides exactly that:
   Python floats, no numpy in the hot path);
 * :class:`Table` - an n-D multilinear table whose data carry several stacked
   outputs on the same grid, so one interpolation returns e.g. all six
-  coefficients. Each axis has an out-of-range policy (:class:`OutOfRange`).
+  coefficients. Each axis has an out-of-range policy (:class:`OutOfRange`);
+* :class:`PreLookups` / :class:`SharedLookup` - one pre-lookup per variable and
+  breakpoint vector, shared by every table read with that variable.
 
 Interpolation is the standard multilinear (tensor-product linear) rule, the
 same as MATLAB ``interpn``/Simulink n-D Lookup "Linear" and scipy's
@@ -477,3 +479,56 @@ def resample_linear(axis: Axis, data: np.ndarray, new_breakpoints: np.ndarray, a
         f = pl.fraction
         out[k] = (1.0 - f) * moved[pl.index] + f * moved[pl.index + 1]
     return np.moveaxis(out, 0, along)
+
+
+class PreLookups:
+    """One :class:`PreLookup` per (variable, breakpoint vector), so a variable is located once per
+    evaluation on each breakpoint vector its tables use (thesis end of 3.4.3)."""
+
+    def __init__(self) -> None:
+        self._by_key: dict[tuple[str, bytes], PreLookup] = {}
+        self._by_name: dict[str, list[PreLookup]] = {}
+
+    def get(self, name: str, axis: Axis) -> PreLookup:
+        """The pre-lookup of variable ``name`` on ``axis``'s breakpoints (made on first use)."""
+        key = (name, axis.breakpoints.tobytes())
+        pl = self._by_key.get(key)
+        if pl is None:
+            pl = self._by_key[key] = PreLookup(axis)
+            self._by_name.setdefault(name, []).append(pl)
+        return pl
+
+    def set(self, name: str, value: float) -> None:
+        """Locate ``value`` on every breakpoint vector of variable ``name``."""
+        for pl in self._by_name[name]:
+            pl.locate(value)
+
+
+class SharedLookup:
+    """A table whose axes read the shared pre-lookups of named variables (:class:`PreLookups`)."""
+
+    def __init__(self, table: Table, variables: tuple[str, ...], registry: PreLookups) -> None:
+        self.table = table
+        self.pls = [registry.get(v, a) for v, a in zip(variables, table.axes, strict=True)]
+        #: ``get() -> list[float]``: the outputs at the located values (:meth:`Table.kept_lookup`;
+        #: do not modify the list: it is kept while the located values do not change)
+        self.get = table.kept_lookup(self.pls)
+
+    def __call__(self) -> list[float]:
+        return self.get()
+
+    @property
+    def used(self) -> bool:
+        """Looked up at least once."""
+        return self.get.memo[0] is not None
+
+
+def stack_tables(name: str, tables: Sequence[Table], policy: OutOfRange | Sequence[OutOfRange]) -> Table:
+    """Tables on identical axes as one table with their outputs side by side."""
+    first = tables[0]
+    for t in tables[1:]:
+        pairs = zip(first.axes, t.axes, strict=True)
+        if any(not np.array_equal(a.breakpoints, b.breakpoints) for a, b in pairs):
+            raise TableError(f"cannot stack {t.name} with {first.name}: different breakpoints")
+    return Table(name, first.axes, np.concatenate([t.data for t in tables], axis=-1), policy,
+                 sum((t.outputs for t in tables), ()))

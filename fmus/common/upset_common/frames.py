@@ -82,3 +82,41 @@ def stability_to_body(coefficients_lift_drag: tuple[float, float], alpha: float)
     cl, cd = coefficients_lift_drag
     sa, ca = math.sin(alpha), math.cos(alpha)
     return cl * sa - cd * ca, -cl * ca - cd * sa
+
+
+def body_to_stability_coefficients(body, cos_alpha, sin_alpha) -> list:
+    """[CX CY CZ Cl Cm Cn] in body axes -> [CL CD CY Cl Cm Cn] in stability axes (thesis eqs 3.15-3.20).
+
+    ``body`` is any sequence of six floats, or of six arrays (e.g. ``rows.T``); ``cos_alpha`` and
+    ``sin_alpha`` are floats or arrays that broadcast against them. Lift and drag are positive
+    up and aft of the air-relative velocity; moments are rotated about the y axis by alpha.
+    """
+    cx, cy, cz, cl, cm, cn = body
+    ca, sa = cos_alpha, sin_alpha
+    return [cx * sa - cz * ca, -cx * ca - cz * sa, cy, cl * ca + cn * sa, cm, -cl * sa + cn * ca]
+
+
+def stability_to_body_coefficients(stability, cos_alpha, sin_alpha) -> list:
+    """[CL CD CY Cl Cm Cn] in stability axes -> [CX CY CZ Cl Cm Cn] in body axes (inverse of thesis
+    eqs 3.15-3.20); floats or arrays as :func:`body_to_stability_coefficients`."""
+    lift, drag, cy, cl, cm, cn = stability
+    ca, sa = cos_alpha, sin_alpha
+    return [lift * sa - drag * ca, cy, -lift * ca - drag * sa, cl * ca - cn * sa, cm, cl * sa + cn * ca]
+
+
+def body_to_stability_matrix(alpha: float) -> np.ndarray:
+    """6x6 matrix M with [CL CD CY Cl Cm Cn] = M @ [CX CY CZ Cl Cm Cn] (thesis eqs 3.15-3.20; alpha rad)."""
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    return np.array([
+        [sa, 0.0, -ca, 0.0, 0.0, 0.0],     # CL = CX sin a - CZ cos a       (3.15)
+        [-ca, 0.0, -sa, 0.0, 0.0, 0.0],    # CD = -CX cos a - CZ sin a      (3.16)
+        [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],    # CY = CY                        (3.20)
+        [0.0, 0.0, 0.0, ca, 0.0, sa],      # Cl_s = Cl cos a + Cn sin a     (3.18)
+        [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],    # Cm = Cm                        (3.17)
+        [0.0, 0.0, 0.0, -sa, 0.0, ca],     # Cn_s = -Cl sin a + Cn cos a    (3.19)
+    ])
+
+
+def body_to_stability_rates(p, r, cos_alpha, sin_alpha) -> tuple:
+    """Body roll and yaw rates p, r -> stability-axis rates (p_s, r_s), same unit (thesis eqs 3.24, 3.26)."""
+    return p * cos_alpha + r * sin_alpha, -p * sin_alpha + r * cos_alpha

@@ -13,7 +13,7 @@ section 5 (undamaged airplane) and thesis eqs 3.13-3.14:
   ``0.25 (dC3_ele(stab, d_i) - E0)`` with the roll/yaw coupling arms; flaps as
   per-degree constants; landing gear.
 * Dynamic: the Hybrid Kalviste split (thesis eqs 3.21-3.23, the three cases of
-  INVENTORY 5.2) into forced-oscillation (``dC3_p/q/r``) and rotary-balance
+  INVENTORY 5.2; :mod:`.dynamic`) into forced-oscillation (``dC3_p/q/r``) and rotary-balance
   (``dC6_w``) lookups, rates made nondimensional with b/(2V) and c/(2V).
 * Extrapolation (INVENTORY 5.4): linear in every dimension of every table;
   only the rotary rate Omega^ is clipped to +-0.5, as in GTM_DesignSim.
@@ -35,25 +35,16 @@ Angles inside this module are in degrees (the tables' unit); the public
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
-from upset_common.physics import FOOT, KNOT
+from upset_common.physics import DEG_PER_RAD, FOOT
 
 from .database import AeroDatabase
+from .dynamic import OMEGA_HAT_MAX, KalvisteSplit, kalviste_split, nondimensional_rates
 from .state import OutOfDatabase
-from .tables import OutOfRange, PreLookup, Table
-
-DEG = 180.0 / math.pi
-#: 1 kt in m/s; GTM_DesignSim clips TAS to [1, 10000] kt before making rates nondimensional.
-KT = KNOT
-TAS_MIN = 1.0 * KT
-TAS_MAX = 10000.0 * KT
-#: Rotary-balance rate clip (GTM_DesignSim "Rotary Blended" block), INVENTORY 5.2 step 4.
-OMEGA_HAT_MAX = 0.5
+from .tables import Axis, OutOfRange, PreLookup, Table, resample_linear, union_breakpoints
 
 #: Range of the T2 flap data [deg]: the per-degree constants hold for the 0-30 deg actuator range
 #: (INVENTORY 6); beyond it they are extrapolated and flagged.
@@ -138,64 +129,24 @@ class T2Surfaces:
     gear: float = 0.0
 
 
-class KalvisteSplit(NamedTuple):
-    """Result of the Hybrid Kalviste split [rad/s]; case 1 (p_osc=0), 2 (r_osc=0) or 3 (omega=0)."""
-
-    omega: float
-    p_osc: float
-    q_osc: float
-    r_osc: float
-    case: int
-
-
-def kalviste_split(p: float, q: float, r: float, alpha: float, beta: float) -> KalvisteSplit:
-    """Split body rates into oscillatory parts and a steady rotation about the velocity vector.
-
-    Thesis eqs 3.21-3.23 with the case logic of GTM_DesignSim (INVENTORY 5.2):
-    candidate A (thesis case 1, p_osc = 0) is tried first, candidate B (thesis
-    case 2, r_osc = 0) second and wins if both are accepted; if neither is
-    accepted (e.g. p and r of opposite signs, thesis case 3) omega = 0.
-    Angles in rad, rates in rad/s.
-    """
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    cb, sb = math.cos(beta), math.sin(beta)
-    omega = 0.0
-    case = 3
-    p_osc, r_osc = p, r
-    cacb = ca * cb
-    if cacb != 0.0 and p != 0.0:
-        omega_a = p / cacb
-        r_a = r - omega_a * sa * cb
-        if abs(r_a) <= abs(r) and r_a * r >= 0.0:
-            omega, p_osc, r_osc, case = omega_a, 0.0, r_a, 1
-    sacb = sa * cb
-    if sacb != 0.0 and r != 0.0:
-        omega_b = r / sacb
-        p_b = p - omega_b * cacb
-        if abs(p_b) <= abs(p) and p_b * p >= 0.0:
-            omega, p_osc, r_osc, case = omega_b, p_b, 0.0, 2
-    q_osc = q - omega * sb
-    return KalvisteSplit(omega, p_osc, q_osc, r_osc, case)
-
-
 def map_b747_surfaces(state, mapping: T2SurfaceMap, out: T2Surfaces | None = None) -> T2Surfaces:
     """B-747 surface positions (SI, from an AeroState) -> T2 deflections [deg] (thesis 3.4.2)."""
     out = out if out is not None else T2Surfaces()
-    elevator = state.elevator * DEG
+    elevator = state.elevator * DEG_PER_RAD
     out.elevator = (elevator, elevator, elevator, elevator)
-    out.stabilizer = state.stabilizer * DEG
+    out.stabilizer = state.stabilizer * DEG_PER_RAD
     wi, wo = mapping.aileron_inboard_weight, mapping.aileron_outboard_weight
-    out.aileron_left = (wi * state.aileron_left_inboard + wo * state.aileron_left_outboard) * DEG
-    out.aileron_right = (wi * state.aileron_right_inboard + wo * state.aileron_right_outboard) * DEG
+    out.aileron_left = (wi * state.aileron_left_inboard + wo * state.aileron_left_outboard) * DEG_PER_RAD
+    out.aileron_right = (wi * state.aileron_right_inboard + wo * state.aileron_right_outboard) * DEG_PER_RAD
     spo = state.spoilers
     out.spoiler_left_inboard = _mean_panels(spo, mapping.left_inboard_panels)
     out.spoiler_left_outboard = _mean_panels(spo, mapping.left_outboard_panels)
     out.spoiler_right_inboard = _mean_panels(spo, mapping.right_inboard_panels)
     out.spoiler_right_outboard = _mean_panels(spo, mapping.right_outboard_panels)
-    rudder = state.rudder * DEG
+    rudder = state.rudder * DEG_PER_RAD
     out.rudder_upper = rudder
     out.rudder_lower = rudder
-    flaps = state.flaps * DEG
+    flaps = state.flaps * DEG_PER_RAD
     out.flaps = (flaps, flaps, flaps, flaps)
     out.gear = state.gear
     return out
@@ -206,7 +157,7 @@ def _mean_panels(spoilers, panels: tuple[int, ...]) -> float:
     total = 0.0
     for i in panels:
         total += spoilers[i - 1]
-    return total * DEG / len(panels)
+    return total * DEG_PER_RAD / len(panels)
 
 
 #: OutOfDatabase bits as plain ints (the fast path's flags: no IntFlag operations per call).
@@ -219,16 +170,51 @@ TERM_ROWS = ("basic", "dynamic", "elevator", "stabilizer", "aileron", "spoiler",
              "gear", "other")
 
 
-class T2Reference:
-    """The T2 build-up written literally after INVENTORY 5.1-5.2, one table lookup per term.
+class _Slab:
+    """Layout of one slab: named blocks of 6-vectors, each with its row offset and shape."""
 
-    :class:`T2Model` computes the same numbers faster (slabs); this class is
-    kept as the readable reference and is checked against it in the tests.
-    ``evaluate`` returns the body-axis term rows (:data:`TERM_ROWS`) and the
-    out-of-database bits.
+    def __init__(self) -> None:
+        self.blocks: dict[str, np.ndarray] = {}
+        self.base: dict[str, int] = {}
+        self.shape: dict[str, tuple[int, ...]] = {}
+        self.rows = 0
+
+    def add(self, name: str, data: np.ndarray, lead: int) -> None:
+        """``data`` has ``lead`` grid axes (interpolated by the slab table) then block axes, then 6."""
+        block_shape = data.shape[lead:-1]
+        self.blocks[name] = data.reshape(data.shape[:lead] + (-1,))
+        self.base[name] = self.rows
+        self.shape[name] = block_shape
+        self.rows += int(np.prod(block_shape, dtype=np.int64))
+
+    def data(self) -> np.ndarray:
+        return np.concatenate(list(self.blocks.values()), axis=-1)
+
+
+def _coupled(ele6: np.ndarray, arm: float, share: float) -> np.ndarray:
+    """share * elevator increment with the roll/yaw coupling Cl += a CZ, Cn -= a CX (INVENTORY 5.1)."""
+    out = share * ele6.copy()
+    out[..., 3] += arm * share * ele6[..., 2]
+    out[..., 5] -= arm * share * ele6[..., 0]
+    return out
+
+
+class T2Model:
+    """The T2 build-up of INVENTORY 5.1-5.2, evaluated fast with slabs (thesis end of 3.4.3).
+
+    Multilinear interpolation is separable. Every (alpha, beta) table is first
+    interpolated in (alpha, beta) all at once - the tables, already multiplied
+    by their split gains, mirror signs and coupling arms, are stacked as the
+    outputs of one 2-D table on the common A32 x B27 grid - once at +beta and
+    once at -beta (left wing, mirrored rudder). The forced-oscillation and
+    rotary tables are resampled exactly onto the union of their alpha
+    breakpoints (linear extrapolation preserved) and stacked into one 1-D alpha
+    table. The remaining deflection/rate interpolation is a weighted sum of
+    slab rows, done for all terms in one matrix product. Results equal the
+    literal build-up, one table lookup per term (``tests/aero/t2_reference.py``),
+    to rounding (tested to 1e-12). ``evaluate`` returns the body-axis term rows
+    (:data:`TERM_ROWS`) and the out-of-database bits.
     """
-
-    axes = "body"
 
     def __init__(self, db: AeroDatabase, options: T2Options | None = None,
                  mapping: T2SurfaceMap | None = None) -> None:
@@ -266,10 +252,6 @@ class T2Reference:
         self.pl_rud = PreLookup(self.t_rud.axes[2])
         self.pl_spo = PreLookup(self.t_spo.axes[2])
         self.pl_gear = PreLookup(self.t_gear.axes[1])
-        self.pl_alpha_p = PreLookup(self.t_p.axes[0])
-        self.pl_alpha_q = PreLookup(self.t_q.axes[0])
-        self.pl_alpha_r = PreLookup(self.t_r.axes[0])
-        self.pl_alpha_w = PreLookup(self.t_w.axes[0])
         self.pl_phat = PreLookup(self.t_p.axes[1])
         self.pl_qhat = PreLookup(self.t_q.axes[1])
         self.pl_rhat = PreLookup(self.t_r.axes[1])
@@ -279,214 +261,10 @@ class T2Reference:
         self.rows = np.zeros((10, 6))
         self.flags = 0
         self.last_split: KalvisteSplit | None = None
-        self._rudder_out = False
+        self._build_slabs()
 
-    def _fo_table(self, db: AeroDatabase, name: str, slots: tuple[int, ...]) -> Table:
-        """Forced-oscillation table embedded into 6 outputs, zero-rate row subtracted if chosen."""
-        rec = db.record(name)
-        data = rec.data
-        if self.options.subtract_fo_zero_rate:
-            zero = np.flatnonzero(rec.breakpoints[1] == 0.0)
-            if zero.size != 1:
-                raise ValueError(f"table '{name}': no single zero-rate breakpoint")
-            data = data - data[:, zero[0]:zero[0] + 1, :]
-        return db.table(name, OutOfRange.EXTRAPOLATE, data=embed(data, slots), outputs=BODY)
-
-    # ------------------------------------------------------------------ evaluation
-    def evaluate(self, state) -> tuple[np.ndarray, int]:
-        """Body-axis term rows (10 x [CX CY CZ Cl Cm Cn]) and OutOfDatabase bits for an AeroState."""
-        surfaces = map_b747_surfaces(state, self.mapping, self._surfaces)
-        return self.evaluate_t2(state.alpha, state.beta, state.V_tas, state.p, state.q, state.r, surfaces)
-
-    def evaluate_t2(self, alpha: float, beta: float, V: float, p: float, q: float, r: float,
-                    s: T2Surfaces) -> tuple[np.ndarray, int]:
-        """Build-up for T2 surface deflections [deg]; alpha, beta [rad], V [m/s], p q r [rad/s]."""
-        a_deg = alpha * DEG
-        b_deg = beta * DEG
-        rows = self.rows
-        flags = 0
-        pa, pb, pbm = self.pl_alpha, self.pl_beta, self.pl_beta_mirror
-        pa.locate(a_deg)
-        pb.locate(b_deg)
-        pbm.locate(-b_deg)
-        if pa.below:
-            flags |= OutOfDatabase.ALPHA_LOW
-        elif pa.above:
-            flags |= OutOfDatabase.ALPHA_HIGH
-        if pb.below or pb.above:
-            flags |= OutOfDatabase.BETA
-        rows[0] = self.t_basic(pa, pb)
-        deflection_out = False
-        # stabilizer and elevator segments (INVENTORY 5.1)
-        t_ele = self.t_ele
-        self.pl_stab.locate(s.stabilizer)
-        deflection_out |= self.pl_stab.below or self.pl_stab.above
-        e0 = t_ele(pa, pb, self.pl_stab, self.pl_elev_zero)
-        rows[3] = e0
-        elev = np.zeros(6)
-        cache: dict[float, np.ndarray] = {}
-        for arm, d in zip(ELEVATOR_ARMS, s.elevator, strict=True):
-            seg = cache.get(d)
-            if seg is None:
-                self.pl_elev.locate(d)
-                deflection_out |= self.pl_elev.below or self.pl_elev.above
-                seg = ELEVATOR_SEGMENT_SHARE * (t_ele(pa, pb, self.pl_stab, self.pl_elev) - e0)
-                cache[d] = seg
-            elev += seg
-            elev[3] += arm * seg[2]
-            elev[5] -= arm * seg[0]
-        rows[2] = elev
-        # ailerons: right table, left mirrored
-        t_ail, pl_ail = self.t_ail, self.pl_ail
-        pl_ail.locate(s.aileron_right)
-        deflection_out |= pl_ail.below or pl_ail.above
-        ail = t_ail(pa, pb, pl_ail)
-        pl_ail.locate(s.aileron_left)
-        deflection_out |= pl_ail.below or pl_ail.above
-        rows[4] = ail + MIRROR * t_ail(pa, pbm, pl_ail)
-        # spoilers: right-wing table, left mirrored, inboard/outboard split gains
-        t_spo, pl_spo = self.t_spo, self.pl_spo
-        spo_right = np.zeros(6)
-        spo_left = np.zeros(6)
-        for gain, d_right, d_left in ((SPOILER_INBOARD, s.spoiler_right_inboard, s.spoiler_left_inboard),
-                                      (SPOILER_OUTBOARD, s.spoiler_right_outboard, s.spoiler_left_outboard)):
-            if d_right != 0.0:
-                pl_spo.locate(d_right)
-                deflection_out |= pl_spo.below or pl_spo.above
-                spo_right += gain * t_spo(pa, pb, pl_spo)
-            if d_left != 0.0:
-                pl_spo.locate(d_left)
-                deflection_out |= pl_spo.below or pl_spo.above
-                spo_left += gain * t_spo(pa, pbm, pl_spo)
-        rows[5] = spo_right + MIRROR * spo_left
-        # rudder: negative-only table, mirrored for positive deflection (INVENTORY 5.1)
-        if s.rudder_upper == s.rudder_lower:
-            rows[6] = (RUDDER_UPPER + RUDDER_LOWER) * self._rudder(s.rudder_upper)
-            deflection_out |= self._rudder_out
-        else:
-            upper = RUDDER_UPPER * self._rudder(s.rudder_upper)
-            deflection_out |= self._rudder_out
-            rows[6] = upper + RUDDER_LOWER * self._rudder(s.rudder_lower)
-            deflection_out |= self._rudder_out
-        # flaps: per-degree derivatives per segment
-        rows[7] = np.dot(s.flaps, self.flap_derivatives)
-        # gear
-        self.pl_gear.locate(s.gear)
-        deflection_out |= self.pl_gear.below or self.pl_gear.above
-        rows[8] = self.t_gear(pa, self.pl_gear)
-        rows[9] = 0.0
-        if deflection_out:
-            flags |= OutOfDatabase.CONTROL
-        if any(f < FLAP_RANGE[0] or f > FLAP_RANGE[1] for f in s.flaps):
-            flags |= OutOfDatabase.FLAPS
-        rows[1], dyn_flags = self._dynamic(alpha, beta, a_deg, b_deg, V, p, q, r)
-        flags |= dyn_flags
-        self.flags = flags
-        return rows, flags
-
-    def _rudder(self, delta: float) -> np.ndarray:
-        """One rudder's table value, negative-only table mirrored for delta >= 0 (INVENTORY 5.1)."""
-        pl = self.pl_rud
-        if delta >= 0.0:  # s = -1: lookup at -beta and -|delta|, lateral signs flipped
-            pl.locate(-delta)
-            value = MIRROR * self.t_rud(self.pl_alpha, self.pl_beta_mirror, pl)
-        else:
-            pl.locate(delta)
-            value = self.t_rud(self.pl_alpha, self.pl_beta, pl)
-        self._rudder_out = pl.below or pl.above
-        return value
-
-    def nondimensional_rates(self, split: KalvisteSplit, V: float) -> tuple[float, float, float, float]:
-        """(Omega^, p^, q^, r^): Omega b/2V, p b/2V, q c/2V, r b/2V, TAS clipped as GTM_DesignSim."""
-        V = min(max(V, TAS_MIN), TAS_MAX)
-        half_b = 0.5 * self.options.span / V
-        return (split.omega * half_b, split.p_osc * half_b,
-                split.q_osc * 0.5 * self.options.chord / V, split.r_osc * half_b)
-
-    def _dynamic(self, alpha: float, beta: float, a_deg: float, b_deg: float, V: float,
-                 p: float, q: float, r: float) -> tuple[np.ndarray, int]:
-        """Hybrid Kalviste dynamic term (INVENTORY 5.2), body axes."""
-        split = kalviste_split(p, q, r, alpha, beta)
-        self.last_split = split
-        w_hat, p_hat, q_hat, r_hat = self.nondimensional_rates(split, V)
-        flags = 0
-        if w_hat > OMEGA_HAT_MAX:
-            w_hat = OMEGA_HAT_MAX
-            flags |= OutOfDatabase.RATE
-        elif w_hat < -OMEGA_HAT_MAX:
-            w_hat = -OMEGA_HAT_MAX
-            flags |= OutOfDatabase.RATE
-        alpha_out = False
-        rates_out = False
-        total = np.zeros(6)
-        for table, pl_a, pl_rate, rate in ((self.t_p, self.pl_alpha_p, self.pl_phat, p_hat),
-                                           (self.t_q, self.pl_alpha_q, self.pl_qhat, q_hat),
-                                           (self.t_r, self.pl_alpha_r, self.pl_rhat, r_hat)):
-            pl_a.locate(a_deg)
-            pl_rate.locate(rate)
-            alpha_out |= pl_a.below or pl_a.above
-            rates_out |= pl_rate.below or pl_rate.above
-            total += table(pl_a, pl_rate)
-        self.pl_alpha_w.locate(a_deg)
-        self.pl_what.locate(w_hat)
-        self.pl_beta_w.locate(b_deg)
-        alpha_out |= (self.pl_alpha_w.below or self.pl_alpha_w.above
-                      or self.pl_beta_w.below or self.pl_beta_w.above)
-        total += self.t_w(self.pl_alpha_w, self.pl_what, self.pl_beta_w)
-        if alpha_out or rates_out:  # beyond the dynamic data (rate, or alpha/beta of a dynamic table)
-            flags |= OutOfDatabase.RATE
-        return total, flags
-
-
-class _Slab:
-    """Layout of one slab: named blocks of 6-vectors, each with its row offset and shape."""
-
-    def __init__(self) -> None:
-        self.blocks: dict[str, np.ndarray] = {}
-        self.base: dict[str, int] = {}
-        self.shape: dict[str, tuple[int, ...]] = {}
-        self.rows = 0
-
-    def add(self, name: str, data: np.ndarray, lead: int) -> None:
-        """``data`` has ``lead`` grid axes (interpolated by the slab table) then block axes, then 6."""
-        block_shape = data.shape[lead:-1]
-        self.blocks[name] = data.reshape(data.shape[:lead] + (-1,))
-        self.base[name] = self.rows
-        self.shape[name] = block_shape
-        self.rows += int(np.prod(block_shape, dtype=np.int64))
-
-    def data(self) -> np.ndarray:
-        return np.concatenate(list(self.blocks.values()), axis=-1)
-
-
-def _coupled(ele6: np.ndarray, arm: float, share: float) -> np.ndarray:
-    """share * elevator increment with the roll/yaw coupling Cl += a CZ, Cn -= a CX (INVENTORY 5.1)."""
-    out = share * ele6.copy()
-    out[..., 3] += arm * share * ele6[..., 2]
-    out[..., 5] -= arm * share * ele6[..., 0]
-    return out
-
-
-class T2Model(T2Reference):
-    """The T2 build-up of :class:`T2Reference`, evaluated fast with slabs (thesis end of 3.4.3).
-
-    Multilinear interpolation is separable. Every (alpha, beta) table is first
-    interpolated in (alpha, beta) all at once - the tables, already multiplied
-    by their split gains, mirror signs and coupling arms, are stacked as the
-    outputs of one 2-D table on the common A32 x B27 grid - once at +beta and
-    once at -beta (left wing, mirrored rudder). The forced-oscillation and
-    rotary tables are resampled exactly onto the union of their alpha
-    breakpoints (linear extrapolation preserved) and stacked into one 1-D alpha
-    table. The remaining deflection/rate interpolation is a weighted sum of
-    slab rows, done for all terms in one matrix product. Results equal
-    :class:`T2Reference` to rounding (tested to 1e-12).
-    """
-
-    def __init__(self, db: AeroDatabase, options: T2Options | None = None,
-                 mapping: T2SurfaceMap | None = None) -> None:
-        super().__init__(db, options, mapping)
-        from .tables import Axis, resample_linear, union_breakpoints
-
+    def _build_slabs(self) -> None:
+        """Stack the tables into the static, mirrored and dynamic slabs (class doc)."""
         ext = OutOfRange.EXTRAPOLATE
         alpha_axis, beta_axis = self.t_basic.axes
         n_a, n_b = len(alpha_axis), len(beta_axis)
@@ -546,15 +324,32 @@ class T2Model(T2Reference):
                                  min(t.axes[0].upper for t in dyn_tables.values()))
         self._basic_lookup = self.t_basic.kept_lookup([self.pl_alpha, self.pl_beta])
 
+    def _fo_table(self, db: AeroDatabase, name: str, slots: tuple[int, ...]) -> Table:
+        """Forced-oscillation table embedded into 6 outputs, zero-rate row subtracted if chosen."""
+        rec = db.record(name)
+        data = rec.data
+        if self.options.subtract_fo_zero_rate:
+            zero = np.flatnonzero(rec.breakpoints[1] == 0.0)
+            if zero.size != 1:
+                raise ValueError(f"table '{name}': no single zero-rate breakpoint")
+            data = data - data[:, zero[0]:zero[0] + 1, :]
+        return db.table(name, OutOfRange.EXTRAPOLATE, data=embed(data, slots), outputs=BODY)
+
+    # ------------------------------------------------------------------ evaluation
+    def evaluate(self, state) -> tuple[np.ndarray, int]:
+        """Body-axis term rows (10 x [CX CY CZ Cl Cm Cn]) and OutOfDatabase bits for an AeroState."""
+        surfaces = map_b747_surfaces(state, self.mapping, self._surfaces)
+        return self.evaluate_t2(state.alpha, state.beta, state.V_tas, state.p, state.q, state.r, surfaces)
+
     def evaluate_t2(self, alpha: float, beta: float, V: float, p: float, q: float, r: float,
                     s: T2Surfaces) -> tuple[np.ndarray, int]:
-        """Same contract as :meth:`T2Reference.evaluate_t2`.
+        """Build-up for T2 surface deflections [deg]; alpha, beta [rad], V [m/s], p q r [rad/s].
 
         Collects (term, slab row, weight) triples for every interpolation,
         then forms all term rows with one weighted sum of slab rows.
         """
-        a_deg = alpha * DEG
-        b_deg = beta * DEG
+        a_deg = alpha * DEG_PER_RAD
+        b_deg = beta * DEG_PER_RAD
         pa, pbm = self.pl_alpha, self.pl_beta_mirror
         flags = self._locate_alpha_beta(a_deg, b_deg)
         pbm.locate(-b_deg)
@@ -682,6 +477,10 @@ class T2Model(T2Reference):
         self.flags = flags
         return rows, flags
 
+    def nondimensional_rates(self, split: KalvisteSplit, V: float) -> tuple[float, float, float, float]:
+        """(Omega^, p^, q^, r^) of a split at TAS ``V`` [m/s] with this model's span and chord."""
+        return nondimensional_rates(split, V, self.options.span, self.options.chord)
+
     def basic_row(self, alpha: float, beta: float) -> tuple[list[float], int]:
         """The body-axis basic row (row 0 of :meth:`evaluate_t2`) at ``alpha``, ``beta`` [rad] and
         its alpha/sideslip out-of-database bits, without the control and dynamic terms.
@@ -689,7 +488,7 @@ class T2Model(T2Reference):
         For callers that give every other T2 term zero weight (the enhanced model's B-747
         regime); the same bilinear lookup of the same table, so the same values to rounding.
         """
-        flags = self._locate_alpha_beta(alpha * DEG, beta * DEG)
+        flags = self._locate_alpha_beta(alpha * DEG_PER_RAD, beta * DEG_PER_RAD)
         return self._basic_lookup(), flags
 
     def _locate_alpha_beta(self, alpha_deg: float, beta_deg: float) -> int:

@@ -16,7 +16,8 @@ JSBSim function has several tables), with its axes renamed to this project's
 variables and radian breakpoints converted to degrees; graph 3.0-8/9 (flaps-up drag) is
 resampled along CL* (:func:`refine_drag_polar`). A JSON sidecar
 (``b747_d6_30643.json``) records, per table, the source function, graph
-number and axes, and the provenance: source files, sha256, licence notice.
+number and axes, and the provenance: source files, sha256, licence notice. The run time reads
+it with :func:`upset_aero.database.load_b747_tables`.
 
 Axis variables: ``alpha_wing_deg`` (the tables' angle of attack, see
 docs/aero_b747.md), ``beta_deg``, ``flaps_deg``, ``mach``,
@@ -29,17 +30,16 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import re
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .database import write_npz_deterministic
+from upset_aero.database import B747_DATABASE, B747Table, DatabaseError, write_npz_deterministic
+from upset_common.physics import DEG_PER_RAD
 
-DATABASE_NAME = "b747_d6_30643"
 JSON_RELPATH = Path("b747/raw/gijsrooy_747-400_D6-30643_tables.json")
 XML_RELPATH = Path("b747/raw/jsbsim_747-400/747-400.xml")
 LICENSE_RELPATH = Path("b747/raw/LICENSE-NOTICE.txt")
@@ -55,10 +55,9 @@ LICENSE_NOTICE = (
 )
 
 #: JSBSim property -> (project axis variable, factor applied to the breakpoints).
-_RAD2DEG = 180.0 / math.pi
 _PROPERTY_AXES: dict[str, tuple[str, float]] = {
     "aero/alpha-wing-deg": ("alpha_wing_deg", 1.0),
-    "aero/alpha-wing-rad": ("alpha_wing_deg", _RAD2DEG),
+    "aero/alpha-wing-rad": ("alpha_wing_deg", DEG_PER_RAD),
     "aero/beta-deg": ("beta_deg", 1.0),
     "fcs/flaps/pos-deg": ("flaps_deg", 1.0),
     "velocities/mach": ("mach", 1.0),
@@ -68,8 +67,8 @@ _PROPERTY_AXES: dict[str, tuple[str, float]] = {
     "position/h-gear-agl-ft": ("h_gear_ft", 1.0),
     "aero/coefficient/CL_star": ("CL_star", 1.0),
     "fcs/aileron[1]/pos-deg": ("aileron_inboard_deg", 1.0),
-    "fcs/aileron[0]/pos-rad": ("aileron_outboard_deg", _RAD2DEG),
-    "fcs/aileron[3]/pos-rad": ("aileron_outboard_deg", _RAD2DEG),
+    "fcs/aileron[0]/pos-rad": ("aileron_outboard_deg", DEG_PER_RAD),
+    "fcs/aileron[3]/pos-rad": ("aileron_outboard_deg", DEG_PER_RAD),
 }
 _SPOILER_PROPERTY = re.compile(r"fcs/spoiler\[(\d+)\]/pos-deg")
 #: The flaps-up drag table (graph 3.0-8/9) and the CL* step it is resampled on (refine_drag_polar).
@@ -80,7 +79,7 @@ DRAG_POLAR_STEP = 0.05
 _DEG_DECIMALS = 1
 
 
-class B747ImportError(RuntimeError):
+class B747ImportError(DatabaseError):
     """A source file is missing or corrupt; the message names it and where to get it."""
 
 
@@ -94,19 +93,6 @@ class RawTable:
     graph: list[str]
     breakpoints: list[list[float]]
     data: np.ndarray
-
-
-@dataclass
-class ImportedTable:
-    """One table of the project's database."""
-
-    key: str
-    function: str
-    graph: str
-    variables: list[str]
-    breakpoints: list[np.ndarray]
-    data: np.ndarray
-    notes: list[str] = field(default_factory=list)
 
 
 def import_b747(data_dir: Path, out_dir: Path) -> Path:
@@ -131,28 +117,6 @@ def import_b747(data_dir: Path, out_dir: Path) -> Path:
     tables = [_convert(t, counts) for t in kept]
     sources = [p for p in (xml_path, json_path, data_dir / LICENSE_RELPATH) if p.is_file()]
     return _write(tables, sources, out_dir, skipped)
-
-
-def load_database(npz_path: Path) -> tuple[dict[str, ImportedTable], dict]:
-    """Read a database written by :func:`import_b747`: tables by key, and the sidecar metadata."""
-    npz_path = Path(npz_path)
-    meta_path = npz_path.with_suffix(".json")
-    for p in (npz_path, meta_path):
-        if not p.is_file():
-            raise B747ImportError(f"B-747 database file missing: {p} (build it with import_b747)")
-    try:
-        meta = json.loads(meta_path.read_text())
-        arrays = np.load(npz_path)
-        tables = {}
-        for entry in meta["tables"]:
-            key = entry["key"]
-            bps = [np.asarray(arrays[f"{key}|bp{k}"]) for k in range(len(entry["variables"]))]
-            tables[key] = ImportedTable(key, entry["function"], entry["graph"], list(entry["variables"]),
-                                        bps, np.asarray(arrays[f"{key}|data"]), list(entry.get("notes", [])))
-    except (KeyError, ValueError, OSError, json.JSONDecodeError) as exc:
-        raise B747ImportError(f"B-747 database {npz_path} is corrupt ({exc}); "
-                              "rebuild it with import_b747") from exc
-    return tables, meta
 
 
 # ----------------------------------------------------------------------------- reading
@@ -316,7 +280,7 @@ def _axis_variable(prop: str) -> tuple[str, float]:
     raise B747ImportError(f"unknown table variable '{prop}' in the B-747 source")
 
 
-def _convert(t: RawTable, counts: dict[str, int]) -> ImportedTable:
+def _convert(t: RawTable, counts: dict[str, int]) -> B747Table:
     key = table_key(t.function, t.index, counts[t.function])
     variables, bps, notes = [], [], []
     for prop, bp in zip(t.properties, t.breakpoints, strict=True):
@@ -331,7 +295,7 @@ def _convert(t: RawTable, counts: dict[str, int]) -> ImportedTable:
         # but the row breakpoints are -25/0/25 (degrees of rudder) and the column breakpoints
         # -0.2618/0/0.2618 (radians of sideslip = -15/0/15 deg). Units fixed here.
         variables = ["rudder_deg", "beta_deg"]
-        bps = [bps[0], np.round(bps[1] * _RAD2DEG, _DEG_DECIMALS)]
+        bps = [bps[0], np.round(bps[1] * DEG_PER_RAD, _DEG_DECIMALS)]
         notes.append("axis units fixed: rows are rudder deg, columns beta rad in the source")
     data = np.asarray(t.data, dtype=float)
     if t.function == DRAG_POLAR_FUNCTION:
@@ -346,7 +310,7 @@ def _convert(t: RawTable, counts: dict[str, int]) -> ImportedTable:
                                   f"conversion: {values}")
         bps[k] = values
     graph = "; ".join(t.graph)
-    return ImportedTable(key, t.function, graph, variables, bps, data, notes)
+    return B747Table(key, t.function, graph, variables, bps, data, notes)
 
 
 def refine_drag_polar(cl_star: np.ndarray, cd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -376,7 +340,7 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _write(tables: list[ImportedTable], sources: list[Path], out_dir: Path, skipped: list[str]) -> Path:
+def _write(tables: list[B747Table], sources: list[Path], out_dir: Path, skipped: list[str]) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     arrays: dict[str, np.ndarray] = {}
     entries = []
@@ -386,10 +350,10 @@ def _write(tables: list[ImportedTable], sources: list[Path], out_dir: Path, skip
         arrays[f"{t.key}|data"] = t.data
         entries.append({"key": t.key, "function": t.function, "graph": t.graph,
                         "variables": t.variables, "notes": t.notes})
-    npz_path = out_dir / f"{DATABASE_NAME}.npz"
+    npz_path = out_dir / f"{B747_DATABASE}.npz"
     write_npz_deterministic(npz_path, arrays)   # byte-identical for equal data (FMU rebuild check)
     meta = {
-        "database": DATABASE_NAME,
+        "database": B747_DATABASE,
         "content": "Boeing D6-30643 (CR-114494) B-747-100 aerodynamic tables, as digitised in the "
                    "FlightGear 747-400 JSBSim model; axes renamed, radians converted to degrees, "
                    "graph 3.0-8/9 resampled along CL_star (PCHIP, see the table's notes)",

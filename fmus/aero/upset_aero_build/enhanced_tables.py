@@ -2,7 +2,7 @@
 
 :func:`build_enhanced_database` reads the two source databases (``b747_d6_30643`` and ``t2``,
 written by the importers into the same folder) and derives every table the run-time model
-(:mod:`.enhanced_model`) needs, on the thesis grids (alpha -5:1:85 deg body, beta -45:1:45 deg):
+(:mod:`upset_aero.variants`) needs, on the thesis grids (alpha -5:1:85 deg body, beta -45:1:45 deg):
 
 * ``cl_fit_down`` (alpha x flaps) / ``cl_fit_up`` (alpha x Mach): the Menzies fit of CL,basic
   (thesis 3.4.1): the NASA T2 lift curve scaled by the ratio of the low-alpha lift slopes and
@@ -31,7 +31,7 @@ written by the importers into the same folder) and derives every table the run-t
   NASA data" factor of the T2 rudder (fig 3.11a), both at small alpha (body -5..10 deg, beta 0,
   Mach 0.3); see :func:`control_fit_factors`.
 * ``roll_scale`` (alpha x [Cl_beta, Cn_beta, Cl_p]) and ``roll_asym`` (alpha): the roll variant
-  (:mod:`.roll`).
+  (:mod:`.roll_profile`).
 * ``flap_switch`` (flaps x [dn, up]): the D6-30643 flap switches (tables CLalpha#0, #2).
 
 All angles in the tables are degrees. Provenance: both sources' files and sha256 are copied into
@@ -45,24 +45,34 @@ from pathlib import Path
 
 import numpy as np
 
-from . import roll
-from .database import AeroDatabase, TableRecord
-from .import_b747 import load_database
-from .tables import Axis, OutOfRange, Table
+from upset_aero.b747_build_up import ALPHA_OFFSET_DEG, B747Original
+from upset_aero.database import (
+    B747_DATABASE,
+    ENHANCED_DATABASE,
+    T2_DATABASE,
+    AeroDatabase,
+    TableRecord,
+    load_b747_tables,
+)
+from upset_aero.pseudo_codes import ALPHA_GRID_DEG as ALPHA_DEG
+from upset_aero.pseudo_codes import BETA_GRID_DEG as BETA_DEG
+from upset_aero.pseudo_codes import T2_LINEAR_BETA_DEG
+from upset_aero.state import AeroState
+from upset_aero.t2_build_up import TERM_ROWS, T2Model, T2Options
+from upset_aero.tables import OutOfRange
+from upset_common.frames import body_to_stability_coefficients
+from upset_common.physics import DEG_PER_RAD, RAD_PER_DEG
 
-DATABASE_NAME = "enhanced_b747"
-B747_DATABASE = "b747_d6_30643"
-#: Thesis grids [deg]: alpha -5:1:85 (body / FRL), beta -45:1:45.
-ALPHA_DEG = np.arange(-5.0, 86.0, 1.0)
-BETA_DEG = np.arange(-45.0, 46.0, 1.0)
+from . import roll_profile
+
 #: Body alpha range [deg] over which the low-alpha slopes (CL_alpha, Cm_alpha) are taken.
 SLOPE_RANGE_DEG = (-5.0, 8.0)
 #: Body alpha range [deg] of the vertical best match of the Cm fit ("at small alpha").
 CM_MATCH_RANGE_DEG = (-5.0, 10.0)
 #: Horizontal shifts [deg] searched for the CL fit, and the step.
 CL_SHIFT_SEARCH_DEG = (-30.0, 15.0, 0.05)
-#: Linear sideslip section of Pseudo Code #3 [deg].
-LINEAR_BETA_DEG = 4.0
+#: Linear sideslip section of Pseudo Code #3 [deg] (the pair -4, +4).
+LINEAR_BETA_DEG = T2_LINEAR_BETA_DEG[1]
 #: alpha [deg] at which the T2 pitch forced-oscillation slopes scale the T2 data (top of the band).
 Q_SCALE_ALPHA_DEG = 25.0
 #: A T2 forced-oscillation slope smaller than this fraction of its largest magnitude over alpha
@@ -76,11 +86,9 @@ SHAPE_MAX_RATIO = 3.0
 def _stability(body: np.ndarray, alpha_deg: np.ndarray) -> np.ndarray:
     """[CX CY CZ Cl Cm Cn] body -> [CL CD CY Cl Cm Cn] stability axes (eqs 3.15-3.20), last axis 6;
     ``alpha_deg`` broadcasts against the leading axes."""
-    a = np.radians(alpha_deg)
-    ca, sa = np.cos(a), np.sin(a)
-    cx, cy, cz, cl, cm, cn = (body[..., k] for k in range(6))
-    return np.stack([cx * sa - cz * ca, -cx * ca - cz * sa, cy, cl * ca + cn * sa, cm, -cl * sa + cn * ca],
-                    axis=-1)
+    a = alpha_deg * RAD_PER_DEG
+    coefficients = body_to_stability_coefficients(np.moveaxis(body, -1, 0), np.cos(a), np.sin(a))
+    return np.stack(coefficients, axis=-1)
 
 
 def t2_basic_stability(t2db: AeroDatabase, alpha_deg: np.ndarray = ALPHA_DEG,
@@ -212,17 +220,14 @@ CONTROL_FIT_RUDDER_DEG = 25.0
 
 
 def _t2_b747_pairs(b747, t2, group: str, coef: int, cases, alphas, flaps_deg: float = 0.0):
-    from .state import AeroState
-    from .t2 import TERM_ROWS
-
     b, t = [], []
     for kw in cases:
         for a in alphas:
-            st = AeroState(alpha=np.radians(a), beta=0.0, V_tas=100.0, rho=1.1, mach=0.3, altitude=3000.0,
-                           flaps=np.radians(flaps_deg), **kw)
+            st = AeroState(alpha=a * RAD_PER_DEG, beta=0.0, V_tas=100.0, rho=1.1, mach=0.3, altitude=3000.0,
+                           flaps=flaps_deg * RAD_PER_DEG, **kw)
             b.append(b747.coefficients(st).terms[group][coef])
             rows, _ = t2.evaluate(st)
-            t.append(_stability(rows[TERM_ROWS.index(group)], np.degrees(st.alpha))[coef])
+            t.append(_stability(rows[TERM_ROWS.index(group)], st.alpha * DEG_PER_RAD)[coef])
     return np.array(b), np.array(t)
 
 
@@ -237,20 +242,17 @@ def control_fit_factors(folder: Path) -> dict[str, float]:
     the B-747 effect in either configuration. ``rudder``: least-squares factor of the T2 rudder
     yawing moment onto the B-747's (+-25 deg, flaps 0).
     """
-    from .b747 import B747Original
-    from .t2 import T2Model, T2Options
-
     b747 = B747Original(Path(folder) / f"{B747_DATABASE}.npz", OutOfRange.HOLD)
-    t2 = T2Model(AeroDatabase.load(folder, "t2"), T2Options())
+    t2 = T2Model(AeroDatabase.load(folder, T2_DATABASE), T2Options())
     alphas = np.arange(CONTROL_FIT_RANGE_DEG[0], CONTROL_FIT_RANGE_DEG[1] + 0.5, 1.0)
-    d = np.radians(CONTROL_FIT_AILERON_DEG)
+    d = CONTROL_FIT_AILERON_DEG * RAD_PER_DEG
     inboard = [dict(aileron_left_inboard=d, aileron_right_inboard=-d)]
     both = [dict(aileron_left_inboard=d, aileron_right_inboard=-d, aileron_left_outboard=d,
                  aileron_right_outboard=-d)]
     b_in, _ = _t2_b747_pairs(b747, t2, "aileron", 3, inboard, alphas, 20.0)
     b_all, _ = _t2_b747_pairs(b747, t2, "aileron", 3, both, alphas, 20.0)
     share = float(np.dot(b_in, b_all) / np.dot(b_all, b_all))
-    r = np.radians(CONTROL_FIT_RUDDER_DEG)
+    r = CONTROL_FIT_RUDDER_DEG * RAD_PER_DEG
     b, t = _t2_b747_pairs(b747, t2, "rudder", 5, [dict(rudder=r), dict(rudder=-r)], alphas)
     return {"aileron_inboard_share": share, "rudder": float(np.dot(b, t) / np.dot(t, t))}
 
@@ -258,11 +260,9 @@ def control_fit_factors(folder: Path) -> dict[str, float]:
 def build_enhanced_database(folder: Path) -> list[Path]:
     """Derive the enhanced tables from the source databases in ``folder``; write them there too."""
     folder = Path(folder)
-    b747_tables, b747_meta = load_database(folder / f"{B747_DATABASE}.npz")
-    t2db = AeroDatabase.load(folder, "t2")
-    from .b747 import ALPHA_OFFSET_DEG
-
-    db = AeroDatabase(DATABASE_NAME)
+    b747_tables, b747_meta = load_b747_tables(folder / f"{B747_DATABASE}.npz")
+    t2db = AeroDatabase.load(folder, T2_DATABASE)
+    db = AeroDatabase(ENHANCED_DATABASE)
     t2 = t2_basic_stability(t2db)
     j0 = int(np.flatnonzero(BETA_DEG == 0.0)[0])
     cl_t2, cm_t2 = t2[:, j0, 0], t2[:, j0, 4]
@@ -326,27 +326,12 @@ def build_enhanced_database(folder: Path) -> list[Path]:
     # ---- roll variant
     slope_p = np.stack([np.interp(ALPHA_DEG, t2db.record("dC3_p").breakpoints[0],
                                   db.tables["slope_p"].data[:, 1])], axis=1)[:, 0]
-    scale = roll.scale_profile(ALPHA_DEG, slopes[:, 1], slopes[:, 2], slope_p)
+    scale = roll_profile.scale_profile(ALPHA_DEG, slopes[:, 1], slopes[:, 2], slope_p)
     record("roll_scale", ("alpha_deg",), (ALPHA_DEG,), scale, ("Cl_beta", "Cn_beta", "Cl_p"),
            "roll variant multipliers on the T2 Cl,basic, Cn,basic, dCl(alpha, p) (docs/aero_enhanced.md)")
-    record("roll_asym", ("alpha_deg",), (ALPHA_DEG,), roll.asymmetry(ALPHA_DEG)[:, None], ("Cl",),
+    record("roll_asym", ("alpha_deg",), (ALPHA_DEG,), roll_profile.asymmetry(ALPHA_DEG)[:, None], ("Cl",),
            "roll variant aerodynamic asymmetry Cl at zero sideslip for AeroAsym = +1")
     db.info = {"fits": info, "alpha_offset_deg": ALPHA_OFFSET_DEG, "t2_info": t2db.info,
                "b747_provenance": {k: b747_meta[k] for k in b747_meta if k != "tables"}}
     db.sources = list(t2db.sources)
     return db.save(folder)
-
-
-def load_enhanced_database(folder: Path) -> AeroDatabase:
-    """The stored enhanced tables (building them in place first if they are absent)."""
-    folder = Path(folder)
-    if not (folder / f"{DATABASE_NAME}.npz").is_file():
-        build_enhanced_database(folder)
-    return AeroDatabase.load(folder, DATABASE_NAME)
-
-
-def table_of(db: AeroDatabase, name: str, policy: OutOfRange | tuple = OutOfRange.HOLD) -> Table:
-    """A run-time :class:`Table` of one stored record."""
-    rec = db.record(name)
-    axes = [Axis(n, b) for n, b in zip(rec.axis_names, rec.breakpoints, strict=True)]
-    return Table(name, axes, rec.data, policy, rec.outputs)

@@ -3,10 +3,10 @@
 Reads the *original* MATLAB v5 file (one struct per table, see
 ``gtm/INVENTORY.md`` section 4) from the data directory and writes
 ``t2.npz`` + ``t2.json`` (tables, flap constants, provenance) with
-:class:`~upset_aero.database.AeroDatabase`. The numbers are not changed:
+:class:`upset_aero.database.AeroDatabase`. The numbers are not changed:
 breakpoints and data are cast to float64 in their MATLAB axis order.
 
-Run: ``python -m upset_aero.import_t2 [DATA_DIR] [OUT_DIR]`` (from ``fmus/aero``);
+Run: ``python -m upset_aero_build.import_t2 [DATA_DIR] [OUT_DIR]`` (from ``fmus/aero``);
 the aero FMU build calls :func:`import_t2` through ``bundle.prebuild``.
 """
 
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .database import AeroDatabase, DatabaseError, SourceFile, TableRecord, sha256_of
+from upset_aero.database import T2_DATABASE, AeroDatabase, DatabaseError, SourceFile, TableRecord, sha256_of
 
 MAT_NAME = "T2_polynomial_aerodatabase.mat"
 #: Path of the file inside the data directory.
@@ -89,7 +89,7 @@ def build_database(path: Path, expect_sha256: str | None = KNOWN_SHA256) -> Aero
     if expect_sha256 is not None and digest != expect_sha256:
         raise _fail(path, f"sha256 {digest} is not the GTM_DesignSim release ({expect_sha256}); "
                     "the file is corrupt or a different version")
-    db = AeroDatabase("t2")
+    db = AeroDatabase(T2_DATABASE)
     for table, (axis_fields, outputs) in TABLE_LAYOUT.items():
         if table not in mat:
             raise _fail(path, f"table '{table}' missing")
@@ -121,7 +121,7 @@ def build_database(path: Path, expect_sha256: str | None = KNOWN_SHA256) -> Aero
     db.sources.append(SourceFile(file=MAT_RELATIVE.as_posix(), sha256=digest,
                                  size_bytes=path.stat().st_size, obtain_from=OBTAIN_FROM,
                                  license=LICENSE, note=f"ver: {version}"))
-    db.info.update({"importer": "upset_aero.import_t2", "change_log": CHANGE_LOG,
+    db.info.update({"importer": "upset_aero_build.import_t2", "change_log": CHANGE_LOG,
                     "conventions": "body axes [CX CY CZ Cl Cm Cn] about 25% MAC; angles in deg; "
                                    "rates nondimensional (b/2V, c/2V); see gtm/INVENTORY.md",
                     "not_imported": "dC6_damage (damage cases; the upset-sim T2 variant is undamaged)"})

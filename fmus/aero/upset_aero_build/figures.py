@@ -2,11 +2,11 @@
 
 Run (from the project root)::
 
-    PYTHONPATH=fmus/aero:fmus/common .venv/bin/python -m upset_aero.figures --out docs/figures
+    PYTHONPATH=fmus/aero:fmus/common .venv/bin/python -m upset_aero_build.figures --out docs/figures
 
 The source databases are imported from the data directory (``--data-dir``, default
 ``$UPSET_DATA_DIR`` or ``../shared/data``) into a temporary folder, or read from
-``--db`` (a folder written by :func:`upset_aero.bundle.prebuild`, e.g. ``build/data/aero``).
+``--db`` (a folder written by :func:`upset_aero_build.bundle.prebuild`, e.g. ``build/data/aero``).
 Every figure plots the models' own outputs (:class:`upset_aero.model.AeroModel` breakdown
 terms, stability axes); the coefficient comparison (figs 3.16-3.18) runs a synthetic stall
 trajectory (:func:`stall_trajectory`, alpha 0 -> 60 deg) through the original (hold), enhanced
@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import GROUPS, AeroModel
-from .state import AeroState
+from upset_aero.model import B747_GEOMETRY, GROUPS, AeroModel
+from upset_aero.state import AeroState
 
 R = math.radians
 G = {g: i for i, g in enumerate(GROUPS)}
@@ -32,7 +32,7 @@ C = {c: i for i, c in enumerate(("CL", "CD", "CY", "Cl", "Cm", "Cn"))}
 FLAPS = (0.0, 1.0, 5.0, 10.0, 20.0, 25.0, 30.0)
 ALPHA = np.arange(-5.0, 85.01, 0.5)
 V_REF, RHO_REF, MACH_REF = 100.0, 1.1, 0.3
-SPAN, CHORD = 195.68 * 0.3048, 27.31 * 0.3048
+SPAN, CHORD = B747_GEOMETRY.span, B747_GEOMETRY.chord
 
 
 def default_data_dir() -> Path:

@@ -1,7 +1,7 @@
 """Baseline ("original") Boeing 747-100 aerodynamic model: thesis eqs 3.7-3.12.
 
 The build-up is that of Boeing D6-30643 (Hanke & Nordwall, NASA CR-114494) as
-digitised in the FlightGear 747-400 JSBSim model (see :mod:`.import_b747`);
+digitised in the FlightGear 747-400 JSBSim model (see ``upset_aero_build.import_b747``);
 every term names its D6-30643 graph. Coefficients are in stability axes,
 referred to the 747-100 reference geometry (S = 5500 ft2, b = 195.68 ft,
 cbar = 27.31 ft; b747_facts.json ``geometry``) and to 25 % MAC.
@@ -33,15 +33,22 @@ from pathlib import Path
 
 import numpy as np
 
-from upset_common.physics import AIR_GAS_CONSTANT, FOOT, ISA_SEA_LEVEL_DENSITY, KNOT, STANDARD_GRAVITY
+from upset_common.frames import body_to_stability_rates
+from upset_common.physics import (
+    AIR_GAS_CONSTANT,
+    FOOT,
+    ISA_SEA_LEVEL_DENSITY,
+    KNOT,
+    RAD_PER_DEG,
+    STANDARD_GRAVITY,
+)
 
-from .import_b747 import load_database
+from .database import load_b747_tables
 from .state import COEFFICIENTS, AeroState, AeroTerms, OutOfDatabase
 from .tables import Axis, OutOfRange, PreLookup, Table
 
 # ---------------------------------------------------------------- constants (SI unless named)
 FT = FOOT                        #: m per ft
-DEG = math.pi / 180.0            #: rad per deg
 RHO_SL = ISA_SEA_LEVEL_DENSITY   #: ISA sea-level density [kg/m3]
 #: Reference geometry of the D6-30643 tables (b747_facts.json geometry.S_ft2, b_ft, cbar_ft).
 S_REF = 5500.0 * FT * FT         #: [m2]
@@ -228,7 +235,7 @@ class B747Original:
         self.rudder_drag_scale = float(rudder_drag_scale)
         self.cg_frac_mac = float(cg_frac_mac)
         self.alpha_offset_deg = float(alpha_offset_deg)
-        tables, self.metadata = load_database(database_path)
+        tables, self.metadata = load_b747_tables(database_path)
         #: the digitised tables as loaded (key -> table with its variables and breakpoints)
         self.source_tables = tables
         self.graphs = {k: t.graph for k, t in tables.items()}
@@ -357,20 +364,20 @@ class B747Original:
         if validate:
             state.validate()
         st = state
-        alpha_w = st.alpha / DEG + self.alpha_offset_deg
-        beta_deg = st.beta / DEG
-        flaps_deg = st.flaps / DEG
+        alpha_w = st.alpha / RAD_PER_DEG + self.alpha_offset_deg
+        beta_deg = st.beta / RAD_PER_DEG
+        flaps_deg = st.flaps / RAD_PER_DEG
         rho_alt = density_altitude_ft(st.rho)
         variables = self.variables
         slow_inputs = (flaps_deg, self.cg_frac_mac, st.spoilers)
         slow_changed = slow_inputs != self._slow_inputs
         if slow_changed:
-            variables.update(zip(_SPOILER_VARIABLES, [sp / DEG for sp in st.spoilers], strict=True))
+            variables.update(zip(_SPOILER_VARIABLES, [sp / RAD_PER_DEG for sp in st.spoilers], strict=True))
         variables.update(
             alpha_wing_deg=alpha_w, beta_deg=beta_deg, flaps_deg=flaps_deg, mach=st.mach,
             density_altitude_ft=rho_alt, ve_kts=st.V_tas * math.sqrt(st.rho / RHO_SL) / KNOT,
             cg_percent_mac=100.0 * self.cg_frac_mac, h_gear_ft=st.altitude / FT - GEAR_BELOW_CG_FT,
-            rudder_deg=st.rudder / DEG)
+            rudder_deg=st.rudder / RAD_PER_DEG)
         # alpha and beta as multipliers (aeroelastic slope terms, beta derivatives): held at the
         # envelope with the tables in the hold variant, so the whole coefficient holds its value
         if self.policy == OutOfRange.EXTRAPOLATE:
@@ -387,12 +394,11 @@ class B747Original:
         ci2v = CBAR_REF / (2.0 * st.V_tas)          # [s]
         bi2v = B_REF / (2.0 * st.V_tas)             # [s]
         ca, sa = math.cos(st.alpha), math.sin(st.alpha)
-        p_s = st.p * ca + st.r * sa                 # stability-axis rates
-        r_s = -st.p * sa + st.r * ca
-        stab_deg, elev_deg = st.stabilizer / DEG, st.elevator / DEG
+        p_s, r_s = body_to_stability_rates(st.p, st.r, ca, sa)   # stability-axis rates
+        stab_deg, elev_deg = st.stabilizer / RAD_PER_DEG, st.elevator / RAD_PER_DEG
         gear = st.gear
         dn, up = v["CLalpha#0"], v["CLalpha#2"]     # flaps-down / flaps-up switches
-        k_rudder = (st.rudder / DEG) / RUDDER_FULL_DEG
+        k_rudder = (st.rudder / RAD_PER_DEG) / RUDDER_FULL_DEG
         ge_kb, ge_ka = v["KBge"], v["KAge"]
         f_cl_sp_ge = 1.0 + v["FspoilersGE"] * ge_kb          # graph 5.0-29
         dcg = self.cg_frac_mac - CG_REF_FRAC
@@ -502,7 +508,7 @@ class B747Original:
         """Ground-spoiler drag (graph 3.0-12, 3.0-14) plus the flight-spoiler peer value."""
         if not any(st.spoilers):     # all panels at 0: every term below is exactly 0.0
             return 0.0
-        sp_deg = [s / DEG for s in st.spoilers]
+        sp_deg = [s / RAD_PER_DEG for s in st.spoilers]
         ground = (v["dCDsp#0"] + v["dCDsp#1"] * (alpha_w - 4.0)) * (sp_deg[5] + sp_deg[6]) / 40.0
         fd_kb = v["FD"] * v["KBge"]
         cd = ground * (1.0 + fd_kb) + 0.05 * fd_kb * sum(sp_deg) / (45.0 * 12.0)
@@ -518,7 +524,7 @@ class B747Original:
         single, group = v["dClsp1"], GROUP_SHARE * v["dClsp2"]
         total = 0.0
         for i, side, is_single in _PANEL_SIDES:
-            total += side * (single if is_single else group) * (sp[i] / DEG) / 45.0
+            total += side * (single if is_single else group) * (sp[i] / RAD_PER_DEG) / 45.0
         return total
 
     @staticmethod
@@ -540,11 +546,11 @@ class B747Original:
         (thesis Table 3.1 range -25/+15); the digitisation lists the curves with the left/right
         labels of its own sign convention, so table #1 is the left and #0 the right aileron here.
         """
-        left_in, right_in = st.aileron_left_inboard / DEG, st.aileron_right_inboard / DEG
+        left_in, right_in = st.aileron_left_inboard / RAD_PER_DEG, st.aileron_right_inboard / RAD_PER_DEG
         sides = self._sides
         inboard = ((sides["KdAI", "left"].value1(left_in) - sides["KdAI", "right"].value1(right_in))
                    * v["Clinboardeffect"] * v["dClinboardaeroelastic"] * v["dCl_rera_inboard_aeroelastic"])
-        left_out, right_out = st.aileron_left_outboard / DEG, st.aileron_right_outboard / DEG
+        left_out, right_out = st.aileron_left_outboard / RAD_PER_DEG, st.aileron_right_outboard / RAD_PER_DEG
         outboard = (sides["dCloutboardailerons#1", "left"].value3(alpha_w, flaps_deg, left_out)
                     + sides["dCloutboardailerons#0", "right"].value3(alpha_w, flaps_deg, right_out))
         return inboard + outboard
@@ -566,15 +572,15 @@ class B747Original:
         if not DENSITY_ALTITUDE_RANGE_FT[0] <= rho_alt <= DENSITY_ALTITUDE_RANGE_FT[1]:
             f |= _ALTITUDE
         lo, hi = LIMITS_DEG["flaps"]
-        if not lo <= st.flaps / DEG <= hi:
+        if not lo <= st.flaps / RAD_PER_DEG <= hi:
             f |= _FLAPS
         surfaces = (st.elevator, st.stabilizer, st.rudder, st.aileron_left_inboard, st.aileron_right_inboard,
                     st.aileron_left_outboard, st.aileron_right_outboard)
         for x, (lo, hi) in zip(surfaces, _CONTROL_LIMITS, strict=True):
-            if not lo <= x / DEG <= hi:
+            if not lo <= x / RAD_PER_DEG <= hi:
                 return f | _CONTROL
         for s, m in zip(st.spoilers, SPOILER_MAX_DEG, strict=True):
-            if not 0.0 <= s / DEG <= m:
+            if not 0.0 <= s / RAD_PER_DEG <= m:
                 return f | _CONTROL
         return f
 

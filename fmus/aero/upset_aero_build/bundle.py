@@ -4,10 +4,10 @@
 folder is bundled as ``resources/aero/`` and read at run time by
 :class:`upset_aero.model.AeroModel`.
 
-The import takes about 2.5 s (the enhanced tables most of it), so it is skipped when the folder
-already holds what the same source data and the same ``upset_aero`` code wrote: a stamp file
-beside the folder (``build/data/aero.prebuild.json``, not bundled) records a digest of both and
-the files written.
+The import takes a few seconds (the enhanced tables most of it), so it is skipped when the folder
+already holds what the same source data and the same ``upset_aero``, ``upset_aero_build`` and
+``upset_common`` code wrote: a stamp file beside the folder (``build/data/aero.prebuild.json``,
+not bundled) records a digest of them and the files written.
 """
 
 from __future__ import annotations
@@ -22,43 +22,40 @@ SOURCE_FOLDERS = ("gtm", "b747")
 
 def prebuild(data_dir: Path, build_dir: Path) -> list[Path]:
     """Write the T2 and B-747 databases, then the enhanced tables derived from both; return the folder."""
+    from upset_aero_build.enhanced_tables import build_enhanced_database
+    from upset_aero_build.import_b747 import import_b747
+    from upset_aero_build.import_t2 import import_t2
+
     out_dir = Path(build_dir) / "data" / "aero"
     stamp = out_dir.with_name("aero.prebuild.json")
     digest = inputs_digest(Path(data_dir))
     if _up_to_date(out_dir, stamp, digest):
         return [out_dir]
-    from upset_aero import import_t2
-
     out_dir.mkdir(parents=True, exist_ok=True)
     stamp.unlink(missing_ok=True)
-    import_t2.import_t2(Path(data_dir), out_dir)
-    try:
-        from upset_aero import import_b747
-    except ImportError:  # aero-B's part not present
-        import_b747 = None
-    if import_b747 is not None and hasattr(import_b747, "import_b747"):
-        import_b747.import_b747(Path(data_dir), out_dir)
-        from upset_aero.enhanced_db import build_enhanced_database  # issue 5: derived tables
-
-        build_enhanced_database(out_dir)
+    import_t2(Path(data_dir), out_dir)
+    import_b747(Path(data_dir), out_dir)
+    build_enhanced_database(out_dir)
     written = sorted(p.name for p in out_dir.iterdir() if p.is_file())
     stamp.write_text(json.dumps({"digest": digest, "files": written}))
     return [out_dir]
 
 
 def inputs_digest(data_dir: Path) -> str:
-    """sha256 over the ``upset_aero`` and ``upset_common`` sources and every file of the source
-    data folders."""
+    """sha256 over the ``upset_aero``, ``upset_aero_build`` and ``upset_common`` sources and every
+    file of the source data folders."""
+    import upset_aero
     import upset_common
 
     digest = hashlib.sha256()
-    packages = [Path(__file__).resolve().parent, Path(upset_common.__file__).resolve().parent]
+    packages = [Path(m.__file__).resolve().parent for m in (upset_aero, upset_common)]
+    packages.insert(1, Path(__file__).resolve().parent)
     groups = [(package, sorted(package.glob("*.py"))) for package in packages]
     groups.append((data_dir, sorted(p for folder in SOURCE_FOLDERS for p in (data_dir / folder).rglob("*")
                                     if p.is_file())))
     for root, paths in groups:
         for path in paths:
-            digest.update(str(path.relative_to(root)).encode())
+            digest.update(f"{root.name}/{path.relative_to(root)}".encode())
             digest.update(path.read_bytes())
     return digest.hexdigest()
 

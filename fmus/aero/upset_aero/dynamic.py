@@ -1,0 +1,200 @@
+"""Dynamic (rate) terms of the aero unit: the Hybrid Kalviste split and the enhanced damping terms.
+
+* :func:`kalviste_split` (thesis eqs 3.21-3.23, GTM_DesignSim's case logic, gtm/INVENTORY.md 5.2):
+  body rates -> oscillatory parts and a steady rotation about the velocity vector, made
+  nondimensional by :func:`nondimensional_rates`; the T2 build-up (:mod:`.t2_build_up`) looks up
+  its forced-oscillation and rotary-balance tables with them.
+* :class:`EnhancedDynamic` (thesis 3.4.3): the dynamic term of the enhanced model,
+  ``FF D_B747 + (1 - FF) D_T2`` (Pseudo Code #1). D_B747 is the B-747 damping build-up in
+  stability rates (eqs 3.24-3.26) with each rate term extended to large rates by the T2
+  forced-oscillation shape (``derivative x shape(alpha, rate)``: Pseudo Code #3 with beta replaced
+  by q, p, r, eqs 3.27-3.29). D_T2 is the T2 Hybrid Kalviste term with its pitch
+  forced-oscillation part scaled by B-747 CL_q / T2 CL_q(25 deg) (Cm likewise) for continuity
+  (fig 3.13). Footnote 12: beyond alpha 50 (pitch) and 60 (yaw) the T2 forced-oscillation tables
+  extrapolate linearly, as in the thesis; ``pitch_fo_hold`` holds the pitch data at alpha 50.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+from upset_common.frames import body_to_stability_coefficients, body_to_stability_rates
+from upset_common.physics import KNOT
+
+from .b747_build_up import B_REF, CBAR_REF, CG_REF_FRAC, density_altitude_ft
+from .database import AeroDatabase
+from .pseudo_codes import pseudo_code_1
+from .state import AeroState
+from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table
+
+#: GTM_DesignSim clips TAS to [1, 10000] kt [m/s] before making rates nondimensional.
+TAS_MIN = 1.0 * KNOT
+TAS_MAX = 10000.0 * KNOT
+#: Rotary-balance rate clip (GTM_DesignSim "Rotary Blended" block), INVENTORY 5.2 step 4.
+OMEGA_HAT_MAX = 0.5
+#: Pitch forced-oscillation data end [deg] (gtm/INVENTORY.md 4, dC3_q), footnote 12.
+PITCH_FO_ALPHA_MAX = 50.0
+
+
+class KalvisteSplit(NamedTuple):
+    """Result of the Hybrid Kalviste split [rad/s]; case 1 (p_osc=0), 2 (r_osc=0) or 3 (omega=0)."""
+
+    omega: float
+    p_osc: float
+    q_osc: float
+    r_osc: float
+    case: int
+
+
+def kalviste_split(p: float, q: float, r: float, alpha: float, beta: float) -> KalvisteSplit:
+    """Split body rates into oscillatory parts and a steady rotation about the velocity vector.
+
+    Thesis eqs 3.21-3.23 with the case logic of GTM_DesignSim (INVENTORY 5.2):
+    candidate A (thesis case 1, p_osc = 0) is tried first, candidate B (thesis
+    case 2, r_osc = 0) second and wins if both are accepted; if neither is
+    accepted (e.g. p and r of opposite signs, thesis case 3) omega = 0.
+    Angles in rad, rates in rad/s.
+    """
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cb, sb = math.cos(beta), math.sin(beta)
+    omega = 0.0
+    case = 3
+    p_osc, r_osc = p, r
+    cacb = ca * cb
+    if cacb != 0.0 and p != 0.0:
+        omega_a = p / cacb
+        r_a = r - omega_a * sa * cb
+        if abs(r_a) <= abs(r) and r_a * r >= 0.0:
+            omega, p_osc, r_osc, case = omega_a, 0.0, r_a, 1
+    sacb = sa * cb
+    if sacb != 0.0 and r != 0.0:
+        omega_b = r / sacb
+        p_b = p - omega_b * cacb
+        if abs(p_b) <= abs(p) and p_b * p >= 0.0:
+            omega, p_osc, r_osc, case = omega_b, p_b, 0.0, 2
+    q_osc = q - omega * sb
+    return KalvisteSplit(omega, p_osc, q_osc, r_osc, case)
+
+
+def nondimensional_rates(split: KalvisteSplit, V: float, span: float,
+                         chord: float) -> tuple[float, float, float, float]:
+    """(Omega^, p^, q^, r^) = (Omega, p_osc, r_osc) b/2V and q_osc c/2V of a split; span, chord [m],
+    TAS ``V`` [m/s] clipped to [TAS_MIN, TAS_MAX] as GTM_DesignSim."""
+    V = min(max(V, TAS_MIN), TAS_MAX)
+    half_b = 0.5 * span / V
+    return (split.omega * half_b, split.p_osc * half_b, split.q_osc * 0.5 * chord / V, split.r_osc * half_b)
+
+
+class EnhancedDynamic:
+    """The dynamic term of the enhanced model (module doc), stability axes.
+
+    Its lookups read the enhanced model's shared pre-lookups (``registry``): the variant locates
+    ``alpha`` and ``mach`` before calling :meth:`term`. ``db`` holds the enhanced tables, ``t2``
+    is the T2 build-up (:class:`~upset_aero.t2_build_up.T2Model`), ``b747_tables`` the B-747
+    source tables (:attr:`~upset_aero.b747_build_up.B747Original.source_tables`).
+    """
+
+    def __init__(self, registry: PreLookups, db: AeroDatabase, t2, b747_tables: dict, roll: bool,
+                 pitch_fo_hold: bool) -> None:
+        self.roll = roll
+        self.pitch_fo_hold = pitch_fo_hold
+        self._pl = reg = registry
+        ext = (OutOfRange.HOLD, OutOfRange.EXTRAPOLATE)
+        self.shape = {r: SharedLookup(db.table(f"shape_{r}", ext), ("alpha", f"{r}_hat_s"), reg)
+                      for r in "pqr"}
+        self._shape_rate_pls = tuple(lk.pls[1] for lk in self.shape.values())
+        self._q_ref = [float(x) for x in db.constant("q_slope_ref")]
+        self._t2_q = SharedLookup(t2.t_q, ("alpha_q", "q_hat_osc"), reg)
+        self._t2_q_raw = SharedLookup(t2.t_q, ("alpha", "q_hat_osc"), reg)
+        self._t2_p = SharedLookup(t2.t_p, ("alpha", "p_hat_osc"), reg)
+        # B-747 pitch-rate derivatives on their own (needed where the B-747 build-up is skipped)
+        names = {"mach": "mach", "density_altitude_ft": "rho_alt", "cg_percent_mac": "cg"}
+        q_tables = {}
+        for k in ("dCLqdot#0", "dCLqdot#1", "Cmq"):
+            source = b747_tables[k]
+            axes = [Axis(v, b) for v, b in zip(source.variables, source.breakpoints, strict=True)]
+            q_tables[k] = Table(k, axes, source.data[..., None], OutOfRange.HOLD, (k,))
+        self._clq_cg = float(q_tables["dCLqdot#0"].lookup(100.0 * CG_REF_FRAC)[0])   # B-747 at 25 % MAC
+        self.b747_q = {k: SharedLookup(q_tables[k], tuple(names[v] for v in b747_tables[k].variables), reg)
+                       for k in ("dCLqdot#1", "Cmq")}
+
+    def lookups(self) -> list[SharedLookup]:
+        """Every table lookup of the dynamic term."""
+        return [*self.shape.values(), self._t2_q, self._t2_q_raw, self._t2_p, *self.b747_q.values()]
+
+    def rate_beyond_shapes(self) -> bool:
+        """The last :meth:`b747_term` located a rate beyond the T2 forced-oscillation shapes."""
+        return any(pl.below or pl.above for pl in self._shape_rate_pls)
+
+    def term(self, ff: float, st: AeroState, a_deg: float, ca: float, sa: float, v: dict[str, float] | None,
+             t2_dynamic_body: list[float], p_hat_osc: float, q_hat_osc: float, k_clp: float) -> list[float]:
+        """``FF D_B747 + (1 - FF) D_T2`` (Pseudo Code #1); ``v`` the B-747 table values of this state
+        (None where the B-747 build-up was skipped: FF = 0), ``t2_dynamic_body`` the T2 Hybrid
+        Kalviste row in body axes, ``k_clp`` the roll variant's Cl_p multiplier."""
+        clq_b, cmq_b = (v["dCLqdot#0"] * v["dCLqdot#1"], v["Cmq"]) if v is not None else \
+            self.b747_pitch_derivatives(st)
+        t2 = self.t2_term(t2_dynamic_body, a_deg, ca, sa, clq_b, cmq_b, p_hat_osc, q_hat_osc, k_clp)
+        b747 = self.b747_term(v, st, ca, sa) if v is not None else (0.0,) * 6
+        return [pseudo_code_1(ff, b, t) for b, t in zip(b747, t2, strict=True)]
+
+    def b747_pitch_derivatives(self, state: AeroState) -> tuple[float, float]:
+        """B-747 CL_q (graph 2.0-14 with its CG factor, at 25 % MAC) and Cm_q (4.0-16), per rad."""
+        self._pl.set("rho_alt", density_altitude_ft(state.rho))      # mach is located already
+        t = self.b747_q
+        return self._clq_cg * t["dCLqdot#1"].get()[0], t["Cmq"].get()[0]
+
+    def t2_term(self, t2_dynamic_body: list[float], a_deg: float, ca: float, sa: float, clq_b: float,
+                cmq_b: float, p_hat_osc: float, q_hat_osc: float, k_clp: float) -> list[float]:
+        """D_T2: the T2 Kalviste term with its pitch forced-oscillation part scaled by the B-747
+        CL_q, Cm_q over T2's at 25 deg (fig 3.13), and the roll variant's Cl_p multiplier."""
+        pl = self._pl
+        pl.set("q_hat_osc", q_hat_osc)
+        q_raw = self._t2_q_raw.get()
+        if self.pitch_fo_hold and a_deg > PITCH_FO_ALPHA_MAX:
+            pl.set("alpha_q", PITCH_FO_ALPHA_MAX)
+            q_used = self._t2_q.get()
+        else:
+            q_used = q_raw
+        ref = self._q_ref
+        k_lift, k_pitch = clq_b / ref[0], cmq_b / ref[2]
+        body = [d - q for d, q in zip(t2_dynamic_body, q_raw, strict=True)]
+        body[0] += k_lift * q_used[0]
+        body[2] += k_lift * q_used[2]
+        body[4] += k_pitch * q_used[4]
+        out = body_to_stability_coefficients(body, ca, sa)
+        if self.roll:
+            pl.set("p_hat_osc", p_hat_osc)
+            fo_p = self._t2_p.get()
+            out[3] += (k_clp - 1.0) * (fo_p[3] * ca + fo_p[5] * sa)
+        return out
+
+    def b747_term(self, v: dict[str, float], st: AeroState, ca: float, sa: float) -> list[float]:
+        """D_B747: the B-747 damping terms (eqs 3.24-3.26) extended to large rates with the T2
+        shapes (eqs 3.27-3.29), stability axes; ``v`` the B-747 table values of this state."""
+        ci2v = CBAR_REF / (2.0 * st.V_tas)
+        bi2v = B_REF / (2.0 * st.V_tas)
+        q_hat = st.q * ci2v
+        p_s, r_s = body_to_stability_rates(st.p, st.r, ca, sa)
+        p_hat = p_s * bi2v                                     # eq 3.24
+        r_hat = r_s * bi2v                                     # eq 3.26
+        pl = self._pl
+        pl.set("q_hat_s", q_hat)
+        pl.set("p_hat_s", p_hat)
+        pl.set("r_hat_s", r_hat)
+        s_q = self.shape["q"].get()                            # CL CD Cm
+        s_p = self.shape["p"].get()                            # CY Cl Cn
+        s_r = self.shape["r"].get()
+        clq = v["dCLqdot#0"] * v["dCLqdot#1"]
+        cyp = v["Cyp#0"] * v["Cyp#1"] + v["Cyp#2"] * v["Cyp#3"]
+        cyr = v["Cyr#0"] * v["Cyr#1"]
+        clp = v["Clp#0"] * v["Clp#1"]
+        clr = v["Clr"] * v["dClraeroelastic"]
+        cnp = v["Cnp#0"] * v["Cnp#1"] + v["Cnp#2"] * v["Cnp#3"] + v["Cnp#4"] * v["Cnp#5"]
+        cnr = v["Cnr#0"] * v["Cnr#1"] * v["Cnr#2"]
+        return [v["dCLalphadot"] * ci2v * st.alpha_dot + clq * s_q[0],
+                0.0,                                           # no B-747 CD_q (thesis 3.4.3)
+                cyp * s_p[0] + cyr * s_r[0],
+                clp * s_p[1] + clr * s_r[1],
+                v["dCmrateaoa#0"] * v["dCmrateaoa#1"] * ci2v * st.alpha_dot + v["Cmq"] * s_q[2],
+                v["Cnb_rate#0"] * v["Cnb_rate#1"] * st.beta_dot * bi2v + cnp * s_p[2] + cnr * s_r[2]]
