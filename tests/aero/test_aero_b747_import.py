@@ -11,12 +11,13 @@ import numpy as np
 import pytest
 
 from master.build import default_data_dir
-from upset_aero.import_b747 import (
+from upset_aero.database import DatabaseError
+from upset_aero.database import load_b747_tables as load_database
+from upset_aero_build.import_b747 import (
     JSON_RELPATH,
     XML_RELPATH,
     B747ImportError,
     import_b747,
-    load_database,
 )
 
 DATA_DIR = default_data_dir()
@@ -142,7 +143,7 @@ def test_xml_and_json_disagreeing_is_an_error(tmp_path):
 
 
 def test_missing_database_file_is_named(tmp_path):
-    with pytest.raises(B747ImportError, match="b747_d6_30643.npz"):
+    with pytest.raises(DatabaseError, match="b747_d6_30643.npz"):
         load_database(tmp_path / "b747_d6_30643.npz")
 
 
@@ -155,7 +156,7 @@ def test_truncated_xml_is_named(tmp_path):
 
 
 def test_model_rejects_a_database_without_its_tables(tmp_path, database):
-    from upset_aero.b747 import B747Original
+    from upset_aero.b747_build_up import B747Original
 
     path, _, _ = database
     meta = json.loads(path.with_suffix(".json").read_text())

@@ -19,10 +19,12 @@ from hypothesis import strategies as hs
 from scipy.optimize import brentq
 
 from master.build import default_data_dir
-from upset_aero.b747 import B_REF, CBAR_REF, DEG, FT, B747Original, density_altitude_ft
-from upset_aero.import_b747 import JSON_RELPATH, import_b747, load_database
-from upset_aero.state import COEFFICIENTS, AeroState, OutOfDatabase, stability_to_body
+from upset_aero.b747_build_up import B_REF, CBAR_REF, FT, B747Original, density_altitude_ft
+from upset_aero.database import load_b747_tables as load_database
+from upset_aero.state import COEFFICIENTS, AeroState, AeroTerms, OutOfDatabase
 from upset_aero.tables import Axis, OutOfRange, Table
+from upset_aero_build.import_b747 import JSON_RELPATH, import_b747
+from upset_common.physics import RAD_PER_DEG
 
 DATA_DIR = default_data_dir()
 FACTS_PATH = DATA_DIR / "b747" / "b747_facts.json"
@@ -72,12 +74,12 @@ def trim_state(model: B747Original, fc: dict, name: str) -> AeroState:
     trimmed for Cm = 0 (CR-2144 gives it only for FC2)."""
     flaps, gear = CONFIG[name]
     rho, a = isa(fc["h_ft"] * FT)
-    st = AeroState(alpha=fc["alpha_deg"] * DEG, beta=0.0, V_tas=fc["M"] * a, rho=rho, mach=fc["M"],
-                   altitude=(fc["h_ft"] + 2000.0) * FT, flaps=flaps * DEG, gear=gear, nz=1.0)
+    st = AeroState(alpha=fc["alpha_deg"] * RAD_PER_DEG, beta=0.0, V_tas=fc["M"] * a, rho=rho, mach=fc["M"],
+                   altitude=(fc["h_ft"] + 2000.0) * FT, flaps=flaps * RAD_PER_DEG, gear=gear, nz=1.0)
     if "stab_deg" in fc:
-        return replace(st, stabilizer=fc["stab_deg"] * DEG)
-    stab = brentq(lambda s: model.coefficients(replace(st, stabilizer=s * DEG)).Cm, -12.0, 6.0)
-    return replace(st, stabilizer=stab * DEG)
+        return replace(st, stabilizer=fc["stab_deg"] * RAD_PER_DEG)
+    stab = brentq(lambda s: model.coefficients(replace(st, stabilizer=s * RAD_PER_DEG)).Cm, -12.0, 6.0)
+    return replace(st, stabilizer=stab * RAD_PER_DEG)
 
 
 def reference(facts: dict, name: str, coefficient: str) -> float:
@@ -135,7 +137,7 @@ def test_flaps_up_drag_rises_with_alpha_near_the_CR2144_slope_at_FC5(model, fact
     (the chord from CL* 0.6 to 1.3), the resampled polar 0.63 (the model's CL is 8 % high there)."""
     fc = facts["flight_conditions_CR2144"]["FC5"]
     st = trim_state(model, fc, "FC5")
-    h = 0.5 * DEG
+    h = 0.5 * RAD_PER_DEG
     slope = (model.coefficients(replace(st, alpha=st.alpha + h)).CD
              - model.coefficients(replace(st, alpha=st.alpha - h)).CD) / (2.0 * h)
     reference = facts["nondimensional_derivatives"]["clean_FC5_7_9_10_Caughey_Table5.3"]["CD_alpha"][0]
@@ -187,18 +189,18 @@ def derivatives(model: B747Original, st: AeroState, flaps_down: bool) -> dict[st
         return replace(st, aileron_left_inboard=x, aileron_right_inboard=-x,
                        aileron_left_outboard=g(x), aileron_right_outboard=g(-x))
 
-    x = 2.0 * DEG  # each inboard aileron; CR-2144 delta_a = left + right = 2x
+    x = 2.0 * RAD_PER_DEG  # each inboard aileron; CR-2144 delta_a = left + right = 2x
     return {
-        "CL_alpha": central("alpha", 0.5 * DEG, "CL"),
-        "Cm_alpha": central("alpha", 0.5 * DEG, "Cm"),
+        "CL_alpha": central("alpha", 0.5 * RAD_PER_DEG, "CL"),
+        "Cm_alpha": central("alpha", 0.5 * RAD_PER_DEG, "Cm"),
         "Cm_q": central("q", 0.01 / hat_lon, "Cm") / hat_lon,
-        "Cl_beta": central("beta", 1.0 * DEG, "Cl"),
-        "Cn_beta": central("beta", 1.0 * DEG, "Cn"),
-        "CY_beta": central("beta", 1.0 * DEG, "CY"),
+        "Cl_beta": central("beta", 1.0 * RAD_PER_DEG, "Cl"),
+        "Cn_beta": central("beta", 1.0 * RAD_PER_DEG, "Cn"),
+        "CY_beta": central("beta", 1.0 * RAD_PER_DEG, "CY"),
         "Cl_p": stab_rate(rate, 0.0, "Cl"),
         "Cn_r": stab_rate(0.0, rate, "Cn"),
         "Cl_da": (c(ailerons(x)).Cl - c(ailerons(-x)).Cl) / (4.0 * x),
-        "Cn_dr": central("rudder", 2.0 * DEG, "Cn"),
+        "Cn_dr": central("rudder", 2.0 * RAD_PER_DEG, "Cn"),
     }
 
 
@@ -261,17 +263,18 @@ def test_derivative_matches_CR2144(model_derivatives, facts, name, derivative):
 
 # --------------------------------------------------------------------------- symmetry and signs
 
-BASE = AeroState(alpha=6.0 * DEG, beta=0.0, V_tas=140.0, rho=1.1, mach=0.42, altitude=500.0, flaps=20 * DEG)
+BASE = AeroState(alpha=6.0 * RAD_PER_DEG, beta=0.0, V_tas=140.0, rho=1.1, mach=0.42, altitude=500.0,
+                 flaps=20 * RAD_PER_DEG)
 
 
 def test_mirror_symmetry(model, model_extrapolate):
-    asym = replace(BASE, beta=7.0 * DEG, p=0.1, r=-0.05, beta_dot=0.02, rudder=5 * DEG,
-                   aileron_left_inboard=8 * DEG, aileron_right_inboard=-8 * DEG,
-                   aileron_left_outboard=6 * DEG, aileron_right_outboard=-10 * DEG,
-                   spoilers=(0, 10 * DEG, 12 * DEG, 14 * DEG, 5 * DEG, 0, 0, 0, 0, 0, 0, 3 * DEG),
+    asym = replace(BASE, beta=7.0 * RAD_PER_DEG, p=0.1, r=-0.05, beta_dot=0.02, rudder=5 * RAD_PER_DEG,
+                   aileron_left_inboard=8 * RAD_PER_DEG, aileron_right_inboard=-8 * RAD_PER_DEG,
+                   aileron_left_outboard=6 * RAD_PER_DEG, aileron_right_outboard=-10 * RAD_PER_DEG,
+                   spoilers=tuple(d * RAD_PER_DEG for d in (0, 10, 12, 14, 5, 0, 0, 0, 0, 0, 0, 3)),
                    altitude=12.0)
     for m in (model, model_extrapolate):
-        for st in (asym, replace(asym, alpha=30 * DEG, beta=25 * DEG)):
+        for st in (asym, replace(asym, alpha=30 * RAD_PER_DEG, beta=25 * RAD_PER_DEG)):
             a, b = m.coefficients(st), m.coefficients(st.mirrored())
             sign = np.array([1, 1, -1, -1, 1, -1])   # CL CD CY Cl Cm Cn
             np.testing.assert_allclose(b.total, sign * a.total, atol=1e-12)
@@ -280,19 +283,20 @@ def test_mirror_symmetry(model, model_extrapolate):
 
 def test_control_signs_follow_the_icd(model):
     c = model.coefficients
-    d = 5 * DEG
+    d = 5 * RAD_PER_DEG
     assert c(replace(BASE, elevator=-d)).Cm > c(BASE).Cm and c(replace(BASE, elevator=-d)).CL < c(BASE).CL
     assert c(replace(BASE, stabilizer=-d)).Cm > c(BASE).Cm
     left_down = replace(BASE, aileron_left_inboard=d, aileron_right_inboard=-d)
     assert c(left_down).Cl > 0.0                                 # left TE down -> right wing down
     rud = c(replace(BASE, rudder=d))
     assert rud.Cn < 0.0 and rud.CY > 0.0 and rud.Cl > 0.0         # TE left: nose left, force right
-    left_spoiler = c(replace(BASE, spoilers=(20 * DEG,) + (0.0,) * 11))
+    left_spoiler = c(replace(BASE, spoilers=(20 * RAD_PER_DEG,) + (0.0,) * 11))
     assert left_spoiler.Cl < 0.0 and left_spoiler.Cn < 0.0 and left_spoiler.CL < c(BASE).CL
-    both = c(replace(BASE, spoilers=tuple(s * DEG for s in (20, 20, 20, 20, 10, 10, 10, 10, 20, 20, 20, 20))))
+    both = c(replace(BASE, spoilers=tuple(s * RAD_PER_DEG
+                                          for s in (20, 20, 20, 20, 10, 10, 10, 10, 20, 20, 20, 20))))
     assert both.Cl == pytest.approx(0.0, abs=1e-12) and both.CD > c(BASE).CD
     assert c(replace(BASE, gear=1.0)).CD > c(BASE).CD
-    assert c(replace(BASE, flaps=30 * DEG)).CL > c(replace(BASE, flaps=10 * DEG)).CL
+    assert c(replace(BASE, flaps=30 * RAD_PER_DEG)).CL > c(replace(BASE, flaps=10 * RAD_PER_DEG)).CL
 
 
 def test_ground_effect_raises_lift_near_the_ground(model):
@@ -311,7 +315,7 @@ def test_cg_term_of_eq_3_9(db_path):
 
 
 def test_rudder_drag_scale(db_path):
-    st = replace(BASE, rudder=25 * DEG, altitude=300.0)
+    st = replace(BASE, rudder=25 * RAD_PER_DEG, altitude=300.0)
     full = B747Original(db_path, OutOfRange.HOLD).coefficients(st).term("rudder", "CD")
     scaled = B747Original(db_path, OutOfRange.HOLD, rudder_drag_scale=0.1)
     tenth = scaled.coefficients(st).term("rudder", "CD")
@@ -319,13 +323,13 @@ def test_rudder_drag_scale(db_path):
 
 
 def test_breakdown_sums_to_total(model):
-    t = model.coefficients(replace(BASE, beta=3 * DEG, q=0.05, rudder=0.05, gear=1.0, altitude=10.0))
+    t = model.coefficients(replace(BASE, beta=3 * RAD_PER_DEG, q=0.05, rudder=0.05, gear=1.0, altitude=10.0))
     np.testing.assert_allclose(sum(t.terms.values()), t.total, atol=1e-15)
 
 
 def test_stability_to_body_axes():
-    alpha = 10 * DEG
-    body = stability_to_body(np.array([1.0, 0.1, 0.2, 0.01, -0.05, 0.02]), alpha)
+    alpha = 10 * RAD_PER_DEG
+    body = AeroTerms(total=np.array([1.0, 0.1, 0.2, 0.01, -0.05, 0.02])).body_coefficients(alpha)
     cx, cy, cz, cl, cm, cn = body
     # thesis eqs 3.15-3.20 take the body values back to stability axes
     assert cx * math.sin(alpha) - cz * math.cos(alpha) == pytest.approx(1.0)
@@ -344,10 +348,10 @@ def test_density_altitude_inverts_isa():
 
 
 def test_hold_and_extrapolate_agree_inside_and_differ_beyond_the_data(model, model_extrapolate):
-    inside = replace(BASE, alpha=12 * DEG)
+    inside = replace(BASE, alpha=12 * RAD_PER_DEG)
     np.testing.assert_allclose(model.coefficients(inside).total, model_extrapolate.coefficients(inside).total)
-    beyond = replace(BASE, alpha=40 * DEG)
-    edge = replace(BASE, alpha=23 * DEG)                       # alpha_wing 25 = last breakpoint
+    beyond = replace(BASE, alpha=40 * RAD_PER_DEG)
+    edge = replace(BASE, alpha=23 * RAD_PER_DEG)                       # alpha_wing 25 = last breakpoint
     held = model.coefficients(beyond)
     assert held.term("basic", "CL") == pytest.approx(model.coefficients(edge).term("basic", "CL"))
     ext = model_extrapolate.coefficients(beyond)
@@ -358,23 +362,26 @@ def test_hold_and_extrapolate_agree_inside_and_differ_beyond_the_data(model, mod
 def test_hold_variant_holds_every_coefficient_beyond_the_envelope(model):
     """Thesis fig 3.4(c, d) 'hold last value': beyond alpha_wing 25 deg (body 23) and |beta| 15 deg
     the static coefficients stay at their edge values, whatever the flaps."""
-    for flaps in (0.0, 20 * DEG):
+    for flaps in (0.0, 20 * RAD_PER_DEG):
         st = replace(BASE, flaps=flaps, altitude=300.0)
-        edge = model.coefficients(replace(st, alpha=23 * DEG, beta=15 * DEG)).total
+        edge = model.coefficients(replace(st, alpha=23 * RAD_PER_DEG, beta=15 * RAD_PER_DEG)).total
         for a, b in ((40, 15), (23, 30), (85, 45)):
-            np.testing.assert_allclose(model.coefficients(replace(st, alpha=a * DEG, beta=b * DEG)).total,
+            at = replace(st, alpha=a * RAD_PER_DEG, beta=b * RAD_PER_DEG)
+            np.testing.assert_allclose(model.coefficients(at).total,
                                        edge, atol=1e-14)
-        low = model.coefficients(replace(st, alpha=-7 * DEG)).total
-        np.testing.assert_allclose(model.coefficients(replace(st, alpha=-10 * DEG)).total, low, atol=1e-14)
+        low = model.coefficients(replace(st, alpha=-7 * RAD_PER_DEG)).total
+        np.testing.assert_allclose(model.coefficients(replace(st, alpha=-10 * RAD_PER_DEG)).total, low,
+                                   atol=1e-14)
 
 
 def test_out_of_database_flags(model):
     assert model.coefficients(BASE).flags == 0
-    assert model.coefficients(replace(BASE, alpha=-10 * DEG)).flags & OutOfDatabase.ALPHA_LOW
-    assert model.coefficients(replace(BASE, beta=20 * DEG)).flags & OutOfDatabase.BETA
+    assert model.coefficients(replace(BASE, alpha=-10 * RAD_PER_DEG)).flags & OutOfDatabase.ALPHA_LOW
+    assert model.coefficients(replace(BASE, beta=20 * RAD_PER_DEG)).flags & OutOfDatabase.BETA
     assert model.coefficients(replace(BASE, mach=0.99)).flags & OutOfDatabase.MACH
-    assert model.coefficients(replace(BASE, rudder=30 * DEG)).flags & OutOfDatabase.CONTROL
-    assert model.coefficients(replace(BASE, spoilers=(50 * DEG,) + (0.0,) * 11)).flags & OutOfDatabase.CONTROL
+    assert model.coefficients(replace(BASE, rudder=30 * RAD_PER_DEG)).flags & OutOfDatabase.CONTROL
+    spoiler_beyond = replace(BASE, spoilers=(50 * RAD_PER_DEG,) + (0.0,) * 11)
+    assert model.coefficients(spoiler_beyond).flags & OutOfDatabase.CONTROL
 
 
 # --------------------------------------------------------------------------- bad input
@@ -408,13 +415,13 @@ def test_no_nan_anywhere_in_the_envelope(model, model_extrapolate, alpha, beta, 
     rho, a = isa(h)
     p, q, r, ad, bd = rates
     e, s, al, ar, ol, orr, rud = surfaces
-    st = AeroState(alpha=alpha * DEG, beta=beta * DEG, V_tas=mach * a, p=p, q=q, r=r,
+    st = AeroState(alpha=alpha * RAD_PER_DEG, beta=beta * RAD_PER_DEG, V_tas=mach * a, p=p, q=q, r=r,
                    alpha_dot=ad, beta_dot=bd,
                    rho=rho, mach=mach, altitude=h, elevator=e * 0.4, stabilizer=s * 0.2,
                    aileron_left_inboard=al * 0.35, aileron_right_inboard=ar * 0.35,
                    aileron_left_outboard=ol * 0.44, aileron_right_outboard=orr * 0.44,
                    spoilers=tuple(abs(x) * 0.5 for x in surfaces[:6] + surfaces[:6]), rudder=rud * 0.44,
-                   flaps=flaps * DEG, gear=abs(s))
+                   flaps=flaps * RAD_PER_DEG, gear=abs(s))
     t = (model_extrapolate if extrapolate else model).coefficients(st)
     assert np.all(np.isfinite(t.total))
     assert all(np.all(np.isfinite(v)) for v in t.terms.values())
@@ -431,8 +438,9 @@ def test_stacked_tables_reproduce_every_source_table(db_path, policy):
     tables, _ = load_database(db_path)
     rng = np.random.default_rng(7)
     for _ in range(25):
-        st = replace(BASE, alpha=rng.uniform(-15, 60) * DEG, beta=rng.uniform(-30, 30) * DEG,
-                     mach=rng.uniform(0.05, 0.99), rho=rng.uniform(0.2, 1.3), flaps=rng.uniform(0, 30) * DEG,
+        st = replace(BASE, alpha=rng.uniform(-15, 60) * RAD_PER_DEG, beta=rng.uniform(-30, 30) * RAD_PER_DEG,
+                     mach=rng.uniform(0.05, 0.99), rho=rng.uniform(0.2, 1.3),
+                     flaps=rng.uniform(0, 30) * RAD_PER_DEG,
                      altitude=rng.uniform(0, 40), V_tas=rng.uniform(60, 280),
                      spoilers=tuple(rng.uniform(0, 0.8, 12)), rudder=rng.uniform(-0.5, 0.5))
         model.coefficients(st)

@@ -40,7 +40,7 @@ def core(variant: str, aero_asym: int = 0) -> np.ndarray:
     import tempfile
     from pathlib import Path
 
-    from upset_aero.bundle import prebuild
+    from upset_aero_build.bundle import prebuild
 
     with tempfile.TemporaryDirectory() as tmp:
         model = AeroModel(variant, prebuild(DATA_DIR, Path(tmp))[0], aero_asym=aero_asym)

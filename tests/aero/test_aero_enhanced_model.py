@@ -14,12 +14,15 @@ import numpy as np
 import pytest
 
 from master.build import default_data_dir
-from upset_aero import roll
-from upset_aero.database import AeroDatabase, DatabaseError
-from upset_aero.enhanced_db import ALPHA_DEG, DATABASE_NAME, fitted_curve, t2_basic_stability
-from upset_aero.enhanced_model import EnhancedOptions, make_variant, weight
+from upset_aero.database import ENHANCED_DATABASE, AeroDatabase, DatabaseError
 from upset_aero.model import AeroModel
+from upset_aero.pseudo_codes import ALPHA_GRID_DEG as ALPHA_DEG
+from upset_aero.pseudo_codes import Bands
+from upset_aero.pseudo_codes import blend_weight as weight
 from upset_aero.state import COEFFICIENTS, AeroState
+from upset_aero.variants import EnhancedOptions, make_variant
+from upset_aero_build import roll_profile as roll
+from upset_aero_build.enhanced_tables import fitted_curve, t2_basic_stability
 
 DATA_DIR = default_data_dir()
 have_data = ((DATA_DIR / "b747" / "raw").is_dir()
@@ -32,20 +35,20 @@ CONTROLS = ("elevator", "stabilizer", "aileron", "spoiler", "rudder", "gear")
 
 @pytest.fixture(scope="module")
 def folder(tmp_path_factory):
-    from upset_aero.bundle import prebuild
+    from upset_aero_build.bundle import prebuild
 
     return prebuild(DATA_DIR, tmp_path_factory.mktemp("enhanced"))[0]
 
 
 @pytest.fixture(scope="module")
 def control_fit(folder):
-    share, rudder = AeroDatabase.load(folder, DATABASE_NAME).constant("control_fit")
+    share, rudder = AeroDatabase.load(folder, ENHANCED_DATABASE).constant("control_fit")
     return float(share), float(rudder)
 
 
 @pytest.fixture(scope="module")
 def models(folder, control_fit):
-    from upset_aero.t2 import T2SurfaceMap
+    from upset_aero.t2_build_up import T2SurfaceMap
 
     out = {v: AeroModel(v, folder) for v in ("enhanced", "roll", "original_hold", "t2")}
     share, _ = control_fit
@@ -101,18 +104,18 @@ def test_fitted_t2_controls_continue_the_b747_at_small_alpha(models, control_fit
 
 
 def test_prebuild_stores_the_enhanced_database_with_provenance(folder):
-    db = AeroDatabase.load(folder, DATABASE_NAME)
+    db = AeroDatabase.load(folder, ENHANCED_DATABASE)
     for name in ("cl_fit_down", "cl_fit_up", "cm_fit", "clbeta_pre", "clbeta_post", "t2_beta_slope",
                  "shape_p", "shape_q", "shape_r", "roll_scale", "roll_asym"):
         assert np.all(np.isfinite(db.record(name).data)), name
     alphas = db.record("cl_fit_down").breakpoints[0]
     assert alphas[0] == -5 and alphas[-1] == 85
     assert db.sources and "b747_provenance" in db.info and "license_notice" in db.info["b747_provenance"]
-    npz = folder / f"{DATABASE_NAME}.npz"
+    npz = folder / f"{ENHANCED_DATABASE}.npz"
     data = npz.read_bytes()
     npz.write_bytes(data[:-10] + b"0123456789")
-    with pytest.raises(DatabaseError, match=DATABASE_NAME):
-        AeroDatabase.load(folder, DATABASE_NAME)
+    with pytest.raises(DatabaseError, match=ENHANCED_DATABASE):
+        AeroDatabase.load(folder, ENHANCED_DATABASE)
     npz.write_bytes(data)
 
 
@@ -155,7 +158,7 @@ def test_above_25_deg_equals_t2_or_its_fit(models, folder, control_fit):
     """alpha > 25 deg: controls (aileron split and rudder factor of the fitted T2 controls), CD and
     the lateral basic terms are the T2 data, CL and Cm the fitted T2 curves, the lateral damping
     the T2 Hybrid Kalviste term (pitch part scaled)."""
-    db = AeroDatabase.load(folder, DATABASE_NAME)
+    db = AeroDatabase.load(folder, ENHANCED_DATABASE)
     fit = db.info["fits"]["cl_fit_up"]["mach=0.3"]
     cm_fit = db.info["fits"]["cm_fit"]["flaps_deg=0"]
     t2_grid = t2_basic_stability(AeroDatabase.load(folder, "t2"), ALPHA_DEG, np.array([0.0]))[:, 0]
@@ -219,7 +222,7 @@ def test_no_jump_across_the_bands(models):
 def test_wing_alpha_band_option_moves_the_band(folder):
     """band_on_wing_alpha: the band starts at body 13 deg (wing 15), so body 14 is blended."""
     enh = make_variant("enhanced", folder)
-    wing = make_variant("enhanced", folder, options=EnhancedOptions(band_on_wing_alpha=True))
+    wing = make_variant("enhanced", folder, options=EnhancedOptions(bands=Bands(on_wing_alpha=True)))
     org = AeroModel("original_hold", folder)
     st = state(14.0)
     assert enh.coefficients(st).total[0] == pytest.approx(org.evaluate(st).coefficients[0], abs=1e-12)
@@ -429,7 +432,7 @@ def test_cg_term(models, folder):
 
 def test_figure_functions_write_pngs(folder, tmp_path):
     """Two of the database figures (the full set: python -m upset_aero.figures) render from the models."""
-    from upset_aero import figures
+    from upset_aero_build import figures
 
     m = figures.Models(folder)
     paths = [figures.fig_3_6(m, tmp_path), figures.fig_3_24(m, tmp_path)]

@@ -17,11 +17,12 @@ import numpy as np
 import pytest
 
 from master.build import default_data_dir
-from upset_aero.enhanced_model import _stability
-from upset_aero.import_b747 import load_database
-from upset_aero.model import VARIANTS, AeroModel, body_to_stability_matrix
+from upset_aero.database import load_b747_tables
+from upset_aero.model import VARIANTS, AeroModel
 from upset_aero.state import AeroState
 from upset_aero.tables import Axis, OutOfRange, Table
+from upset_common.frames import body_to_stability_coefficients, body_to_stability_matrix
+from upset_common.physics import RAD_PER_DEG
 
 DATA_DIR = default_data_dir()
 have_data = ((DATA_DIR / "b747" / "raw").is_dir()
@@ -32,7 +33,7 @@ R = math.radians
 
 @pytest.fixture(scope="module")
 def folder(tmp_path_factory):
-    from upset_aero.bundle import prebuild
+    from upset_aero_build.bundle import prebuild
 
     return prebuild(DATA_DIR, tmp_path_factory.mktemp("fast_path"))[0]
 
@@ -87,7 +88,7 @@ def test_outputs_do_not_depend_on_the_states_evaluated_before(folder, variant):
 
 
 def _raw_b747_tables(folder, policy):
-    tables, _ = load_database(folder / "b747_d6_30643.npz")
+    tables, _ = load_b747_tables(folder / "b747_d6_30643.npz")
     raw = {}
     for key, t in tables.items():
         pol = [policy if v in ("alpha_wing_deg", "beta_deg") else OutOfRange.HOLD for v in t.variables]
@@ -101,7 +102,7 @@ def test_kept_b747_table_values_equal_fresh_lookups_of_the_source_tables(folder,
     """After every evaluation of a trajectory, every B-747 table value in use (kept or looked up)
     equals a lookup of the table as digitised with the generic engine."""
     model = AeroModel(variant, folder)
-    b747 = model._b747 if variant != "enhanced" else model._b747.b747
+    b747 = model.variant_model.b747
     raw = _raw_b747_tables(folder, b747.policy)
     rng = np.random.default_rng(5)
     checked = 0
@@ -120,12 +121,9 @@ def test_kept_b747_table_values_equal_fresh_lookups_of_the_source_tables(folder,
 def test_kept_enhanced_lookups_equal_fresh_lookups(folder, variant):
     """Every enhanced-model lookup, kept or not, equals the generic engine at the values located
     on its axes (fresh pre-lookups), after each state of a trajectory."""
-    from upset_aero.enhanced_model import _Lookup
-
     model = AeroModel(variant, folder)
-    enh = model._b747
-    lookups = [x for x in vars(enh).values() if isinstance(x, _Lookup)]
-    lookups += list(enh._shape.values()) + list(enh._b747_q.values())
+    enh = model.variant_model
+    lookups = enh.lookups()
     assert len(lookups) >= 15
     rng = np.random.default_rng(9)
     for st in trajectory(rng, 24):
@@ -144,7 +142,7 @@ def test_float_stability_transform_equals_the_matrix_of_eqs_3_15_to_3_20():
         alpha = rng.uniform(-math.pi, math.pi)
         body = rng.normal(0.0, 1.0, 6)
         expected = body_to_stability_matrix(alpha) @ body
-        got = _stability(body.tolist(), math.cos(alpha), math.sin(alpha))
+        got = body_to_stability_coefficients(body.tolist(), math.cos(alpha), math.sin(alpha))
         np.testing.assert_allclose(got, expected, rtol=0.0, atol=1e-15)
 
 
@@ -193,16 +191,16 @@ def test_kept_lookup_equals_a_table_call_bit_for_bit(ndim, n_out):
 def test_all_zero_spoilers_give_exactly_zero_spoiler_drag_and_roll(folder):
     """The B-747 spoiler drag and rolling moment skip their sums when every panel is at 0: the
     sums written out (graphs 3.0-12, 3.0-14, 5.0-17 and the flight-spoiler peer value) are 0.0."""
-    from upset_aero.b747 import DEG, FLIGHT_SPOILER_CD_FULL, GROUP_SHARE, SINGLE_PANELS, SPOILER_MAX_DEG
+    from upset_aero.b747_build_up import FLIGHT_SPOILER_CD_FULL, GROUP_SHARE, SINGLE_PANELS, SPOILER_MAX_DEG
 
     model = AeroModel("original_hold", folder)
-    b747 = model._b747
+    b747 = model.variant_model.b747
     rng = np.random.default_rng(3)
     for _ in range(50):
         st = replace(random_state(rng), spoilers=(0.0,) * 12)
         model.evaluate(st)
-        v, alpha_w = b747.values, st.alpha / DEG + b747.alpha_offset_deg
-        sp = [s / DEG for s in st.spoilers]
+        v, alpha_w = b747.values, st.alpha / RAD_PER_DEG + b747.alpha_offset_deg
+        sp = [s / RAD_PER_DEG for s in st.spoilers]
         fd_kb = v["FD"] * v["KBge"]
         drag = ((v["dCDsp#0"] + v["dCDsp#1"] * (alpha_w - 4.0)) * (sp[5] + sp[6]) / 40.0 * (1.0 + fd_kb)
                 + 0.05 * fd_kb * sum(sp) / 540.0
@@ -220,7 +218,7 @@ def test_t2_zero_sideslip_rows_equal_a_full_evaluation_at_zero_sideslip(folder):
     """T2Model.zero_sideslip_rows (the enhanced controls' sideslip effect, sharing the last call's
     weights) equals evaluate_t2 at beta 0 bit for bit in every static and control row."""
     from upset_aero.database import AeroDatabase
-    from upset_aero.t2 import T2Model, T2SurfaceMap, map_b747_surfaces
+    from upset_aero.t2_build_up import T2Model, T2SurfaceMap, map_b747_surfaces
 
     mapping = T2SurfaceMap(aileron_inboard_weight=0.7, aileron_outboard_weight=0.3)
     shared, full = (T2Model(AeroDatabase.load(folder, "t2"), mapping=mapping) for _ in range(2))
@@ -251,11 +249,11 @@ def test_b747_regime_shortcut_equals_the_full_blend(folder, variant):
     of the T2 basic lookup."""
     kwargs = {"aero_asym": 1} if variant == "roll" else {}
     short, full = AeroModel(variant, folder, **kwargs), AeroModel(variant, folder, **kwargs)
-    full._b747.b747_regime_shortcut = False
+    full.variant_model.b747_regime_shortcut = False
     rng = np.random.default_rng(17)
     for i, st in enumerate(b747_regime_states(rng, 300)):
         got, want = outputs(short, st), outputs(full, st)
-        assert short._b747.last_weights == (1.0, 1.0)
+        assert short.variant_model.last_weights == (1.0, 1.0)
         for g, w in zip(got[:4], want[:4], strict=True):
             np.testing.assert_allclose(g, w, rtol=1e-13, atol=1e-16, err_msg=f"state {i}")
         assert got[4] == want[4], f"state {i}: flags"
@@ -264,7 +262,7 @@ def test_b747_regime_shortcut_equals_the_full_blend(folder, variant):
 def test_b747_regime_skips_the_full_t2_build_up(folder, monkeypatch):
     """The shortcut is taken: in the B-747 regime the full T2 build-up is never called."""
     model = AeroModel("enhanced", folder)
-    t2 = model._b747.t2
+    t2 = model.variant_model.t2
 
     def no_full_build_up(*args, **kwargs):
         raise AssertionError("full T2 build-up called in the B-747 regime")
@@ -297,7 +295,7 @@ def test_b747_slow_groups_follow_a_changed_cg_flaps_or_spoilers(folder):
     """The B-747 groups on flaps, CG and spoilers only are looked up again when one of those
     changes: a model whose CG is moved after use, then fed states with other flaps and spoilers,
     equals fresh models."""
-    from upset_aero.b747 import B747Original
+    from upset_aero.b747_build_up import B747Original
 
     path = folder / "b747_d6_30643.npz"
     used = B747Original(path, cg_frac_mac=0.25)

@@ -12,9 +12,9 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
 from master.build import default_data_dir
-from upset_aero.import_t2 import MAT_RELATIVE
 from upset_aero.model import B747_GEOMETRY, GROUPS
 from upset_aero.state import COEFFICIENTS
+from upset_aero_build.import_t2 import MAT_RELATIVE
 
 pytestmark = pytest.mark.skipif(not (default_data_dir() / MAT_RELATIVE).is_file(),
                                 reason="T2 source data not found")
@@ -165,9 +165,9 @@ def test_baseline_variants_dispatch(aero_fmu):
 
 def test_step_matches_core_and_two_instances_coexist(aero_fmu, tmp_path):
     """Set inputs, step, get outputs through FMU2Slave; a second instance in the same process agrees."""
-    from upset_aero.import_t2 import import_t2
     from upset_aero.model import AeroModel
     from upset_aero.state import AeroState
+    from upset_aero_build.import_t2 import import_t2
 
     md = read_model_description(aero_fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -250,9 +250,9 @@ def test_instances_sharing_one_model_interleave_without_mixing_states(aero_fmu):
 def test_breakdown_sums_to_total_for_every_variant(tmp_path):
     """Core dispatch: for each available variant the groups (without 'controls') sum to the total,
     'controls' is the sum of the control groups, and forces follow from the coefficients."""
-    from upset_aero.bundle import prebuild
     from upset_aero.model import VARIANTS, AeroModel, AeroModelError
     from upset_aero.state import AeroState
+    from upset_aero_build.bundle import prebuild
 
     (data,) = prebuild(default_data_dir(), tmp_path)
     st = AeroState(alpha=R(18), beta=R(4), V_tas=85.0, p=0.08, q=0.02, r=0.04, elevator=R(-6),

@@ -10,7 +10,7 @@ import pytest
 
 from master.build import default_data_dir
 from upset_aero.database import AeroDatabase, DatabaseError
-from upset_aero.import_t2 import KNOWN_SHA256, MAT_RELATIVE, TABLE_LAYOUT, import_t2
+from upset_aero_build.import_t2 import KNOWN_SHA256, MAT_RELATIVE, TABLE_LAYOUT, import_t2
 
 DATA_DIR = default_data_dir()
 MAT = DATA_DIR / MAT_RELATIVE
@@ -103,13 +103,13 @@ def test_corrupt_database_is_rejected_at_load(t2_dir, tmp_path):
 
 
 def test_prebuild_hook_writes_the_bundled_folder(tmp_path):
-    from upset_aero.bundle import prebuild
+    from upset_aero_build.bundle import prebuild
 
     (folder,) = prebuild(DATA_DIR, tmp_path)
     assert folder == tmp_path / "data" / "aero"
     names = {p.name for p in folder.iterdir()}
     assert {"t2.npz", "t2.json", "NOSA-1.3-LicenseAgreement.pdf"} <= names
-    from upset_aero import import_b747
+    from upset_aero_build import import_b747
 
     if hasattr(import_b747, "import_b747") and (DATA_DIR / "b747").is_dir():
         assert any(n.startswith("b747") and n.endswith(".npz") for n in names)
@@ -118,7 +118,7 @@ def test_prebuild_hook_writes_the_bundled_folder(tmp_path):
 def test_prebuild_is_skipped_while_its_data_code_and_outputs_are_unchanged(tmp_path):
     import shutil
 
-    from upset_aero.bundle import prebuild
+    from upset_aero_build.bundle import prebuild
 
     data = tmp_path / "data_copy"
     for folder in ("gtm", "b747"):

@@ -8,22 +8,22 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from t2_reference import T2Reference
 
 from master.build import default_data_dir
 from upset_aero.database import AeroDatabase, TableRecord
-from upset_aero.import_t2 import MAT_RELATIVE, build_database
+from upset_aero.dynamic import kalviste_split
 from upset_aero.model import B747_GEOMETRY, AeroModel
 from upset_aero.state import AeroState, OutOfDatabase
-from upset_aero.t2 import (
+from upset_aero.t2_build_up import (
     MIRROR,
     T2Model,
     T2Options,
-    T2Reference,
     T2SurfaceMap,
     T2Surfaces,
-    kalviste_split,
     map_b747_surfaces,
 )
+from upset_aero_build.import_t2 import MAT_RELATIVE, build_database
 
 DATA_DIR = default_data_dir()
 pytestmark = pytest.mark.skipif(not (DATA_DIR / MAT_RELATIVE).is_file(),

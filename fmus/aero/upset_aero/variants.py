@@ -202,9 +202,10 @@ class EnhancedB747:
                           T2SurfaceMap(aileron_inboard_weight=share, aileron_outboard_weight=1.0 - share))
         self._pl = PreLookups()
         self._static_lookups(db, t2db)
+        #: factor on a T2 control term (the "fitted NASA data" of fig 3.11a), by group
+        self.control_scale = {"rudder": rudder_fit}
         #: (T2 term row, b747_build_up.TERM_GROUPS row, T2 scale) of each CONTROL_ROWS group
-        scales = {"rudder": rudder_fit}
-        self._control_rows = tuple((row, B747_TERM_GROUPS.index(name), scales.get(name, 1.0))
+        self._control_rows = tuple((row, B747_TERM_GROUPS.index(name), self.control_scale.get(name, 1.0))
                                    for name, row in CONTROL_ROWS)
         self._t2_rows_used = (0,) + tuple(row for _, row in CONTROL_ROWS)   # basic and controls
         self.dynamic = EnhancedDynamic(self._pl, db, self.t2, self.b747.source_tables, self.roll,
@@ -428,11 +429,11 @@ class EnhancedB747:
 
 
 def make_variant(variant: str, data_dir: Path, *, cg_frac_mac: float = CG_REF_FRAC, aero_asym: int = 0,
-                 span: float, chord: float, reference_frac_mac: float = CG_REF_FRAC,
+                 span: float = B_REF, chord: float = CBAR_REF, reference_frac_mac: float = CG_REF_FRAC,
                  options: EnhancedOptions | None = None, t2_options: T2Options | None = None,
                  t2_mapping: T2SurfaceMap | None = None, t2_subtract_fo_zero_rate: bool = True):
     """The variant object (module doc) for :class:`upset_aero.model.AeroModel`; ``span`` and
-    ``chord`` [m] the reference geometry the T2 rates are made nondimensional with."""
+    ``chord`` [m] the reference geometry the T2 rates are made nondimensional with (B-747's)."""
     data_dir = Path(data_dir)
     if variant in ("enhanced", "roll"):
         return EnhancedB747(data_dir, variant, cg_frac_mac=cg_frac_mac, aero_asym=aero_asym, options=options)

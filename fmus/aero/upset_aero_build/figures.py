@@ -177,7 +177,7 @@ def fig_3_6(m: Models, out: Path) -> Path:
                       label=f"α = {a:g}°")
     ax[0, 0].set_title("(a) ΔCm,basic(α, β, δf = 0)\nextended (solid), original extrapolated (dotted)",
                        fontsize=9)
-    model = m.m["enhanced"]._b747
+    model = m.m["enhanced"].variant_model
     for regime, axi in (("pre", ax[0, 1]), ("post", ax[0, 2])):
         lk = model._clb_pre if regime == "pre" else model._clb_post
         xs = lk.table.axes[0].breakpoints
@@ -248,7 +248,7 @@ def _compare_control(m: Models, ax, group, coef, kw, title):
     for variant, style, label in (("original_hold", ":", "original B-747"), ("t2", "-", "raw NASA T2"),
                                   ("enhanced", "--", "extended B-747")):
         ax.plot(ALPHA, m.increment(variant, ALPHA, group, coef, **kw), style, label=label)
-    scale = m.m["enhanced"]._b747._control_scale.get(group)
+    scale = m.m["enhanced"].variant_model.control_scale.get(group)
     if scale is not None:
         ax.plot(ALPHA, scale * m.increment("t2", ALPHA, group, coef, **kw), "-.", alpha=0.7,
                 label=f"fitted NASA T2 (x {scale:.3f})")
@@ -320,7 +320,7 @@ def _rate_state(alpha_deg: float, rate: str, value: float) -> AeroState:
 
 def _t2_fo(m: Models, table: str, alpha_deg: float, value: float, coef: str) -> float:
     """Raw T2 forced-oscillation increment (zero-rate value removed) in stability axes."""
-    t2 = m.m["t2"]._t2
+    t2 = m.m["t2"].variant_model.t2
     t = getattr(t2, f"t_{table}")
     a = R(alpha_deg)
     body = t.lookup(alpha_deg, value) - t.lookup(alpha_deg, 0.0)
