@@ -13,7 +13,8 @@ rates, flaps 20-30 deg, gear down, 100 m) and a cruise path (alpha 1..4 deg, Mac
 gear up, 10 km), in which flaps, gear and spoilers stay fixed as in a closed-loop run.
 
 ``--package DIR`` times the cores of another copy of ``upset_aero`` (DIR holds the package
-folder, e.g. an older commit exported with ``git archive``) for before/after figures; the FMU
+folder and, from the layout with the offline code beside it, ``upset_aero_build``: e.g. the
+``fmus/aero`` folder of an older commit exported with ``git archive``) for before/after figures; the FMU
 figures are then skipped unless ``--fmu FILE`` names an FMU to time (e.g. one built from that
 export with ``master.build.build_unit`` into another build folder). Machine load moves these
 figures by up to 2x: for before/after, alternate the two runs a few times and compare the
@@ -40,7 +41,11 @@ sys.path[:0] = [str(ROOT), _PACKAGE or str(ROOT / "fmus" / "aero"), str(ROOT / "
 from machine import describe  # noqa: E402
 
 from master.build import UnitSource, build_unit, default_data_dir  # noqa: E402
-from upset_aero.bundle import prebuild  # noqa: E402
+
+try:
+    from upset_aero_build.bundle import prebuild  # noqa: E402
+except ImportError:   # a --package export from before the offline code moved out of the core
+    from upset_aero.bundle import prebuild  # noqa: E402
 from upset_aero.model import VARIANTS, AeroModel, AeroModelError  # noqa: E402
 from upset_aero.state import AeroState  # noqa: E402
 

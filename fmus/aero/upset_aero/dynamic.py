@@ -166,7 +166,7 @@ class EnhancedDynamic:
         if self.roll:
             pl.set("p_hat_osc", p_hat_osc)
             fo_p = self._t2_p.get()
-            out[3] += (k_clp - 1.0) * (fo_p[3] * ca + fo_p[5] * sa)
+            out[3] += (k_clp - 1.0) * body_to_stability_coefficients(fo_p, ca, sa)[3]
         return out
 
     def b747_term(self, v: dict[str, float], st: AeroState, ca: float, sa: float) -> list[float]:

@@ -310,7 +310,7 @@ class EnhancedB747:
         cl_max = dn * st_dn[1] + up * st_up[1]
         slope_t2_cy, slope_t2_cl, slope_t2_cn, k_clb, k_cnb, _, asym = self._alpha_1d.get()
         b0 = self._t2_beta0.get()                                # T2 basic at beta 0, body axes
-        t2_b0_cd = -b0[0] * ca - b0[2] * sa                      # eq 3.16
+        t2_b0_cd = body_to_stability_coefficients(b0, ca, sa)[1]  # eq 3.16
         b_basic = bterm[_B_BASIC] if bterm is not None else _ZEROS
         d_cd_b747, d_cm_b747 = (v["dCDbeta"], v["dCmsideslip"]) if v is not None else (0.0, 0.0)
         basic = [0.0] * 6

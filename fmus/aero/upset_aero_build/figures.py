@@ -25,6 +25,7 @@ import numpy as np
 
 from upset_aero.model import B747_GEOMETRY, GROUPS, AeroModel
 from upset_aero.state import AeroState
+from upset_common.frames import body_to_stability_coefficients
 
 R = math.radians
 G = {g: i for i, g in enumerate(GROUPS)}
@@ -324,9 +325,8 @@ def _t2_fo(m: Models, table: str, alpha_deg: float, value: float, coef: str) -> 
     t = getattr(t2, f"t_{table}")
     a = R(alpha_deg)
     body = t.lookup(alpha_deg, value) - t.lookup(alpha_deg, 0.0)
-    ca, sa = math.cos(a), math.sin(a)
-    return {"CL": body[0] * sa - body[2] * ca, "Cm": body[4], "Cl": body[3] * ca + body[5] * sa,
-            "Cn": -body[3] * sa + body[5] * ca}[coef]
+    stability = body_to_stability_coefficients(body.tolist(), math.cos(a), math.sin(a))
+    return stability[C[coef]]
 
 
 def _dynamic_fig(m: Models, out: Path, name: str, rate: str, rates, coefs, a_range) -> Path:
