@@ -428,37 +428,6 @@ def _weights_generic(fr: list[float]) -> list[float]:
     return weights
 
 
-def _policy_fraction(pl: PreLookup, extrapolate: bool) -> float:
-    f = pl.fraction
-    if not extrapolate and (pl.below or pl.above):
-        f = 0.0 if f < 0.0 else 1.0
-    return f
-
-
-def interp_rows(block: np.ndarray, *located: PreLookup, extrapolate: bool = True) -> np.ndarray:
-    """Multilinear interpolation over the leading axes of ``block`` (1 or 2 of them).
-
-    ``block.shape == (n0, [n1,] n_out)`` holds a slice of a table already
-    interpolated in its other axes (a "slab"); because multilinear
-    interpolation is separable this gives the same value as the full n-D
-    lookup. ``extrapolate=False`` holds the end values.
-    """
-    if len(located) == 1:
-        pl = located[0]
-        f = _policy_fraction(pl, extrapolate)
-        i = pl.index
-        return np.dot((1.0 - f, f), block[i:i + 2])
-    if len(located) == 2:
-        p0, p1 = located
-        a = _policy_fraction(p0, extrapolate)
-        b = _policy_fraction(p1, extrapolate)
-        i, j = p0.index, p1.index
-        corners = block[i:i + 2, j:j + 2].reshape(4, -1)
-        ga, gb = 1.0 - a, 1.0 - b
-        return np.dot((ga * gb, ga * b, a * gb, a * b), corners)
-    raise TableError(f"interp_rows: {len(located)} axes (1 or 2 supported)")
-
-
 def union_breakpoints(*axes: Axis) -> np.ndarray:
     """Sorted union of breakpoint vectors (a grid on which each is exactly representable)."""
     return np.unique(np.concatenate([a.breakpoints for a in axes]))
