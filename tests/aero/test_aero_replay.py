@@ -13,6 +13,9 @@ three orders: they agree to the last digits, ``ENHANCED_RTOL`` of each output's 
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +33,9 @@ pytestmark = pytest.mark.skipif(not have_data, reason=f"B-747 or T2 source data 
 EXACT_CASES = ("t2", "original_hold", "original_extrapolate")
 #: Largest difference of an enhanced / roll output, relative to that output's largest magnitude.
 ENHANCED_RTOL = 1e-14
+#: Environment variable naming a folder with a compiled copy of upset_aero and upset_common
+#: (upset_aero_build.compile_core); the compiled-core test runs only when it is set.
+COMPILED_ENV = "UPSET_AERO_COMPILED"
 
 
 @pytest.fixture(scope="module")
@@ -134,3 +140,25 @@ def test_fmu_outputs_equal_the_recorded_ones(build_fmu, recorded, case):
     """The built Aero.fmu gives the recorded outputs (the facade adds nothing to the core)."""
     got = fmu_outputs(str(build_fmu("aero")), case, recorded["inputs"], tuple(recorded["input_names"]))
     assert_same_outputs(case, got, recorded)
+
+
+@pytest.mark.skipif(not os.environ.get(COMPILED_ENV), reason=f"{COMPILED_ENV} names no compiled aero core")
+def test_compiled_core_outputs_equal_the_recorded_ones(folder):
+    """The aero core compiled by Cython (pure-Python mode) gives the recorded outputs too (same
+    tolerances), in a fresh interpreter with the compiled copy first on the path."""
+    here = Path(__file__).resolve().parent
+    script = f"""
+import sys
+sys.path[:0] = [{os.environ[COMPILED_ENV]!r}, {str(here)!r}, {str(here.parents[1])!r}]
+import numpy as np
+import upset_aero.tables
+import test_aero_replay as t
+assert upset_aero.tables.__file__.endswith(".so"), upset_aero.tables.__file__
+data = np.load(t.FIXTURE)
+recorded = {{k: data[k] for k in data.files}}
+for case in t.CASES:
+    t.assert_same_outputs(case, t.evaluate_case({str(folder)!r}, case, recorded["inputs"],
+                                                tuple(recorded["input_names"])), recorded)
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]

@@ -161,13 +161,13 @@ def _group_function(table: Table, pls: list[PreLookup], keys: list[str], vals: d
     """A function that writes the group's outputs into ``vals`` if its located values changed
     (:meth:`Table.kept_lookup`: the same arithmetic as ``table(*pls)``, bit-identical)."""
     lookup = table.kept_lookup(pls)
-    keys = tuple(keys)
+    names = tuple(keys)
     last: list = [None]
 
     def run() -> None:
         out = lookup()
         if out is not last[0]:
-            vals.update(zip(keys, out, strict=True))
+            vals.update(zip(names, out, strict=True))
             last[0] = out
     return run
 

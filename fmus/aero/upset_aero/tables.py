@@ -396,8 +396,9 @@ class Table:
         return self(*located)
 
 
-def _weights(fr: list[float]) -> list[float]:
-    """Multilinear corner weights, axis 0 the most significant corner bit."""
+def _weights(fr: list) -> list:
+    """Multilinear corner weights, axis 0 the most significant corner bit; ``fr`` holds one fraction
+    per axis, floats or arrays of them (:meth:`Table.lookup_points`)."""
     n = len(fr)
     if n == 1:
         f = fr[0]
@@ -419,7 +420,7 @@ def _weights(fr: list[float]) -> list[float]:
     return _weights_generic(fr)
 
 
-def _weights_generic(fr: list[float]) -> list[float]:
+def _weights_generic(fr: list) -> list:
     """Any dimension: built from the last axis up, so axis 0 is the most significant bit."""
     weights = [1.0]
     for f in reversed(fr):

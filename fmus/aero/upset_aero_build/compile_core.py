@@ -1,0 +1,51 @@
+"""Compile modules of the aero core with Cython in pure-Python mode (optional, for speed).
+
+The modules stay plain Python files: uncompiled they run as they are; compiled, an extension
+module ``<module>.<platform tag>.so`` lies beside each ``.py`` and Python imports it first, with
+the same outputs (check: tests/aero/test_aero_replay.py with the compiled copy first on
+``sys.path``). Cython reads the type hints of the sources (``x: float`` arguments become C
+doubles, so a hint must say what the code really receives); no other annotation is needed.
+
+Use on a copy of the package (e.g. the build's staged ``upset_aero`` after the import rewrite)::
+
+    compile_modules(stage / "upset_aero", HOT_MODULES, build_temp)
+
+Needs the ``compile`` extra (``cython``) and a C compiler (gcc); the extension modules are specific
+to the platform and Python version they are built for.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+#: The modules of the aero core's hot path (bench/aero_eval.py, stall path), in order of their share.
+HOT_MODULES = ("tables", "b747_build_up", "variants", "t2_build_up", "pseudo_codes", "dynamic", "state",
+               "model")
+
+
+def compile_modules(package_dir: Path, modules: Sequence[str], build_temp: Path) -> list[Path]:
+    """Compile ``package_dir/<module>.py`` for each module into an extension module beside it.
+
+    Returns the extension module files. Raises ImportError naming the missing tool when Cython or
+    setuptools is absent, and the compiler's error when a module does not compile.
+    """
+    try:
+        from Cython.Build import cythonize
+        from setuptools import Distribution, Extension
+        from setuptools.command.build_ext import build_ext
+    except ImportError as error:
+        raise ImportError(f"compiling the aero core needs cython and setuptools (the 'compile' extra): "
+                          f"{error}") from error
+    package_dir, build_temp = Path(package_dir), Path(build_temp)
+    missing = [m for m in modules if not (package_dir / f"{m}.py").is_file()]
+    if missing:
+        raise FileNotFoundError(f"{package_dir}: no module {missing} to compile")
+    extensions = [Extension(f"{package_dir.name}.{m}", [str(package_dir / f"{m}.py")]) for m in modules]
+    compiled = cythonize(extensions, language_level=3, quiet=True, build_dir=str(build_temp / "c"))
+    command = build_ext(Distribution({"ext_modules": compiled}))
+    command.build_lib = str(package_dir.parent)
+    command.build_temp = str(build_temp / "obj")
+    command.ensure_finalized()
+    command.run()
+    return [Path(command.get_ext_fullpath(ext.name)) for ext in compiled]
