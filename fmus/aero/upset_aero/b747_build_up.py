@@ -347,7 +347,7 @@ class B747Original:
                                                                strict=True)), flags=flags)
 
     def breakdown_rows(self, state: AeroState) -> tuple[list[list[float]], list[float], int]:
-        """The :class:`upset_aero.model.AeroModel` breakdown rows (its ``GROUPS`` order: basic,
+        """The breakdown rows of :data:`upset_aero.variants.GROUPS` (basic,
         dynamic, controls, elevator, stabilizer, aileron, spoiler, rudder, flaps, gear, other, cg),
         the total and the flags, as plain floats (the fast path of the model's hot loop)."""
         (basic, aeroelastic, cg, dynamic, nz, stabilizer, elevator, aileron, spoiler, rudder, gear,
