@@ -10,7 +10,9 @@ module provides exactly that:
   Python floats, no numpy in the hot path);
 * :class:`Table` - an n-D multilinear table whose data carry several stacked
   outputs on the same grid, so one interpolation returns e.g. all six
-  coefficients. Each axis has an out-of-range policy (:class:`OutOfRange`).
+  coefficients. Each axis has an out-of-range policy (:class:`OutOfRange`);
+* :class:`PreLookups` / :class:`SharedLookup` - one pre-lookup per variable and
+  breakpoint vector, shared by every table read with that variable.
 
 Interpolation is the standard multilinear (tensor-product linear) rule, the
 same as MATLAB ``interpn``/Simulink n-D Lookup "Linear" and scipy's
@@ -394,8 +396,9 @@ class Table:
         return self(*located)
 
 
-def _weights(fr: list[float]) -> list[float]:
-    """Multilinear corner weights, axis 0 the most significant corner bit."""
+def _weights(fr: list) -> list:
+    """Multilinear corner weights, axis 0 the most significant corner bit; ``fr`` holds one fraction
+    per axis, floats or arrays of them (:meth:`Table.lookup_points`)."""
     n = len(fr)
     if n == 1:
         f = fr[0]
@@ -417,44 +420,13 @@ def _weights(fr: list[float]) -> list[float]:
     return _weights_generic(fr)
 
 
-def _weights_generic(fr: list[float]) -> list[float]:
+def _weights_generic(fr: list) -> list:
     """Any dimension: built from the last axis up, so axis 0 is the most significant bit."""
     weights = [1.0]
     for f in reversed(fr):
         g = 1.0 - f
         weights = [w * g for w in weights] + [w * f for w in weights]
     return weights
-
-
-def _policy_fraction(pl: PreLookup, extrapolate: bool) -> float:
-    f = pl.fraction
-    if not extrapolate and (pl.below or pl.above):
-        f = 0.0 if f < 0.0 else 1.0
-    return f
-
-
-def interp_rows(block: np.ndarray, *located: PreLookup, extrapolate: bool = True) -> np.ndarray:
-    """Multilinear interpolation over the leading axes of ``block`` (1 or 2 of them).
-
-    ``block.shape == (n0, [n1,] n_out)`` holds a slice of a table already
-    interpolated in its other axes (a "slab"); because multilinear
-    interpolation is separable this gives the same value as the full n-D
-    lookup. ``extrapolate=False`` holds the end values.
-    """
-    if len(located) == 1:
-        pl = located[0]
-        f = _policy_fraction(pl, extrapolate)
-        i = pl.index
-        return np.dot((1.0 - f, f), block[i:i + 2])
-    if len(located) == 2:
-        p0, p1 = located
-        a = _policy_fraction(p0, extrapolate)
-        b = _policy_fraction(p1, extrapolate)
-        i, j = p0.index, p1.index
-        corners = block[i:i + 2, j:j + 2].reshape(4, -1)
-        ga, gb = 1.0 - a, 1.0 - b
-        return np.dot((ga * gb, ga * b, a * gb, a * b), corners)
-    raise TableError(f"interp_rows: {len(located)} axes (1 or 2 supported)")
 
 
 def union_breakpoints(*axes: Axis) -> np.ndarray:
@@ -477,3 +449,56 @@ def resample_linear(axis: Axis, data: np.ndarray, new_breakpoints: np.ndarray, a
         f = pl.fraction
         out[k] = (1.0 - f) * moved[pl.index] + f * moved[pl.index + 1]
     return np.moveaxis(out, 0, along)
+
+
+class PreLookups:
+    """One :class:`PreLookup` per (variable, breakpoint vector), so a variable is located once per
+    evaluation on each breakpoint vector its tables use (thesis end of 3.4.3)."""
+
+    def __init__(self) -> None:
+        self._by_key: dict[tuple[str, bytes], PreLookup] = {}
+        self._by_name: dict[str, list[PreLookup]] = {}
+
+    def get(self, name: str, axis: Axis) -> PreLookup:
+        """The pre-lookup of variable ``name`` on ``axis``'s breakpoints (made on first use)."""
+        key = (name, axis.breakpoints.tobytes())
+        pl = self._by_key.get(key)
+        if pl is None:
+            pl = self._by_key[key] = PreLookup(axis)
+            self._by_name.setdefault(name, []).append(pl)
+        return pl
+
+    def set(self, name: str, value: float) -> None:
+        """Locate ``value`` on every breakpoint vector of variable ``name``."""
+        for pl in self._by_name[name]:
+            pl.locate(value)
+
+
+class SharedLookup:
+    """A table whose axes read the shared pre-lookups of named variables (:class:`PreLookups`)."""
+
+    def __init__(self, table: Table, variables: tuple[str, ...], registry: PreLookups) -> None:
+        self.table = table
+        self.pls = [registry.get(v, a) for v, a in zip(variables, table.axes, strict=True)]
+        #: ``get() -> list[float]``: the outputs at the located values (:meth:`Table.kept_lookup`;
+        #: do not modify the list: it is kept while the located values do not change)
+        self.get = table.kept_lookup(self.pls)
+
+    def __call__(self) -> list[float]:
+        return self.get()
+
+    @property
+    def used(self) -> bool:
+        """Looked up at least once."""
+        return self.get.memo[0] is not None
+
+
+def stack_tables(name: str, tables: Sequence[Table], policy: OutOfRange | Sequence[OutOfRange]) -> Table:
+    """Tables on identical axes as one table with their outputs side by side."""
+    first = tables[0]
+    for t in tables[1:]:
+        pairs = zip(first.axes, t.axes, strict=True)
+        if any(not np.array_equal(a.breakpoints, b.breakpoints) for a, b in pairs):
+            raise TableError(f"cannot stack {t.name} with {first.name}: different breakpoints")
+    return Table(name, first.axes, np.concatenate([t.data for t in tables], axis=-1), policy,
+                 sum((t.outputs for t in tables), ()))

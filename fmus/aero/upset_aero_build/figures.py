@@ -2,11 +2,11 @@
 
 Run (from the project root)::
 
-    PYTHONPATH=fmus/aero:fmus/common .venv/bin/python -m upset_aero.figures --out docs/figures
+    PYTHONPATH=fmus/aero:fmus/common .venv/bin/python -m upset_aero_build.figures --out docs/figures
 
 The source databases are imported from the data directory (``--data-dir``, default
 ``$UPSET_DATA_DIR`` or ``../shared/data``) into a temporary folder, or read from
-``--db`` (a folder written by :func:`upset_aero.bundle.prebuild`, e.g. ``build/data/aero``).
+``--db`` (a folder written by :func:`upset_aero_build.bundle.prebuild`, e.g. ``build/data/aero``).
 Every figure plots the models' own outputs (:class:`upset_aero.model.AeroModel` breakdown
 terms, stability axes); the coefficient comparison (figs 3.16-3.18) runs a synthetic stall
 trajectory (:func:`stall_trajectory`, alpha 0 -> 60 deg) through the original (hold), enhanced
@@ -23,8 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import GROUPS, AeroModel
-from .state import AeroState
+from upset_aero.model import B747_GEOMETRY, GROUPS, AeroModel
+from upset_aero.state import AeroState
+from upset_common.frames import body_to_stability_coefficients
 
 R = math.radians
 G = {g: i for i, g in enumerate(GROUPS)}
@@ -32,7 +33,7 @@ C = {c: i for i, c in enumerate(("CL", "CD", "CY", "Cl", "Cm", "Cn"))}
 FLAPS = (0.0, 1.0, 5.0, 10.0, 20.0, 25.0, 30.0)
 ALPHA = np.arange(-5.0, 85.01, 0.5)
 V_REF, RHO_REF, MACH_REF = 100.0, 1.1, 0.3
-SPAN, CHORD = 195.68 * 0.3048, 27.31 * 0.3048
+SPAN, CHORD = B747_GEOMETRY.span, B747_GEOMETRY.chord
 
 
 def default_data_dir() -> Path:
@@ -177,7 +178,7 @@ def fig_3_6(m: Models, out: Path) -> Path:
                       label=f"α = {a:g}°")
     ax[0, 0].set_title("(a) ΔCm,basic(α, β, δf = 0)\nextended (solid), original extrapolated (dotted)",
                        fontsize=9)
-    model = m.m["enhanced"]._b747
+    model = m.m["enhanced"].variant_model
     for regime, axi in (("pre", ax[0, 1]), ("post", ax[0, 2])):
         lk = model._clb_pre if regime == "pre" else model._clb_post
         xs = lk.table.axes[0].breakpoints
@@ -248,7 +249,7 @@ def _compare_control(m: Models, ax, group, coef, kw, title):
     for variant, style, label in (("original_hold", ":", "original B-747"), ("t2", "-", "raw NASA T2"),
                                   ("enhanced", "--", "extended B-747")):
         ax.plot(ALPHA, m.increment(variant, ALPHA, group, coef, **kw), style, label=label)
-    scale = m.m["enhanced"]._b747._control_scale.get(group)
+    scale = m.m["enhanced"].variant_model.control_scale.get(group)
     if scale is not None:
         ax.plot(ALPHA, scale * m.increment("t2", ALPHA, group, coef, **kw), "-.", alpha=0.7,
                 label=f"fitted NASA T2 (x {scale:.3f})")
@@ -320,13 +321,12 @@ def _rate_state(alpha_deg: float, rate: str, value: float) -> AeroState:
 
 def _t2_fo(m: Models, table: str, alpha_deg: float, value: float, coef: str) -> float:
     """Raw T2 forced-oscillation increment (zero-rate value removed) in stability axes."""
-    t2 = m.m["t2"]._t2
+    t2 = m.m["t2"].variant_model.t2
     t = getattr(t2, f"t_{table}")
     a = R(alpha_deg)
     body = t.lookup(alpha_deg, value) - t.lookup(alpha_deg, 0.0)
-    ca, sa = math.cos(a), math.sin(a)
-    return {"CL": body[0] * sa - body[2] * ca, "Cm": body[4], "Cl": body[3] * ca + body[5] * sa,
-            "Cn": -body[3] * sa + body[5] * ca}[coef]
+    stability = body_to_stability_coefficients(body.tolist(), math.cos(a), math.sin(a))
+    return stability[C[coef]]
 
 
 def _dynamic_fig(m: Models, out: Path, name: str, rate: str, rates, coefs, a_range) -> Path:
