@@ -114,13 +114,14 @@ class Aero(UnitSlave):
             self._model_key = key
         return self._model
 
-    def exit_initialization_mode(self) -> None:
+    def start(self) -> None:
         self._ensure_model()
-        self._dirty = True
 
     # ------------------------------------------------------------------ FMI
     def evaluate(self) -> None:
         model = self._ensure_model()
+        if self.initializing and not (self.V_tas > 0.0 and self.rho > 0.0):
+            return  # a master may hold linked inputs at 0 until the start values propagate
         if not self.V_tas > 0.0:
             self.fail(f"input 'V_tas' = {self.V_tas} m/s must be > 0")
         if not self.rho > 0.0:
@@ -149,6 +150,5 @@ class Aero(UnitSlave):
                                  + res.breakdown.ravel().tolist(), strict=True))
         self.out_of_database = res.flags
 
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def step(self, current_time: float, step_size: float) -> None:
         self.ensure_evaluated()   # once per step: skipped if a get after the last set evaluated already
-        return True

@@ -135,9 +135,8 @@ class Atmosphere(UnitSlave):
         self._model_version = self.parameter_version
         return self._model
 
-    def exit_initialization_mode(self) -> None:
+    def start(self) -> None:
         self._ensure_model()
-        self._dirty = True
 
     # ------------------------------------------------------------------ FMI
     def evaluate(self) -> None:
@@ -149,7 +148,6 @@ class Atmosphere(UnitSlave):
             self.fail(str(error))
         self.__dict__.update(out.__dict__)  # every output (plain attributes), out_of_range included
 
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def step(self, current_time: float, step_size: float) -> None:
         self._ensure_model().step(current_time, step_size, self.V_tas, self.pos_down)
         self._dirty = True
-        return True

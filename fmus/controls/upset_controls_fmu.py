@@ -92,22 +92,7 @@ class Controls(UnitSlave):
         self.add_integer_output("failure_active", 0, "bit mask: 1 jam, 2 rudder hardover, 4 stab runaway")
         self.core: ControlsModel | None = None
 
-    def enter_initialization_mode(self) -> None:
-        self._initializing = True
-
-    def exit_initialization_mode(self) -> None:
-        self._start()
-        self._initializing = False
-
-    def get_real(self, vrs):
-        # In initialization mode the outputs follow the parameters and inputs set so far, so the
-        # master's initialization sweep hands the trimmed surfaces/thrust to the other units.
-        if getattr(self, "_initializing", False) and self._dirty:
-            self._start()
-            self._dirty = False
-        return super().get_real(vrs)
-
-    def _start(self) -> None:
+    def start(self) -> None:
         """Build the core from the parameters and start it from the current inputs."""
         names = [f for f in ControlsParameters.__dataclass_fields__]
         values = {name: getattr(self, name) for name in names}
@@ -120,19 +105,14 @@ class Controls(UnitSlave):
         self.core.initialize(self._inputs(), 0.0)
         self._publish()
 
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def step(self, current_time: float, step_size: float) -> None:
         self.core.step(current_time, step_size, self._inputs())
         self._publish()
-        return True
 
     def _inputs(self) -> ControlInputs:
         return ControlInputs(self.column, self.wheel, self.pedal, self.stab_trim_cmd, self.speedbrake_handle,
                              self.flap_lever, self.gear_lever, self.V_tas, self.rho)
 
     def _publish(self) -> None:
-        position = self.core.position
-        for name, value in position.items():
-            if value - value:  # NaN for NaN or +-inf, 0.0 for a finite value
-                self.fail(f"output '{name}' became non-finite")
-        self.__dict__.update(position)  # the outputs are plain attributes named like the surfaces
+        self.__dict__.update(self.core.position)  # the outputs are plain attributes named like the surfaces
         self.failure_active = int(self.core.failure_active)

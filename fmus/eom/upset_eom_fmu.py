@@ -124,28 +124,16 @@ class Eom(UnitSlave):
         self._read_outputs = operator.attrgetter(*self._output_names)
         assert set(self._output_names) <= set(EomOutputs.NAMES)
         self._core: RigidBodyEom | None = None
-        self._initializing = False
         self._start_time = 0.0
 
     # ------------------------------------------------------------------ FMI life cycle
     def setup_experiment(self, start_time: float, stop_time, tolerance) -> None:
         self._start_time = float(start_time)
 
-    def enter_initialization_mode(self) -> None:
-        self._initializing = True
-
-    def exit_initialization_mode(self) -> None:
+    def start(self) -> None:
         self._build_core()
-        self._initializing = False
 
-    def get_real(self, vrs):
-        # In initialization mode the outputs follow the parameters and inputs set so far.
-        if self._initializing and self._dirty:
-            self._build_core()
-            self._dirty = False
-        return super().get_real(vrs)
-
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def step(self, current_time: float, step_size: float) -> None:
         core = self._core
         if core is None:
             self.fail("do_step called before exit_initialization_mode")
@@ -156,7 +144,6 @@ class Eom(UnitSlave):
         except EomError as exc:
             self.fail(str(exc))
         self._publish(core.outputs)
-        return True
 
     # ------------------------------------------------------------------ helpers
     def _build_core(self) -> None:

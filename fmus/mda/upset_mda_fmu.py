@@ -84,31 +84,13 @@ class Mda(UnitSlave):
                                 depends_on=())
         self._core: MotionDriveAlgorithm | None = None
         self._core_key: tuple | None = None
-        self._initializing = False
         self._input_names = tuple(name for name, _, _, _ in _INPUTS)
 
     # ------------------------------------------------------------------ FMI life cycle
-    def enter_initialization_mode(self) -> None:
-        self._initializing = True
-
-    def exit_initialization_mode(self) -> None:
+    def start(self) -> None:
         self._build_core()
-        self._initializing = False
 
-    def get_real(self, vrs):
-        # In initialization mode the outputs follow the inputs set so far (steady state).
-        if self._initializing and self._dirty:
-            self._build_core()
-            self._dirty = False
-        return super().get_real(vrs)
-
-    def get_integer(self, vrs):
-        if self._initializing and self._dirty:
-            self._build_core()
-            self._dirty = False
-        return super().get_integer(vrs)
-
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def step(self, current_time: float, step_size: float) -> None:
         core = self._core
         if core is None:
             self.fail("do_step called before exit_initialization_mode")
@@ -117,7 +99,6 @@ class Mda(UnitSlave):
         core.step(step_size, self.fx_pilot, self.fy_pilot, self.fz_pilot, self.p, self.q, self.r,
                   self.phi, self.theta, self.psi)
         self._publish()
-        return True
 
     # ------------------------------------------------------------------ helpers
     def _build_core(self) -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 from pythonfmu import Fmi2Causality, Fmi2Variability, Integer
 
 from upset_common.facade import UnitSlave, VariableMeta
@@ -74,22 +72,7 @@ class Propulsion(UnitSlave):
                                        setter=self._integer_setter(name, 0, 1)))
         self._meta[name] = VariableMeta(name, "parameter")
 
-    def enter_initialization_mode(self) -> None:
-        self._initializing = True
-
-    def exit_initialization_mode(self) -> None:
-        self._start()
-        self._initializing = False
-
-    def get_real(self, vrs):
-        # In initialization mode the outputs follow the parameters and inputs set so far, so the
-        # master's initialization sweep hands the trimmed surfaces/thrust to the other units.
-        if getattr(self, "_initializing", False) and self._dirty:
-            self._start()
-            self._dirty = False
-        return super().get_real(vrs)
-
-    def _start(self) -> None:
+    def start(self) -> None:
         """Build the core from the parameters and start it from the current inputs."""
         parameters = PropulsionParameters(
             rated_thrust=self.rated_thrust, idle_fraction=self.idle_fraction,
@@ -109,13 +92,12 @@ class Propulsion(UnitSlave):
         self.core.initialize(start, 0.0)
         self._publish()
 
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def step(self, current_time: float, step_size: float) -> None:
         if self._failed_version != self.parameter_version:  # a failure flag may have been set
             self.core.set_failed(self._failed_flags())
             self._failed_version = self.parameter_version
         self.core.step(current_time, step_size, self._throttles())
         self._publish()
-        return True
 
     def _failed_flags(self) -> tuple[bool, ...]:
         return tuple(bool(getattr(self, name)) for name in FAILED_NAMES)
@@ -130,6 +112,4 @@ class Propulsion(UnitSlave):
         for name, value in zip(THRUST_NAMES, thrust, strict=True):
             attributes[name] = float(value)
         for (name, _), value in zip(FORCE_OUTPUTS, forces, strict=True):
-            if not math.isfinite(value):
-                self.fail(f"output '{name}' became non-finite")
             attributes[name] = float(value)

@@ -1,7 +1,9 @@
 """UnitSlave.set_real, the facade every unit's inputs pass through (called directly, no FMU).
 
-Each value is checked against its declared range (NaN and infinities fail), parameters are
-counted in ``parameter_version``, and every error names the unit and the variable.
+Once stepping (after the first doStep), each value is checked against its declared range (NaN and
+infinities fail), parameters are counted in ``parameter_version``, and every error names the unit
+and the variable. Before the first doStep inputs are only checked to be finite
+(tests/common/test_facade_life_cycle.py).
 """
 
 from __future__ import annotations
@@ -23,8 +25,8 @@ class Probe(UnitSlave):
         self.add_parameter("k", 2.0, "1", "ranged parameter", 0.0, 10.0)
         self.add_output("y", 0.0, "m", "output", None)
 
-    def do_step(self, current_time: float, step_size: float) -> bool:
-        return True
+    def evaluate(self) -> None:
+        self.y = self.a + self.b
 
 
 def vr(probe: Probe, *names: str) -> list[int]:
@@ -34,7 +36,12 @@ def vr(probe: Probe, *names: str) -> list[int]:
 
 @pytest.fixture
 def probe() -> Probe:
-    return Probe(instance_name="probe")
+    """A probe past initialization and its first doStep: every range is in force."""
+    unit = Probe(instance_name="probe")
+    unit.enter_initialization_mode()
+    unit.exit_initialization_mode()
+    unit.do_step(0.0, 0.01)
+    return unit
 
 
 def test_an_in_range_block_sets_every_value(probe):

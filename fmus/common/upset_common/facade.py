@@ -1,9 +1,17 @@
 """Thin FMI 2.0 facade base shared by every unit of the project.
 
 A unit's facade subclasses :class:`UnitSlave`, declares its variables with
-``add_input`` / ``add_output`` / ``add_parameter`` and implements ``do_step``
-(and, for outputs with direct feedthrough, ``evaluate``).  Physics stays in the
-unit's plain-Python core; this module only knows FMI.
+``add_input`` / ``add_output`` / ``add_parameter`` (or ``add_parameters_from`` a core's
+settings dataclass) and implements the life-cycle hooks:
+
+* ``start()``: build the core from the parameters, start it from the current inputs and
+  publish the outputs. The base calls it at ``exit_initialization_mode`` and, in
+  initialization mode, before outputs are read after an input or parameter changed, so the
+  outputs follow the inputs while a master propagates start values through the system;
+* ``step(current_time, step_size)``: advance the core over one communication step;
+* ``evaluate()``, for outputs with direct feedthrough: recompute them from the inputs.
+
+Physics stays in the unit's plain-Python core; this module only knows FMI.
 
 What the base class does for every unit:
 
@@ -16,9 +24,12 @@ What the base class does for every unit:
 * counts parameter changes in ``parameter_version`` (bumped by every set of a
   Real, Integer or String parameter), so a unit can rebuild a model only when a
   parameter changed instead of comparing all parameters every step;
-* rejects NaN/infinite inputs and parameters and values outside a declared
-  range with an exception whose message names the unit and the variable
-  (pythonfmu reports it as fmi2Fatal with the message in the FMU log);
+* rejects NaN/infinite inputs and parameters with an exception whose message
+  names the unit and the variable (pythonfmu reports every Python exception as
+  fmi2Fatal with the message in the FMU log); parameters are range-checked when
+  set, inputs from the first ``doStep`` on (in initialization mode a master may
+  hold linked inputs at 0 until the values propagate);
+* checks after ``start`` and every ``step`` that each Real output is finite;
 * re-evaluates direct-feedthrough outputs lazily: after an input changed, the
   next ``get_real`` calls ``evaluate()`` first, so a Gauss-Seidel master sees
   outputs consistent with the inputs of the current communication point;
@@ -34,6 +45,7 @@ This module is bundled into each FMU under a private name
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 import operator
@@ -103,14 +115,14 @@ def _getter(names: list[str]):
 
 
 class UnitSlave(Fmi2Slave):
-    """Base facade: declare variables, implement ``do_step`` (and ``evaluate``)."""
+    """Base facade: declare variables, implement ``start`` and ``step`` (and ``evaluate``)."""
 
     #: Short unit name used in every error message ("aero", "eom", ...).
     unit_name: str = "unit"
     #: Human description written into the modelDescription.
     description: str | None = None
     author = "upset-sim project"
-    license = "see documentation/ in this FMU"
+    license = "see documentation/index.html in this FMU (section License)"
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
@@ -118,7 +130,16 @@ class UnitSlave(Fmi2Slave):
         self._real_names: dict[int, str] = {}
         self._checked: dict[int, tuple[float, float]] = {}
         #: vr -> (name, low, high, is_parameter); low/high None for outputs (not checked).
-        self._set_plan: dict[int, tuple[str, float | None, float | None, bool]] = {}
+        #: ``_ranged_plan`` checks every range; ``_lenient_plan`` (before the first doStep) only
+        #: checks that inputs are finite; ``_set_plan`` is the one in force.
+        self._ranged_plan: dict[int, tuple[str, float | None, float | None, bool]] = {}
+        self._lenient_plan: dict[int, tuple[str, float | None, float | None, bool]] = {}
+        self._set_plan = self._lenient_plan
+        self._inputs_unchecked = True
+        self._initializing = False
+        self._output_check: tuple[tuple[str, ...], Callable[[dict], list]] | None = None
+        #: settings dataclass -> the parameter names declared from its fields
+        self._settings_fields: dict[type, tuple[str, ...]] = {}
         #: Integer vr -> attribute name, for the Integer variables declared through this base.
         self._int_names: dict[int, str] = {}
         #: tuple of vrs -> itemgetter over __dict__ (see get_real / get_integer).
@@ -222,11 +243,47 @@ class UnitSlave(Fmi2Slave):
         vr = len(self.vars) - 1
         self._real_names[vr] = name
         if causality in (Fmi2Causality.input, Fmi2Causality.parameter):
+            is_parameter = causality == Fmi2Causality.parameter
             self._checked[vr] = (low, high)
-            self._set_plan[vr] = (name, float(low), float(high), causality == Fmi2Causality.parameter)
+            self._ranged_plan[vr] = (name, float(low), float(high), is_parameter)
+            self._lenient_plan[vr] = ((name, float(low), float(high), True) if is_parameter
+                                      else (name, -math.inf, math.inf, False))
         else:
-            self._set_plan[vr] = (name, None, None, False)
+            self._ranged_plan[vr] = self._lenient_plan[vr] = (name, None, None, False)
         self._meta[name] = VariableMeta(name, causality.name, unit, depends_on, low, high)
+
+    def add_parameters_from(self, settings: type, skip: Iterable[str] = ()) -> tuple[str, ...]:
+        """Declare one parameter per field of the dataclass ``settings`` that carries setting
+        metadata (``upset_common.settings.setting``: unit, range, description); bool and int
+        fields become Integer parameters, str fields String parameters, float fields Real ones."""
+        defaults = settings()
+        declared = []
+        for item in dataclasses.fields(settings):
+            meta = item.metadata
+            if "description" not in meta or item.name in skip:
+                continue
+            default = getattr(defaults, item.name)
+            low, high, text = meta["low"], meta["high"], meta["description"]
+            if isinstance(default, bool | int):
+                self.add_integer_parameter(item.name, int(default), text,
+                                           None if math.isinf(low) else int(low),
+                                           None if math.isinf(high) else int(high), meta["tunable"])
+            elif isinstance(default, str):
+                self.add_string_parameter(item.name, default, text)
+            else:
+                self.add_parameter(item.name, default, meta["unit"], text, low, high, meta["tunable"])
+            declared.append(item.name)
+        self._settings_fields[settings] = tuple(declared)
+        return tuple(declared)
+
+    def settings_values(self, settings: type) -> dict[str, object]:
+        """The current values of the parameters declared from ``settings``, typed as its fields."""
+        defaults = settings()
+        values: dict[str, object] = {}
+        for name in self._settings_fields[settings]:
+            value = getattr(self, name)
+            values[name] = type(getattr(defaults, name))(value)
+        return values
 
     def _integer_setter(self, name: str, low: int | None, high: int | None):
         def setter(value: int) -> None:
@@ -235,13 +292,81 @@ class UnitSlave(Fmi2Slave):
                     f"{self.unit_name}: parameter '{name}' = {value} outside [{low}, {high}]")
             setattr(self, name, int(value))
             self.parameter_version += 1
+            self._dirty = True
         return setter
 
     def _string_setter(self, name: str):
         def setter(value: str) -> None:
             setattr(self, name, value)
             self.parameter_version += 1
+            self._dirty = True
         return setter
+
+    # ------------------------------------------------------------------ life cycle
+    def start(self) -> None:
+        """Hook: build the core from the parameters, start it from the current inputs, publish
+        the outputs. Called at ``exit_initialization_mode`` and, in initialization mode, before
+        outputs are read after a set (so outputs follow inputs while a master propagates)."""
+
+    def step(self, current_time: float, step_size: float) -> None:
+        """Hook: advance the core from ``current_time`` over ``step_size`` s, publish the outputs."""
+
+    def enter_initialization_mode(self) -> None:
+        self._initializing = True
+        self._dirty = True
+
+    def exit_initialization_mode(self) -> None:
+        self._initializing = False
+        self.start()
+        self._check_outputs()
+        self._dirty = True
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        if self._inputs_unchecked:
+            self._check_inputs()
+        self.step(current_time, step_size)
+        self._check_outputs()
+        return True
+
+    @property
+    def initializing(self) -> bool:
+        """True between enter_ and exit_initialization_mode."""
+        return self._initializing
+
+    def _refresh(self) -> None:
+        """Bring the outputs up to date with the inputs (see ``get_real``)."""
+        if self._initializing:
+            self.start()
+        if self._has_feedthrough:
+            self.evaluate()
+        self._check_outputs()
+        self._dirty = False
+
+    def _check_inputs(self) -> None:
+        """Check every input against its range (first doStep), then check each set from now on."""
+        attributes = self.__dict__
+        for name, low, high, is_parameter in self._ranged_plan.values():
+            if low is None or is_parameter:
+                continue
+            value = attributes[name]
+            if (value - value) or not low <= value <= high:
+                self._reject(name, value, low, high)
+        self._set_plan = self._ranged_plan
+        self._inputs_unchecked = False
+
+    def _check_outputs(self) -> None:
+        """Fail naming the first Real output that is NaN or infinite."""
+        if self._output_check is None:
+            names = tuple(name for name in self._real_names.values()
+                          if self._meta[name].causality == "output")
+            self._output_check = (names, _getter(list(names)))
+        names, getter = self._output_check
+        values = getter(self.__dict__)
+        total = sum(values)
+        if total - total:      # NaN when any value is NaN or infinite
+            for name, value in zip(names, values, strict=True):
+                if not math.isfinite(value):
+                    self.fail(f"output '{name}' = {value} is not finite")
 
     # ------------------------------------------------------------------ errors
     def fail(self, message: str) -> None:
@@ -275,9 +400,8 @@ class UnitSlave(Fmi2Slave):
             f"outside its physical range [{low:g}, {high:g}]")
 
     def get_real(self, vrs: Iterable[int]) -> list[float]:
-        if self._dirty and self._has_feedthrough:
-            self.evaluate()
-            self._dirty = False
+        if self._dirty and (self._has_feedthrough or self._initializing):
+            self._refresh()
         key = tuple(vrs)
         getter = self._real_getters.get(key)
         if getter is None:
@@ -286,9 +410,8 @@ class UnitSlave(Fmi2Slave):
         return getter(self.__dict__)
 
     def get_integer(self, vrs: Iterable[int]) -> list[int]:
-        if self._dirty and self._has_feedthrough:
-            self.evaluate()
-            self._dirty = False
+        if self._dirty and (self._has_feedthrough or self._initializing):
+            self._refresh()
         key = tuple(vrs)
         getter = self._int_getters.get(key)
         if getter is None:

@@ -44,6 +44,7 @@ import enum
 import math
 from dataclasses import dataclass, field
 
+from upset_common.settings import setting
 from upset_pilot.laws import (
     DEG,
     G0,
@@ -85,39 +86,61 @@ RECOVERY_PHASE = {
 
 @dataclass(frozen=True)
 class PilotSettings:
-    """Everything a campaign may vary about the pilot (SI units)."""
+    """Everything a campaign may vary about the pilot (SI units); each field is an FMU parameter."""
 
-    script_end_time: float = 0.0          # s: scripted part ends, recognition starts
-    #: rad: a bank beyond this ends the scripted part early (a pilot tracking a flight director
-    #: abandons the task once the airplane rolls off; AURTA's high-bank upset is 45 deg); pi: never
-    script_abort_bank: float = math.pi
-    reaction_delay: float = 1.0           # s between recognising an upset and acting
-    reference_airspeed: float = 80.0      # m/s: the airspeed to recover to
-    recovery_enabled: bool = True
-    aggressiveness: float = 1.0           # scales the commanded pitch and roll rates
-    nz_max: float = 2.0                   # g: pull limit (AURTA: 2.0 flaps extended, 2.5 clean)
-    nz_min: float = 0.0                   # g: push limit
-    unload_nz: float = 0.5                # g: load factor while rolling from a high bank
-    alpha_margin: float = 2.0 * DEG       # alpha limit = stick shaker - margin in the pull-out
-    climb_pitch: float = 10.0 * DEG       # pitch attitude of the recovered climb
-    windshear_pitch: float = 15.0 * DEG
-    stab_recovery_target: float = -4.0 * DEG   # trim nose-down until the stabilizer is here
-    thrust_reduction_time: float = 4.0    # s of idle thrust at the start of a stall recovery
-    asymmetric_thrust_delay: float = 2.0  # s of saturated wheel before using asymmetric thrust
-    speedbrake_airspeed: float = 180.0    # m/s EAS: speed brakes out nose low above this (VMO 192.9)
-    #: throttle the pull-out and the stabilised climb are based on after a stall or a windshear (a
-    #: go-around: climb thrust, less when fast); the trim throttle when it is higher
-    climb_throttle: float = 0.9
-    trim_relief_column: float = 0.2       # column off trim that makes the pilot trim to relieve it
-    alpha_lead_time: float = 1.5          # s: alpha is judged by alpha + lead x alpha rate
-    approach_mode: bool = False           # autopilot/autothrottle approach until an upset is acted on
-    approach_flight_path: float = -3.0 * DEG  # rad: the glide path the approach holds
-    trim_column: float = 0.0
-    trim_wheel: float = 0.0
-    trim_pedal: float = 0.0
-    trim_throttle: float = 0.5
-    init_flap_lever: float = 0.0
-    init_gear_lever: float = 0.0
+    script_end_time: float = setting(0.0, "scripted part ends, recognition starts", "s", 0.0)
+    #: a pilot tracking a flight director abandons the task once the airplane rolls off; AURTA's
+    #: high-bank upset is 45 deg
+    script_abort_bank: float = setting(math.pi, "a bank beyond this ends the scripted part early (pi: never)",
+                                       "rad", 0.0, math.pi)
+    reaction_delay: float = setting(1.0, "recognition to action", "s", 0.0, 30.0)
+    reference_airspeed: float = setting(80.0, "airspeed to recover to", "m/s", 30.0, 300.0)
+    recovery_enabled: bool = setting(True, "1: recover after the script, 0: hold", low=0, high=1)
+    aggressiveness: float = setting(1.0, "scales commanded rates", "1", 0.1, 3.0)
+    #: AURTA: 2.0 flaps extended, 2.5 clean
+    nz_max: float = setting(2.0, "pull load-factor limit [g]", "1", 1.0, 4.0)
+    nz_min: float = setting(0.0, "push load-factor limit [g]", "1", -1.0, 1.0)
+    unload_nz: float = setting(0.5, "load factor while rolling [g]", "1", -1.0, 1.5)
+    alpha_margin: float = setting(2.0 * DEG, "alpha limit below the shaker", "rad", 0.0, 10 * DEG)
+    climb_pitch: float = setting(10.0 * DEG, "recovered climb pitch", "rad", 0.0, 20 * DEG)
+    windshear_pitch: float = setting(15.0 * DEG, "windshear escape pitch", "rad", 0.0, 25 * DEG)
+    stab_recovery_target: float = setting(-4.0 * DEG, "trim nose-down to this stabilizer angle", "rad",
+                                          -12 * DEG, 3 * DEG)
+    thrust_reduction_time: float = setting(4.0, "idle thrust at the start of a stall recovery", "s",
+                                           0.0, 30.0)
+    asymmetric_thrust_delay: float = setting(
+        2.0, "full wheel held this long before asymmetric thrust (rudder upset)", "s", 0.0, 30.0)
+    #: VMO is 192.9 m/s EAS
+    speedbrake_airspeed: float = setting(180.0, "EAS above which a nose-low recovery uses the speed brakes",
+                                         "m/s", 30.0, 400.0)
+    #: a go-around: climb thrust, less when fast; the trim throttle when it is higher
+    climb_throttle: float = setting(0.9, "throttle base of the climb after a stall or windshear recovery",
+                                    "1", 0.0, 1.0)
+    trim_relief_column: float = setting(0.2, "column off trim that makes the pilot trim to relieve it",
+                                        "1", 0.02, 1.0)
+    alpha_lead_time: float = setting(1.5, "alpha judged by alpha + lead x alpha rate (no pull while stalled)",
+                                     "s", 0.0, 5.0)
+    alpha_rate_filter_time: float = setting(0.3, "time constant of the filtered alpha-rate reading",
+                                            "s", 0.01, 5.0)
+    level_bank: float = setting(10.0 * DEG, "roll to wings level done: bank within this", "rad",
+                                0.0, 45 * DEG)
+    level_roll_rate: float = setting(5.0 * DEG, "roll to wings level done: roll rate within this",
+                                     "rad/s", 0.0, 45 * DEG)
+    windshear_exit_climb_rate: float = setting(2.0, "windshear escape done: climbing faster than this",
+                                               "m/s", 0.0, 50.0)
+    pullout_pitch_tolerance: float = setting(3.0 * DEG, "pull-out done: pitch within this of climb_pitch",
+                                             "rad", 0.0, 20 * DEG)
+    stall_recovery_min_time: float = setting(2.0, "stall unload lasts at least this long", "s", 0.0, 30.0)
+    approach_mode: bool = setting(False, "1: autopilot approach (flight path, airspeed) until an upset",
+                                  low=0, high=1)
+    approach_flight_path: float = setting(-3.0 * DEG, "flight-path angle the approach holds", "rad",
+                                          -10 * DEG, 0.0)
+    trim_column: float = setting(0.0, "column at the trimmed start", "1", -1.0, 1.0)
+    trim_wheel: float = setting(0.0, "wheel at the trimmed start", "1", -1.0, 1.0)
+    trim_pedal: float = setting(0.0, "pedal at the trimmed start", "1", -1.0, 1.0)
+    trim_throttle: float = setting(0.5, "throttle at the trimmed start", "1", 0.0, 1.0)
+    init_flap_lever: float = setting(0.0, "flap lever at the start", "rad", 0.0, 30 * DEG)
+    init_gear_lever: float = setting(0.0, "gear lever at the start", "1", 0.0, 1.0)
     thresholds: Thresholds = field(default_factory=Thresholds)
     gains: LawGains = field(default_factory=LawGains)
 
@@ -205,10 +228,10 @@ class PilotCore:
         c.throttle = [speed_throttle(s.reference_airspeed, state.V_tas, s.trim_throttle, g)] * 4
 
     def _update_alpha_rate(self, alpha: float, dt: float) -> None:
-        """First-order filtered (0.3 s) difference of the alpha reading [rad/s]."""
+        """First-order filtered (``alpha_rate_filter_time``) difference of the alpha reading [rad/s]."""
         if dt > 0.0 and not math.isnan(self.alpha_previous):
             raw = (alpha - self.alpha_previous) / dt
-            self.alpha_rate += (raw - self.alpha_rate) * min(1.0, dt / 0.3)
+            self.alpha_rate += (raw - self.alpha_rate) * min(1.0, dt / self.settings.alpha_rate_filter_time)
         self.alpha_previous = alpha
 
     def _update_energy_rate(self, state: AircraftState, dt: float) -> None:
@@ -255,20 +278,21 @@ class PilotCore:
         if self.phase == Phase.NOSE_HIGH_UNLOAD:
             return state.theta < s.climb_pitch
         if self.phase == Phase.ROLL_TO_LEVEL:
-            return abs(state.phi) < 10 * DEG and abs(state.p) < 5 * DEG
+            return abs(state.phi) < s.level_bank and abs(state.p) < s.level_roll_rate
         if self.phase == Phase.WINDSHEAR_ESCAPE:     # climbing, out of the shear: energy rising,
             # airspeed back within the recognition's gain of the reference
             out_of_shear = self.energy_rate > 0.0 and \
                 state.V_tas < s.reference_airspeed + s.thresholds.windshear_airspeed_gain
-            return state.vel_down < -2.0 and out_of_shear and t - self.phase_start > 10.0
+            climbing = -state.vel_down > s.windshear_exit_climb_rate
+            return climbing and out_of_shear and t - self.phase_start > 10.0
         if self.phase == Phase.PULL_OUT:
-            return state.gamma > 0 and abs(state.theta - s.climb_pitch) < 3 * DEG
+            return state.gamma > 0 and abs(state.theta - s.climb_pitch) < s.pullout_pitch_tolerance
         return False
 
     def _stall_recovered(self, t: float, state: AircraftState) -> bool:
         s = self.settings
         unloaded = state.alpha < s.thresholds.stick_shaker_alpha - s.alpha_margin
-        return unloaded and not self.stick_shaker and t - self.phase_start > 2.0
+        return unloaded and not self.stick_shaker and t - self.phase_start > s.stall_recovery_min_time
 
     def _fly_phase(self, t: float, dt: float, state: AircraftState, stabilizer: float) -> None:
         s, g, c = self.settings, self.settings.gains, self.controls

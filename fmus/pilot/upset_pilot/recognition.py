@@ -16,6 +16,7 @@ import enum
 import math
 from dataclasses import dataclass
 
+from upset_common.settings import setting
 from upset_pilot.laws import DEG, RHO_SL
 
 
@@ -34,15 +35,22 @@ class Upset(enum.IntEnum):
 class Thresholds:
     """Recognition limits (SI)."""
 
-    stick_shaker_alpha: float = 15.0 * DEG
+    stick_shaker_alpha: float = setting(15.0 * DEG, "stick-shaker angle of attack", "rad", 5 * DEG, 40 * DEG)
     pitch_up: float = 25.0 * DEG
     pitch_down: float = -10.0 * DEG
     bank: float = 45.0 * DEG
     windshear_sink_rate: float = 6.0          # m/s descent (about 1200 ft/min)
     windshear_max_altitude: float = 450.0     # m above ground (about 1500 ft)
-    windshear_airspeed_loss: float = 7.5      # m/s (about 15 kt) below the reference speed
-    windshear_sink_deviation: float = math.inf  # m/s beyond the approach sink rate (2.54 = 500 ft/min)
-    windshear_airspeed_gain: float = math.inf   # m/s above the reference speed (7.5 = about 15 kt)
+    #: 7.5 m/s is about 15 kt
+    windshear_airspeed_loss: float = setting(7.5, "windshear: airspeed loss below the reference speed",
+                                             "m/s", 0.0, 50.0)
+    #: 2.54 m/s = 500 ft/min; the default 1000 m/s leaves the criterion off
+    windshear_sink_deviation: float = setting(
+        1000.0, "windshear: sink rate beyond the approach's (1000 = criterion off)", "m/s", 0.0, 1000.0)
+    #: 7.5 m/s is about 15 kt; the default 1000 m/s leaves the criterion off
+    windshear_airspeed_gain: float = setting(
+        1000.0, "windshear: airspeed gain above the reference speed (1000 = criterion off)", "m/s",
+        0.0, 1000.0)
     yaw_rate: float = 5.0 * DEG               # sustained yaw rate with bank: rudder-type upset
     sideslip: float = 6.0 * DEG
 
