@@ -19,32 +19,30 @@ from upset_aero.model import GROUPS, VARIANTS, AeroModel
 from upset_aero.state import COEFFICIENTS, AeroState
 from upset_common.facade import UnitSlave
 
-HALF_PI = 0.5 * math.pi
-#: name, start, unit, low, high, description (ICD Aero inputs; ranges = physically possible values).
-INPUTS: tuple[tuple[str, float, str, float, float, str], ...] = (
-    ("alpha", 0.05, "rad", -math.pi, math.pi, "angle of attack"),
-    ("beta", 0.0, "rad", -HALF_PI, HALF_PI, "sideslip angle"),
-    ("V_tas", 100.0, "m/s", 0.0, 1000.0, "true airspeed (must be > 0)"),
-    ("p", 0.0, "rad/s", -20.0, 20.0, "body roll rate"),
-    ("q", 0.0, "rad/s", -20.0, 20.0, "body pitch rate"),
-    ("r", 0.0, "rad/s", -20.0, 20.0, "body yaw rate"),
-    ("alpha_dot", 0.0, "rad/s", -50.0, 50.0, "rate of change of alpha"),
-    ("beta_dot", 0.0, "rad/s", -50.0, 50.0, "rate of change of beta"),
-    ("rho", 1.225, "kg/m3", 0.0, 5.0, "air density (must be > 0)"),
-    ("speed_of_sound", 340.294, "m/s", 100.0, 500.0, "speed of sound"),
-    ("altitude", 1000.0, "m", -500.0, 100000.0, "CG height above ground (ground effect)"),
-    ("nz", 1.0, "1", -50.0, 50.0, "normal load factor"),
-    ("elevator", 0.0, "rad", -HALF_PI, HALF_PI, "elevator, + trailing edge down"),
-    ("stabilizer", 0.0, "rad", -HALF_PI, HALF_PI, "stabilizer, + trailing edge down"),
-    ("aileron_left_inboard", 0.0, "rad", -HALF_PI, HALF_PI, "left inboard aileron, + TE down"),
-    ("aileron_left_outboard", 0.0, "rad", -HALF_PI, HALF_PI, "left outboard aileron, + TE down"),
-    ("aileron_right_inboard", 0.0, "rad", -HALF_PI, HALF_PI, "right inboard aileron, + TE down"),
-    ("aileron_right_outboard", 0.0, "rad", -HALF_PI, HALF_PI, "right outboard aileron, + TE down"),
-) + tuple((f"spoiler_{i}", 0.0, "rad", -HALF_PI, HALF_PI, f"spoiler panel {i} (1 = left tip), + up")
-          for i in range(1, 13)) + (
-    ("rudder", 0.0, "rad", -HALF_PI, HALF_PI, "rudder, + trailing edge left"),
-    ("flaps", 0.0, "rad", -HALF_PI, HALF_PI, "flaps, + down"),
-    ("gear", 0.0, "1", 0.0, 1.0, "landing gear 0 up .. 1 down"),
+#: name, description (ICD Aero inputs; unit, range and start value from upset_common.signals).
+INPUTS: tuple[tuple[str, str], ...] = (
+    ("alpha", "angle of attack"),
+    ("beta", "sideslip angle"),
+    ("V_tas", "true airspeed (must be > 0)"),
+    ("p", "body roll rate"),
+    ("q", "body pitch rate"),
+    ("r", "body yaw rate"),
+    ("alpha_dot", "rate of change of alpha"),
+    ("beta_dot", "rate of change of beta"),
+    ("rho", "air density"),
+    ("speed_of_sound", "speed of sound"),
+    ("altitude", "CG height above ground (ground effect)"),
+    ("nz", "normal load factor"),
+    ("elevator", "elevator, + trailing edge down"),
+    ("stabilizer", "stabilizer, + trailing edge down"),
+    ("aileron_left_inboard", "left inboard aileron, + TE down"),
+    ("aileron_left_outboard", "left outboard aileron, + TE down"),
+    ("aileron_right_inboard", "right inboard aileron, + TE down"),
+    ("aileron_right_outboard", "right outboard aileron, + TE down"),
+) + tuple((f"spoiler_{i}", f"spoiler panel {i} (1 = left tip), + up") for i in range(1, 13)) + (
+    ("rudder", "rudder, + trailing edge left"),
+    ("flaps", "flaps, + down"),
+    ("gear", "landing gear 0 up .. 1 down"),
 )
 INPUT_NAMES = tuple(i[0] for i in INPUTS)
 SPOILERS = tuple(f"spoiler_{i}" for i in range(1, 13))
@@ -79,8 +77,8 @@ class Aero(UnitSlave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        for name, start, unit, low, high, text in INPUTS:
-            self.add_input(name, start, unit, text, low, high)
+        for name, text in INPUTS:
+            self.add_signal_input(name, text)
         self.add_string_parameter("variant", DEFAULT_VARIANT, "model variant: " + ", ".join(VARIANTS))
         self.add_integer_parameter("aero_asym", 0, "roll-variant aerodynamic asymmetry -1/0/+1", -1, 1)
         self.add_parameter("cg_frac_mac", 0.25, "1", "CG position as a fraction of the MAC", -0.5, 1.0)

@@ -85,10 +85,10 @@ class Atmosphere(UnitSlave):
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         for name in POSITION:
-            self.add_input(name, 0.0 if name != "pos_down" else -300.0, "m", f"aircraft CG {name}, NED")
+            self.add_signal_input(name, f"aircraft CG {name}, NED")
         for name in ATTITUDE:
-            self.add_input(name, 0.0, "rad", f"Euler angle {name} (3-2-1)")
-        self.add_input("V_tas", 80.0, "m/s", "true airspeed (turbulence frozen-field speed)")
+            self.add_signal_input(name, f"Euler angle {name} (3-2-1)")
+        self.add_signal_input("V_tas", "true airspeed (turbulence frozen-field speed)")
         for name, start, unit, low, high, text in REAL_PARAMETERS:
             self.add_parameter(name, start, unit, text, low, high)
         for name, start, low, high, text in INTEGER_PARAMETERS:

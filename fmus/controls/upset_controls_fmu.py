@@ -6,18 +6,20 @@ import functools
 from pathlib import Path
 
 from upset_common.facade import UnitSlave
+from upset_common.signals import SIGNALS
 from upset_controls.constants import DEG, TABLES_FILE_NAME
 from upset_controls.fcs import LIMITS, SURFACES, ControlInputs, ControlsModel, ControlsParameters
 from upset_controls.schedules import FcsTables
 
-PILOT_INPUTS: tuple[tuple[str, str, float, float, str], ...] = (
-    ("column", "1", -1.0, 1.0, "+1 full aft (nose up)"),
-    ("wheel", "1", -1.0, 1.0, "+1 full right roll"),
-    ("pedal", "1", -1.0, 1.0, "+1 full right pedal (nose right)"),
-    ("stab_trim_cmd", "1", -1.0, 1.0, "+1 nose-up trim at the full trim rate"),
-    ("speedbrake_handle", "1", 0.0, 1.0, "speed-brake handle, 0 down .. 1 up (77 deg of handle)"),
-    ("flap_lever", "rad", 0.0, 30.0 * DEG * (1 + 1e-9), "commanded flap angle"),
-    ("gear_lever", "1", 0.0, 1.0, "0 up, 1 down (>= 0.5 selects down)"),
+#: name, description (unit, range and start value from upset_common.signals).
+PILOT_INPUTS: tuple[tuple[str, str], ...] = (
+    ("column", "+1 full aft (nose up)"),
+    ("wheel", "+1 full right roll"),
+    ("pedal", "+1 full right pedal (nose right)"),
+    ("stab_trim_cmd", "+1 nose-up trim at the full trim rate"),
+    ("speedbrake_handle", "speed-brake handle, 0 down .. 1 up (77 deg of handle)"),
+    ("flap_lever", "commanded flap angle"),
+    ("gear_lever", "0 up, 1 down (>= 0.5 selects down)"),
 )
 TIME_RANGE = (-1.0e6, 1.0e6)
 
@@ -40,11 +42,10 @@ class Controls(UnitSlave):
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         d = ControlsParameters()
-        for name, unit, low, high, text in PILOT_INPUTS:
-            self.add_input(name, 0.0, unit, text, low, high)
-        self.add_input("V_tas", 0.0, "m/s", "true airspeed for the trim-rate schedule (0: low-speed rate)",
-                       0.0, 450.0)
-        self.add_input("rho", 1.225, "kg/m3", "air density for the trim-rate schedule", 0.01, 2.0)
+        for name, text in PILOT_INPUTS:
+            self.add_signal_input(name, text)
+        self.add_signal_input("V_tas", "true airspeed for the trim-rate schedule (0: low-speed rate)")
+        self.add_signal_input("rho", "air density for the trim-rate schedule")
 
         for surface in ("elevator", "aileron", "rudder"):
             self.add_parameter(f"{surface}_rate", getattr(d, f"{surface}_rate"), "rad/s",
@@ -59,7 +60,7 @@ class Controls(UnitSlave):
         for name, surface, text in (("init_elevator", "elevator", "elevator at the start"),
                                     ("init_stabilizer", "stabilizer", "stabilizer at the start"),
                                     ("init_flaps", "flaps", "flaps at the start")):
-            self.add_parameter(name, 0.0, "rad", text, *LIMITS[surface])
+            self.add_parameter(name, SIGNALS[surface].start, "rad", text, *LIMITS[surface])
         self.add_parameter("init_gear", 0.0, "1", "gear at the start (0 up, 1 down)", 0.0, 1.0)
         self.add_parameter("init_column", 0.0, "1",
                            "column at a trimmed start: the elevator starts at its command", -1.0, 1.0)

@@ -13,13 +13,11 @@ import math
 import operator
 
 from upset_common.facade import UnitSlave
+from upset_common.signals import DEFAULT_FLIGHT_CONDITION
 from upset_eom.constants import (
     DEFAULT_MASS_PROPERTIES,
     DEFAULT_PILOT_POSITION,
     DEFAULT_SUBSTEPS,
-    FORCE_LIMIT,
-    MOMENT_LIMIT,
-    WIND_LIMIT,
 )
 from upset_eom.inertia import MassProperties
 from upset_eom.rigid_body import EomError, EomOutputs, InitialCondition, RigidBodyEom
@@ -80,13 +78,11 @@ class Eom(UnitSlave):
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         for name in _FORCE_INPUTS:
-            self.add_input(name, 0.0, "N", f"{name[:4]} force, body axes",
-                           -FORCE_LIMIT, FORCE_LIMIT)
+            self.add_signal_input(name, f"{name[:4]} force, body axes")
         for name in _MOMENT_INPUTS:
-            self.add_input(name, 0.0, "N.m", f"{name[:4]} moment about the CG, body axes",
-                           -MOMENT_LIMIT, MOMENT_LIMIT)
+            self.add_signal_input(name, f"{name[:4]} moment about the CG, body axes")
         for name in _WIND_INPUTS:
-            self.add_input(name, 0.0, "m/s", "total wind velocity, NED", -WIND_LIMIT, WIND_LIMIT)
+            self.add_signal_input(name, "total wind velocity, NED")
 
         mp = DEFAULT_MASS_PROPERTIES
         self.add_parameter("mass", mp.mass, "kg", "airplane mass (> 0)", 0.0, 1e7)
@@ -104,12 +100,13 @@ class Eom(UnitSlave):
 
         self.add_parameter("init_north", 0.0, "m", "initial position north", -1e8, 1e8)
         self.add_parameter("init_east", 0.0, "m", "initial position east", -1e8, 1e8)
-        self.add_parameter("init_altitude", 0.0, "m", "initial height above ground", -1e4, 1e5)
-        self.add_parameter("init_V_tas", 0.0, "m/s", "initial true airspeed", 0.0, 2000.0)
-        self.add_parameter("init_alpha", 0.0, "rad", "initial angle of attack", -math.pi, math.pi)
+        start = DEFAULT_FLIGHT_CONDITION   # CR-2144 FC2 power approach, level (upset_common.signals)
+        self.add_parameter("init_altitude", start.height, "m", "initial height above ground", -1e4, 1e5)
+        self.add_parameter("init_V_tas", start.V_tas, "m/s", "initial true airspeed", 0.0, 450.0)
+        self.add_parameter("init_alpha", start.alpha, "rad", "initial angle of attack", -math.pi, math.pi)
         self.add_parameter("init_beta", 0.0, "rad", "initial sideslip", -0.5 * math.pi, 0.5 * math.pi)
         self.add_parameter("init_phi", 0.0, "rad", "initial roll angle", -math.pi, math.pi)
-        self.add_parameter("init_theta", 0.0, "rad", "initial pitch angle",
+        self.add_parameter("init_theta", start.alpha, "rad", "initial pitch angle",
                            -0.5 * math.pi, 0.5 * math.pi)
         self.add_parameter("init_psi", 0.0, "rad", "initial heading", -2 * math.pi, 2 * math.pi)
         for name in ("p", "q", "r"):

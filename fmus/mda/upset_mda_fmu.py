@@ -9,28 +9,24 @@ file; pythonfmu reports them as fmi2Error/fmi2Fatal with the message in the FMU 
 
 from __future__ import annotations
 
-import math
-
 from upset_common.facade import UnitSlave
 from upset_mda.constants import G
 from upset_mda.hexapod import GeometryError
 from upset_mda.parameters import ParameterSetError, load_parameter_set
 from upset_mda.washout import OUTPUT_NAMES, MotionDriveAlgorithm
 
-_INPUTS: tuple[tuple[str, str, float, str], ...] = (
-    ("fx_pilot", "m/s2", 0.0, "specific force at the pilot station, body x"),
-    ("fy_pilot", "m/s2", 0.0, "specific force at the pilot station, body y"),
-    ("fz_pilot", "m/s2", -G, "specific force at the pilot station, body z (rest: -g)"),
-    ("p", "rad/s", 0.0, "aircraft body roll rate"),
-    ("q", "rad/s", 0.0, "aircraft body pitch rate"),
-    ("r", "rad/s", 0.0, "aircraft body yaw rate"),
-    ("phi", "rad", 0.0, "aircraft roll angle (recorded; the classical MDA does not use it)"),
-    ("theta", "rad", 0.0, "aircraft pitch angle (recorded; not used by the classical MDA)"),
-    ("psi", "rad", 0.0, "aircraft heading (recorded; not used by the classical MDA)"),
+#: name, description (unit, range and start value from upset_common.signals).
+_INPUTS: tuple[tuple[str, str], ...] = (
+    ("fx_pilot", "specific force at the pilot station, body x"),
+    ("fy_pilot", "specific force at the pilot station, body y"),
+    ("fz_pilot", "specific force at the pilot station, body z (rest: -g)"),
+    ("p", "aircraft body roll rate"),
+    ("q", "aircraft body pitch rate"),
+    ("r", "aircraft body yaw rate"),
+    ("phi", "aircraft roll angle (recorded; the classical MDA does not use it)"),
+    ("theta", "aircraft pitch angle (recorded; not used by the classical MDA)"),
+    ("psi", "aircraft heading (recorded; not used by the classical MDA)"),
 )
-#: Physical input ranges: 50 g of specific force, 20 rad/s of rate, Euler angles (psi may wrap twice).
-_RANGES = {"m/s2": 500.0, "rad/s": 20.0}
-_ANGLE_RANGES = {"phi": math.pi + 1e-6, "theta": 0.5 * math.pi + 1e-6, "psi": 4.0 * math.pi}
 
 #: Start values of the outputs that are not zero at the neutral pose.
 _OUTPUT_STARTS = {"felt_fz": -G, "limit_scale": 1.0}
@@ -66,9 +62,8 @@ class Mda(UnitSlave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        for name, unit, start, text in _INPUTS:
-            bound = _ANGLE_RANGES.get(name, _RANGES.get(unit))
-            self.add_input(name, start, unit, text, -bound, bound)
+        for name, text in _INPUTS:
+            self.add_signal_input(name, text)
         self.add_string_parameter("parameter_set", "cw2_like",
                                   "named MDA parameter set bundled with the unit (cw2_like, "
                                   "second_order_rot, third_order_rot, body_frame_hp)")
@@ -84,7 +79,7 @@ class Mda(UnitSlave):
                                 depends_on=())
         self._core: MotionDriveAlgorithm | None = None
         self._core_key: tuple | None = None
-        self._input_names = tuple(name for name, _, _, _ in _INPUTS)
+        self._input_names = tuple(name for name, _ in _INPUTS)
 
     # ------------------------------------------------------------------ FMI life cycle
     def start(self) -> None:

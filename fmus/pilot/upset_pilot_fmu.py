@@ -5,17 +5,13 @@ from __future__ import annotations
 import operator
 
 from upset_common.facade import UnitSlave
-from upset_pilot.laws import RHO_SL
 from upset_pilot.pilot import PilotCore, PilotSettings
 from upset_pilot.recognition import AircraftState, Thresholds
 from upset_pilot.script import ControlScript, ScriptError
 
-STATE_INPUTS: tuple[tuple[str, str, float], ...] = (
-    ("alpha", "rad", 0.0), ("beta", "rad", 0.0), ("V_tas", "m/s", 80.0), ("p", "rad/s", 0.0),
-    ("q", "rad/s", 0.0), ("r", "rad/s", 0.0), ("phi", "rad", 0.0), ("theta", "rad", 0.0),
-    ("psi", "rad", 0.0), ("gamma", "rad", 0.0), ("nz", "1", 1.0), ("altitude", "m", 300.0),
-    ("vel_down", "m/s", 0.0), ("stabilizer", "rad", 0.0),
-)
+#: Inputs (unit, range and start value from upset_common.signals).
+STATE_INPUTS: tuple[str, ...] = ("alpha", "beta", "V_tas", "p", "q", "r", "phi", "theta", "psi", "gamma",
+                                 "nz", "altitude", "vel_down", "stabilizer")
 CONTROL_OUTPUTS: tuple[str, ...] = (
     "column", "wheel", "pedal", "stab_trim_cmd", "speedbrake_handle", "flap_lever", "gear_lever",
 )
@@ -31,9 +27,9 @@ class Pilot(UnitSlave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        for name, unit, start in STATE_INPUTS:
-            self.add_input(name, start, unit, f"aircraft state: {name}")
-        self.add_input("rho", RHO_SL, "kg/m3", "air density, for the equivalent airspeed", 0.01, 2.0)
+        for name in STATE_INPUTS:
+            self.add_signal_input(name, f"aircraft state: {name}")
+        self.add_signal_input("rho", "air density, for the equivalent airspeed")
         self.add_string_parameter("script", "", "JSON time tables of the scripted controls")
         self.add_parameters_from(PilotSettings)
         self.add_parameters_from(Thresholds)

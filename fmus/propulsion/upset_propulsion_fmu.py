@@ -26,10 +26,10 @@ class Propulsion(UnitSlave):
         super().__init__(**kwargs)
         defaults = PropulsionParameters()
         for n in ENGINES:
-            self.add_input(f"throttle_{n}", 0.0, "1", f"throttle of engine {n} (0 idle .. 1 max)", 0.0, 1.0)
-        self.add_input("V_tas", 0.0, "m/s", "true airspeed", 0.0, 450.0)
-        self.add_input("rho", 1.225, "kg/m3", "air density", 0.01, 2.0)
-        self.add_input("speed_of_sound", 340.294, "m/s", "speed of sound", 200.0, 400.0)
+            self.add_signal_input(f"throttle_{n}", f"throttle of engine {n} (0 idle .. 1 max)")
+        self.add_signal_input("V_tas", "true airspeed")
+        self.add_signal_input("rho", "air density")
+        self.add_signal_input("speed_of_sound", "speed of sound")
 
         self.add_parameter("rated_thrust", defaults.rated_thrust, "N",
                            "sea-level static maximum thrust per engine (JT9D-7, TCDS E20EA)", 1.0, 1.0e6)

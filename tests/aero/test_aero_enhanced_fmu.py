@@ -21,7 +21,7 @@ pytestmark = pytest.mark.skipif(not ((DATA_DIR / "b747" / "raw").is_dir()
 R = math.radians
 INPUTS = dict(alpha=R(27.0), beta=R(4.0), V_tas=95.0, p=0.05, q=0.03, r=-0.02, rho=1.0,
               speed_of_sound=330.0, altitude=2500.0, elevator=R(-10.0), rudder=R(3.0),
-              aileron_left_inboard=R(5.0), aileron_right_inboard=R(-5.0))
+              aileron_left_inboard=R(5.0), aileron_right_inboard=R(-5.0), flaps=0.0, stabilizer=0.0)
 
 
 @pytest.fixture(scope="module")

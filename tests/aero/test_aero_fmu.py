@@ -23,6 +23,10 @@ ICD_INPUTS = ({"alpha", "beta", "V_tas", "p", "q", "r", "alpha_dot", "beta_dot",
                "altitude", "nz", "elevator", "stabilizer", "aileron_left_inboard", "aileron_left_outboard",
                "aileron_right_inboard", "aileron_right_outboard", "rudder", "flaps", "gear"}
               | {f"spoiler_{i}" for i in range(1, 13)})
+#: The clean sea-level state these tests are written for (the FMU's own defaults are the
+#: CR-2144 FC2 approach of upset_common.signals: flaps 20, stabilizer -2.1 deg).
+CLEAN = {"alpha": 0.05, "V_tas": 100.0, "rho": 1.225, "speed_of_sound": 340.294, "altitude": 1000.0,
+         "flaps": 0.0, "stabilizer": 0.0}
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +44,8 @@ def _text(message) -> str:
 
 
 def run(fmu, outputs, **start):
-    result = simulate_fmu(fmu, start_values=start, stop_time=0.02, step_size=0.01, output_interval=0.01,
+    result = simulate_fmu(fmu, start_values={**CLEAN, **start}, stop_time=0.02, step_size=0.01,
+                          output_interval=0.01,
                           output=list(outputs))
     return {name: result[name][-1] for name in outputs}
 
@@ -48,7 +53,7 @@ def run(fmu, outputs, **start):
 def fails(fmu, **start) -> str:
     messages: list[str] = []
     with pytest.raises(Exception):
-        simulate_fmu(fmu, start_values=start, stop_time=0.02, step_size=0.01, debug_logging=True,
+        simulate_fmu(fmu, start_values={**CLEAN, **start}, stop_time=0.02, step_size=0.01, debug_logging=True,
                      logger=lambda *args: messages.append(_text(args[-1])))
     return " ".join(messages)
 
@@ -184,7 +189,7 @@ def test_step_matches_core_and_two_instances_coexist(aero_fmu, tmp_path):
         slaves.append(fmu)
     import_t2(default_data_dir(), tmp_path)
     core = AeroModel("t2", tmp_path)
-    inputs = {"alpha": R(14), "beta": R(-6), "V_tas": 90.0, "p": 0.05, "q": -0.02, "r": 0.03,
+    inputs = {**CLEAN, "alpha": R(14), "beta": R(-6), "V_tas": 90.0, "p": 0.05, "q": -0.02, "r": 0.03,
               "elevator": R(-5), "aileron_left_inboard": R(5), "aileron_right_inboard": R(-5),
               "rudder": R(3), "spoiler_10": R(20)}
     names = list(COEFFICIENTS) + ["fx", "fy", "fz", "mx", "my", "mz"]

@@ -29,6 +29,8 @@ def test_controls_and_propulsion_run_side_by_side(build_fmu):
     try:
         controls.setReal([c_refs["column"], c_refs["pedal"]], [1.0, -1.0])
         propulsion.setReal([p_refs[f"throttle_{n}"] for n in range(1, 5)], [1.0] * 4)
+        propulsion.setReal([p_refs["V_tas"], p_refs["rho"], p_refs["speed_of_sound"]],
+                           [0.0, 1.225, 340.294])           # sea-level static
         for slave in (controls, propulsion):
             slave.enterInitializationMode()
             slave.exitInitializationMode()

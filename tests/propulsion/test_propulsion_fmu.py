@@ -12,6 +12,8 @@ from fmpy.validation import validate_fmu
 LBF = 4.4482216152605
 FT = 0.3048
 RATED = 45500 * LBF
+#: Sea-level static ISA (the FMU's defaults are the CR-2144 FC2 approach, upset_common.signals).
+STATIC = {"V_tas": 0.0, "rho": 1.225, "speed_of_sound": 340.294}
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +46,7 @@ def test_propulsion_outputs_have_no_direct_feedthrough(propulsion_fmu):
 
 def test_propulsion_fmu_sea_level_static_full_throttle_is_rated(propulsion_fmu):
     result = simulate_fmu(str(propulsion_fmu), stop_time=2.0, step_size=0.1,
-                          start_values={f"throttle_{n}": 1.0 for n in range(1, 5)})
+                          start_values={**STATIC, **{f"throttle_{n}": 1.0 for n in range(1, 5)}})
     assert result["thrust_1"][-1] == pytest.approx(RATED, rel=1e-4)
     assert result["fx"][-1] == pytest.approx(4 * RATED * math.cos(math.radians(2.5)), rel=1e-4)
     assert result["my"][-1] > 0
@@ -54,7 +56,7 @@ def test_propulsion_fmu_spool_lag_63_percent_at_tau(propulsion_fmu):
     tau = 3.0
     signal = _throttle_input([0.0, 0.999, 1.0, 20.0], [0.0, 0.0, 1.0, 1.0])
     result = simulate_fmu(str(propulsion_fmu), stop_time=1.0 + tau, step_size=0.05, output_interval=0.05,
-                          start_values={"spool_time_constant": tau}, input=signal)
+                          start_values={**STATIC, "spool_time_constant": tau}, input=signal)
     idle = result["thrust_1"][0] / RATED
     at_tau = result["thrust_1"][np.argmin(abs(result["time"] - (1.0 + tau)))] / RATED
     assert (at_tau - idle) / (1 - idle) == pytest.approx(1 - math.exp(-1), rel=1e-3)
@@ -62,7 +64,8 @@ def test_propulsion_fmu_spool_lag_63_percent_at_tau(propulsion_fmu):
 
 def test_propulsion_fmu_left_outboard_out_yaws_left(propulsion_fmu):
     result = simulate_fmu(str(propulsion_fmu), stop_time=0.5, step_size=0.1,
-                          start_values={**{f"throttle_{n}": 1.0 for n in range(1, 5)}, "engine_failed_1": 1})
+                          start_values={**STATIC, **{f"throttle_{n}": 1.0 for n in range(1, 5)},
+                                        "engine_failed_1": 1})
     assert result["thrust_1"][-1] == 0.0
     assert result["mz"][-1] == pytest.approx(-RATED * 69.4 * FT * math.cos(math.radians(2.5)), rel=1e-4)
 
@@ -131,7 +134,7 @@ def test_engine_failed_flag_is_tunable_and_acts_during_a_run(propulsion_fmu):
 def test_init_throttle_spools_the_engines_for_a_trimmed_start(propulsion_fmu):
     # the master does not propagate inputs before initialization: the trim sets init_throttle
     result = simulate_fmu(str(propulsion_fmu), stop_time=1.0, step_size=0.1,
-                          start_values={"init_throttle": 0.6},
+                          start_values={**STATIC, "init_throttle": 0.6},
                           input=_throttle_input([0.0, 10.0], [0.6, 0.6]))
     idle = 0.0488
     expected = (idle + (1 - idle) * 0.6) * RATED

@@ -58,6 +58,8 @@ from xml.etree.ElementTree import Element, SubElement
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Initial
 
+from upset_common.signals import SIGNALS
+
 #: SI unit -> (display unit, factor, offset) as FMI DisplayUnit, display = factor*si + offset.
 DISPLAY_UNITS: dict[str, tuple[str, float, float]] = {
     "rad": ("deg", 180.0 / math.pi, 0.0),
@@ -162,6 +164,12 @@ class UnitSlave(Fmi2Slave):
     ) -> None:
         """Declare a continuous Real input; values outside [low, high] are rejected."""
         self._add_real(name, start, Fmi2Causality.input, None, unit, description, low, high)
+
+    def add_signal_input(self, name: str, description: str = "") -> None:
+        """Declare an input carrying the interface signal ``name`` with the unit, range and start
+        value of ``upset_common.signals.SIGNALS``."""
+        signal = SIGNALS[name]
+        self.add_input(name, signal.start, signal.unit, description, signal.low, signal.high)
 
     def add_output(
         self,

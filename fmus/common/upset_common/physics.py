@@ -6,6 +6,8 @@ modules take these values from here under their own names.
 
 from __future__ import annotations
 
+import math
+
 #: Standard acceleration of gravity [m/s2] (ISO 80000-3, ISA).
 STANDARD_GRAVITY = 9.80665
 #: Specific gas constant of dry air [J/(kg K)] (ISA, ICAO Doc 7488).
@@ -16,3 +18,5 @@ ISA_SEA_LEVEL_DENSITY = 1.225
 FOOT = 0.3048
 #: Metres per second per knot (exact).
 KNOT = 1852.0 / 3600.0
+#: Radians per degree.
+DEG = math.pi / 180.0

@@ -60,11 +60,3 @@ DEFAULT_SUBSTEPS = 2
 
 #: Airspeed below which alpha, beta and their rates are reported as zero [m/s].
 MIN_AIRSPEED_FOR_ANGLES = 1e-6
-
-# Physical-range limits of the inputs (the facade rejects values outside them).
-#: |force| per input [N]: ~400 g on a 255 t airplane, far beyond any flight load.
-FORCE_LIMIT = 1e9
-#: |moment| per input [N.m].
-MOMENT_LIMIT = 1e11
-#: |wind component| [m/s]: severe microbursts and turbulence stay below ~50 m/s.
-WIND_LIMIT = 200.0

@@ -45,6 +45,7 @@ import math
 from dataclasses import dataclass, field
 
 from upset_common.settings import setting
+from upset_common.signals import DEFAULT_FLIGHT_CONDITION
 from upset_pilot.laws import (
     DEG,
     G0,
@@ -94,7 +95,8 @@ class PilotSettings:
     script_abort_bank: float = setting(math.pi, "a bank beyond this ends the scripted part early (pi: never)",
                                        "rad", 0.0, math.pi)
     reaction_delay: float = setting(1.0, "recognition to action", "s", 0.0, 30.0)
-    reference_airspeed: float = setting(80.0, "airspeed to recover to", "m/s", 30.0, 300.0)
+    reference_airspeed: float = setting(DEFAULT_FLIGHT_CONDITION.V_tas, "airspeed to recover to", "m/s",
+                                        30.0, 300.0)
     recovery_enabled: bool = setting(True, "1: recover after the script, 0: hold", low=0, high=1)
     aggressiveness: float = setting(1.0, "scales commanded rates", "1", 0.1, 3.0)
     #: AURTA: 2.0 flaps extended, 2.5 clean
@@ -139,7 +141,8 @@ class PilotSettings:
     trim_wheel: float = setting(0.0, "wheel at the trimmed start", "1", -1.0, 1.0)
     trim_pedal: float = setting(0.0, "pedal at the trimmed start", "1", -1.0, 1.0)
     trim_throttle: float = setting(0.5, "throttle at the trimmed start", "1", 0.0, 1.0)
-    init_flap_lever: float = setting(0.0, "flap lever at the start", "rad", 0.0, 30 * DEG)
+    init_flap_lever: float = setting(DEFAULT_FLIGHT_CONDITION.flaps, "flap lever at the start", "rad",
+                                     0.0, 30 * DEG)
     init_gear_lever: float = setting(0.0, "gear lever at the start", "1", 0.0, 1.0)
     thresholds: Thresholds = field(default_factory=Thresholds)
     gains: LawGains = field(default_factory=LawGains)
