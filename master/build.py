@@ -161,12 +161,34 @@ def build_unit(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR,
         raise BuildError(f"unit '{unit.name}': FMU build failed: {exc}") from exc
     finally:
         sys.modules.pop(script.stem, None)
+    drop_untested_binaries(Path(built))
     problems = validation_problems(Path(built))
     if problems:
         raise BuildError(f"unit '{unit.name}': {Path(built).name} fails fmpy validation: "
                          + "; ".join(problems))
     stamp.write_text(digest)
     return Path(built)
+
+
+#: Platforms whose pythonfmu binary ships in the FMU: the ones the test suite runs the FMUs on.
+TESTED_PLATFORMS = ("linux64",)
+
+
+def drop_untested_binaries(fmu: Path) -> None:
+    """Rewrite the FMU without the ``binaries/<platform>/`` folders of untested platforms
+    (pythonfmu adds win64 next to linux64)."""
+    import zipfile
+
+    with zipfile.ZipFile(fmu) as source:
+        kept = [info for info in source.infolist()
+                if not (info.filename.startswith("binaries/")
+                        and info.filename.split("/")[1] not in TESTED_PLATFORMS)]
+        if len(kept) == len(source.infolist()):
+            return
+        contents = [(info, source.read(info)) for info in kept]
+    with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as target:
+        for info, data in contents:
+            target.writestr(info, data)
 
 
 def validation_problems(fmu: Path) -> list[str]:

@@ -475,7 +475,7 @@ class UnitSlave(Fmi2Slave):
                 element.set("variability", "discrete")
             if meta is None or typed.tag != "Real":
                 continue
-            if meta.unit and meta.unit != "1":
+            if meta.unit:                     # dimensionless Reals declare "1"
                 typed.set("unit", meta.unit)
                 if meta.unit in DISPLAY_UNITS:
                     typed.set("displayUnit", DISPLAY_UNITS[meta.unit][0])
@@ -485,7 +485,7 @@ class UnitSlave(Fmi2Slave):
                 typed.set("max", repr(meta.high))
 
     def _write_unit_definitions(self, root: Element) -> None:
-        used = sorted({m.unit for m in self._meta.values() if m.unit and m.unit != "1"})
+        used = sorted({m.unit for m in self._meta.values() if m.unit})
         if not used:
             return
         definitions = Element("UnitDefinitions")
