@@ -5,7 +5,7 @@ from __future__ import annotations
 from pythonfmu import Fmi2Causality, Fmi2Variability, Integer
 
 from upset_common.facade import UnitSlave, VariableMeta
-from upset_propulsion.constants import DEG_TO_RAD, N_ENGINES, default_engine_positions_m
+from upset_propulsion.constants import DEG, N_ENGINES, default_engine_positions_m
 from upset_propulsion.engines import PropulsionModel, PropulsionParameters
 
 ENGINES = range(1, N_ENGINES + 1)
@@ -43,7 +43,7 @@ class Propulsion(UnitSlave):
                            "Mattingly throttle ratio TR of the lapse model", 0.5, 1.5)
         self.add_parameter("thrust_line_angle", defaults.thrust_line_angle, "rad",
                            "thrust-line inclination to the body x axis, positive nose up",
-                           -10 * DEG_TO_RAD, 10 * DEG_TO_RAD)
+                           -10 * DEG, 10 * DEG)
         for n, position in zip(ENGINES, default_engine_positions_m(), strict=True):
             for axis, value, bound in zip("xyz", position, (50.0, 50.0, 20.0), strict=True):
                 self.add_parameter(f"engine_{axis}_{n}", value, "m",

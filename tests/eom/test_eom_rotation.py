@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from upset_common.frames import quaternion_dcm, quaternion_to_matrix
 from upset_eom import DEFAULT_MASS_PROPERTIES, InitialCondition, MassProperties, RigidBodyEom
-from upset_eom.rigid_body import dcm_from_quaternion
 
 ZERO = (0.0, 0.0, 0.0)
 
@@ -31,7 +31,7 @@ def body_rates(body: RigidBodyEom) -> np.ndarray:
 
 def inertial_angular_momentum(body: RigidBodyEom) -> np.ndarray:
     """H in NED axes: L_EB J omega."""
-    l_be = np.array(dcm_from_quaternion(*body.state[6:10]))
+    l_be = quaternion_to_matrix(body.state[6:10])
     return l_be.T @ inertia_tensor(body.mass_properties) @ body_rates(body)
 
 
@@ -156,7 +156,7 @@ def test_rk4_error_falls_sixteen_fold_when_the_step_halves():
             body.step(step, (1e5, 2e4, -2.0e6), (1e6, -5e5, 3e5), ZERO)
         o = body.outputs
         return np.array([o.pos_north, o.pos_east, o.pos_down, o.vel_north, o.vel_east, o.vel_down,
-                         o.p, o.q, o.r, *dcm_from_quaternion(*body.state[6:10])[0]])
+                         o.p, o.q, o.r, *quaternion_dcm(*body.state[6:10])[0:3]])
 
     reference = final_state(0.1, substeps=64)
     errors = [np.abs(final_state(h) - reference).max() for h in (0.2, 0.1, 0.05)]

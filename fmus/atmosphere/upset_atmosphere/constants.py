@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from upset_common.physics import AIR_GAS_CONSTANT, FOOT, ISA_SEA_LEVEL_DENSITY, KNOT, STANDARD_GRAVITY
+from upset_common.physics import AIR_GAS_CONSTANT, FOOT, ISA_SEA_LEVEL_DENSITY
+from upset_common.physics import KNOT as KT  # noqa: F401 (m/s per knot, exact)
+from upset_common.physics import STANDARD_GRAVITY as G0  # noqa: F401 (m/s2, standard gravity)
 
 # ---------------------------------------------------------------- ISA (US Standard Atmosphere 1976 /
 # ICAO Doc 7488, identical below 32 km; MOTION_ENV_QLC.md section 2.1)
-G0 = STANDARD_GRAVITY         # m/s2, standard gravity
 R_AIR = AIR_GAS_CONSTANT      # J/(kg K), specific gas constant of dry air
 GAMMA_AIR = 1.4               # ratio of specific heats
 T0 = 288.15                   # K, sea-level temperature
@@ -21,7 +22,6 @@ ISA_H_MAX = 20000.0
 
 # ---------------------------------------------------------------- units
 FT = FOOT                    # m per ft (exact)
-KT = KNOT                    # m/s per knot (exact)
 
 # ---------------------------------------------------------------- turbulence (MIL-F-8785C section 3.7,
 # via MOTION_ENV_QLC.md section 2.2; probability-of-exceedance table as in JSBSim FGWinds.cpp)

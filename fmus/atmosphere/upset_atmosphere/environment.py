@@ -15,6 +15,7 @@ from upset_atmosphere.isa import geopotential_height, isa_geopotential
 from upset_atmosphere.microburst import Microburst, MicroburstSettings
 from upset_atmosphere.turbulence import Turbulence, TurbulenceSettings
 from upset_atmosphere.wind import SteadyWind
+from upset_common.frames import euler_dcm, rotate
 
 POLICY_ERROR, POLICY_CLAMP = 0, 1
 AXES_HEADING, AXES_MEAN_WIND = 0, 1
@@ -127,18 +128,10 @@ class AtmosphereModel:
         pn, pe, pd = pg * ca - qg * sa, pg * sa + qg * ca, rg
         mn, me, md = self.microburst.wind_ned(pos_north, pos_east, pos_down)
         wn, we, wd = sn + tn + mn, se + te + me, sd + td + md
-        # body axes: v_body = L_BE v_ned (upset_common.frames.ned_to_body_matrix, written out in
-        # float math: a 3x3 numpy product costs more than the whole rotation here)
-        sf, cf = math.sin(phi), math.cos(phi)
-        st, ct = math.sin(theta), math.cos(theta)
-        sp, cp = math.sin(psi), math.cos(psi)
-        l00, l01, l02 = ct * cp, ct * sp, -st
-        l10, l11, l12 = sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct
-        l20, l21, l22 = cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct
+        l_be = euler_dcm(phi, theta, psi)       # body axes: v_body = L_BE v_ned
         return EnvironmentOutputs(
             air.density, air.pressure, air.temperature, air.speed_of_sound,
-            wn, we, wd,
-            l00 * wn + l01 * we + l02 * wd, l10 * wn + l11 * we + l12 * wd, l20 * wn + l21 * we + l22 * wd,
+            wn, we, wd, *rotate(l_be, wn, we, wd),
             sn, se, sd, tn, te, td, mn, me, md,
-            l00 * pn + l01 * pe + l02 * pd, l10 * pn + l11 * pe + l12 * pd, l20 * pn + l21 * pe + l22 * pd,
+            *rotate(l_be, pn, pe, pd),
             out_of_range)

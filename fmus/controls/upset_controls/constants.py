@@ -14,13 +14,9 @@ are tables.
 
 from __future__ import annotations
 
-import math
-
-from upset_common.physics import ISA_SEA_LEVEL_DENSITY, KNOT
-
-DEG = math.pi / 180.0
-KT_TO_MS = KNOT
-RHO_SL = ISA_SEA_LEVEL_DENSITY  # for equivalent airspeed
+from upset_common.physics import DEG  # noqa: F401 (re-exported: the unit's angle conversion)
+from upset_common.physics import ISA_SEA_LEVEL_DENSITY as RHO_SL  # noqa: F401 (equivalent airspeed)
+from upset_common.physics import KNOT as KT_TO_MS  # noqa: F401
 
 # ---------------------------------------------------------------- position limits, thesis Table 3.1 [deg]
 ELEVATOR_LIMITS_DEG = (-23.0, 17.0)

@@ -25,6 +25,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from upset_common.frames import (
+    body_velocity,
+    ned_to_body,
+    quaternion_dcm,
+    quaternion_from_euler,
+    quaternion_rate,
+    quaternion_to_euler,
+    rotate_transposed,
+)
 from upset_eom.constants import (
     DEFAULT_PILOT_POSITION,
     DEFAULT_SUBSTEPS,
@@ -93,80 +102,6 @@ class EomOutputs:
         return {name: getattr(self, name) for name in self.NAMES}
 
 
-def quaternion_from_euler(phi: float, theta: float, psi: float) -> tuple[float, float, float, float]:
-    """Unit quaternion (scalar first, NED -> body) of 3-2-1 Euler angles [rad]."""
-    cf, sf = math.cos(0.5 * phi), math.sin(0.5 * phi)
-    ct, st = math.cos(0.5 * theta), math.sin(0.5 * theta)
-    cp, sp = math.cos(0.5 * psi), math.sin(0.5 * psi)
-    return (cf * ct * cp + sf * st * sp,
-            sf * ct * cp - cf * st * sp,
-            cf * st * cp + sf * ct * sp,
-            cf * ct * sp - sf * st * cp)
-
-
-def euler_from_quaternion(q0: float, q1: float, q2: float, q3: float) -> tuple[float, float, float]:
-    """3-2-1 Euler angles (phi, theta, psi) [rad] of a unit quaternion, atan2 only.
-
-    With ct, st = cos, sin(theta/2) the 3-2-1 quaternion gives
-    q0 + q2 = (ct + st) cos((phi - psi)/2),  q1 - q3 = (ct + st) sin((phi - psi)/2),
-    q0 - q2 = (ct - st) cos((phi + psi)/2),  q1 + q3 = (ct - st) sin((phi + psi)/2),
-    so the half sum and half difference of phi and psi, and theta, come from three
-    atan2 calls (the approach of Bernardes & Viollet, PLoS ONE 17(11) 2022). Unlike
-    atan2(l23, l33) and atan2(l12, l11), this stays well conditioned through
-    theta = +-90 deg: there only phi -/+ psi is defined and it is the one computed
-    accurately, so the DCM rebuilt from the output angles equals the quaternion's.
-    phi and psi are returned in [-pi, pi], theta in [-pi/2, pi/2].
-    """
-    a_re, a_im = q0 + q2, q1 - q3  # (ct + st) * exp(i (phi - psi)/2)
-    b_re, b_im = q0 - q2, q1 + q3  # (ct - st) * exp(i (phi + psi)/2)
-    half_diff = math.atan2(a_im, a_re)
-    half_sum = math.atan2(b_im, b_re)
-    theta = 0.5 * math.pi - 2.0 * math.atan2(math.hypot(b_re, b_im), math.hypot(a_re, a_im))
-    return _wrap_pi(half_sum + half_diff), theta, _wrap_pi(half_sum - half_diff)
-
-
-def _wrap_pi(angle: float) -> float:
-    """Angle wrapped into [-pi, pi] (input within (-3 pi, 3 pi))."""
-    if angle > math.pi:
-        return angle - 2.0 * math.pi
-    if angle < -math.pi:
-        return angle + 2.0 * math.pi
-    return angle
-
-
-def dcm_from_quaternion(q0: float, q1: float, q2: float, q3: float) -> tuple[tuple[float, ...], ...]:
-    """NED-to-body direction-cosine matrix L_BE (rows) of a unit quaternion."""
-    return (
-        (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q3 - q0 * q2)),
-        (2 * (q1 * q2 - q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 + q0 * q1)),
-        (2 * (q1 * q3 + q0 * q2), 2 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3),
-    )
-
-
-def _ned_to_body(q0, q1, q2, q3, xn, xe, xd) -> tuple[float, float, float]:
-    """Rotate an NED vector into body axes with the quaternion's DCM."""
-    return (
-        (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3) * xn + 2 * (q1 * q2 + q0 * q3) * xe
-        + 2 * (q1 * q3 - q0 * q2) * xd,
-        2 * (q1 * q2 - q0 * q3) * xn + (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * xe
-        + 2 * (q2 * q3 + q0 * q1) * xd,
-        2 * (q1 * q3 + q0 * q2) * xn + 2 * (q2 * q3 - q0 * q1) * xe
-        + (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * xd,
-    )
-
-
-def _body_to_ned(q0, q1, q2, q3, xb, yb, zb) -> tuple[float, float, float]:
-    """Rotate a body vector into NED (transpose of the quaternion's DCM)."""
-    return (
-        (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3) * xb + 2 * (q1 * q2 - q0 * q3) * yb
-        + 2 * (q1 * q3 + q0 * q2) * zb,
-        2 * (q1 * q2 + q0 * q3) * xb + (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * yb
-        + 2 * (q2 * q3 - q0 * q1) * zb,
-        2 * (q1 * q3 - q0 * q2) * xb + 2 * (q2 * q3 + q0 * q1) * yb
-        + (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * zb,
-    )
-
-
 class RigidBodyEom:
     """The 6-DOF airplane: parameters, 13-float state, RK4 stepping and the output set."""
 
@@ -226,12 +161,9 @@ class RigidBodyEom:
     @staticmethod
     def _initial_state(ic: InitialCondition, wind_ned: tuple[float, float, float]) -> list[float]:
         """Ground velocity = air velocity (from V_tas, alpha, beta) + wind in body axes."""
-        q0, q1, q2, q3 = quaternion_from_euler(ic.phi, ic.theta, ic.psi)
-        cb = math.cos(ic.beta)
-        u_air = ic.V_tas * math.cos(ic.alpha) * cb
-        v_air = ic.V_tas * math.sin(ic.beta)
-        w_air = ic.V_tas * math.sin(ic.alpha) * cb
-        wx, wy, wz = _ned_to_body(q0, q1, q2, q3, *wind_ned)
+        q0, q1, q2, q3 = quaternion = quaternion_from_euler(ic.phi, ic.theta, ic.psi)
+        u_air, v_air, w_air = body_velocity(ic.V_tas, ic.alpha, ic.beta)
+        wx, wy, wz = ned_to_body(quaternion, *wind_ned)
         return [ic.north, ic.east, -ic.altitude,
                 u_air + wx, v_air + wy, w_air + wz,
                 q0, q1, q2, q3, ic.p, ic.q, ic.r]
@@ -243,27 +175,14 @@ class RigidBodyEom:
         _, _, _, u, v, w, q0, q1, q2, q3, p, q, r = s
         c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = self._c
         g = self.gravity
-        # DCM elements L_BE (NED -> body) of the quaternion.
-        l11 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-        l12 = 2.0 * (q1 * q2 + q0 * q3)
-        l13 = 2.0 * (q1 * q3 - q0 * q2)  # = -sin(theta)
-        l21 = 2.0 * (q1 * q2 - q0 * q3)
-        l22 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-        l23 = 2.0 * (q2 * q3 + q0 * q1)  # = sin(phi) cos(theta)
-        l31 = 2.0 * (q1 * q3 + q0 * q2)
-        l32 = 2.0 * (q2 * q3 - q0 * q1)
-        l33 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3  # = cos(phi) cos(theta)
+        dcm = quaternion_dcm(q0, q1, q2, q3)      # L_BE (NED -> body)
+        l13, l23, l33 = dcm[2], dcm[5], dcm[8]    # -sin(theta), sin(phi) cos(theta), cos(phi) cos(theta)
         return (
-            l11 * u + l21 * v + l31 * w,            # north_dot (L_EB v)
-            l12 * u + l22 * v + l32 * w,            # east_dot
-            l13 * u + l23 * v + l33 * w,            # down_dot
+            *rotate_transposed(dcm, u, v, w),       # north_dot, east_dot, down_dot (L_EB v)
             ax + g * l13 - q * w + r * v,           # eq. 3.1
             ay + g * l23 - r * u + p * w,           # eq. 3.2
             az + g * l33 - p * v + q * u,           # eq. 3.3
-            0.5 * (-q1 * p - q2 * q - q3 * r),      # quaternion kinematics
-            0.5 * (q0 * p + q2 * r - q3 * q),
-            0.5 * (q0 * q - q1 * r + q3 * p),
-            0.5 * (q0 * r + q1 * q - q2 * p),
+            *quaternion_rate((q0, q1, q2, q3), p, q, r),
             c1 * p * q + c2 * q * r + c3 * L + c4 * N,        # eq. 3.4
             c5 * p * r + c6 * (p * p - r * r) + c7 * M,       # eq. 3.5
             c8 * q * r + c9 * p * q + c10 * L + c11 * N,      # eq. 3.6
@@ -324,7 +243,7 @@ class RigidBodyEom:
         p_dot, q_dot, r_dot = k[10], k[11], k[12]
 
         # Air-relative velocity (eqs A.1-A.3): ground velocity minus the body-axis wind.
-        wx, wy, wz = _ned_to_body(q0, q1, q2, q3, *self.wind_ned)
+        wx, wy, wz = ned_to_body((q0, q1, q2, q3), *self.wind_ned)
         u, v, w = ug - wx, vg - wy, wg - wz
         # d/dt of the body-axis wind for a wind held constant in NED: -omega x W_b.
         udot = udot_g + (q * wz - r * wy)
@@ -342,7 +261,7 @@ class RigidBodyEom:
         else:
             alpha = beta = alpha_dot = beta_dot = 0.0
 
-        phi, theta, psi = euler_from_quaternion(q0, q1, q2, q3)
+        phi, theta, psi = quaternion_to_euler((q0, q1, q2, q3))
         g = self.gravity
         # Specific force at the CG (f = a - g = F/m) and at the pilot station:
         # f_P = f_CG + omega_dot x r_P + omega x (omega x r_P).

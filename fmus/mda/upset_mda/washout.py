@@ -33,6 +33,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from upset_common.frames import body_rates, euler_dcm, transpose
+
 from .constants import DEFAULT_STEP, DEG, LIMITER_BISECTIONS, G
 from .filters import ChainFilter, DiscreteChain, first_order, poly_product, second_order
 from .hexapod import Hexapod
@@ -374,10 +376,7 @@ class MotionDriveAlgorithm:
                        r[1] * ax + r[4] * ay + r[7] * az,
                        r[2] * ax + r[5] * ay + r[8] * az)
         pphi, pthe, ppsi = self._prev_att
-        dphi, dthe, dpsi = (phi - pphi) / h, (theta - pthe) / h, (psi - ppsi) / h
-        sf, cf = math.sin(phi), math.cos(phi)
-        st, ct = math.sin(theta), math.cos(theta)
-        self.felt_w = (dphi - st * dpsi, cf * dthe + sf * ct * dpsi, -sf * dthe + cf * ct * dpsi)
+        self.felt_w = body_rates(phi, theta, (phi - pphi) / h, (theta - pthe) / h, (psi - ppsi) / h)
         self._prev_att = (phi, theta, psi)
 
     # ------------------------------------------------------------------ outputs
@@ -416,9 +415,4 @@ def _clip(x: float, limit: float) -> float:
 
 def _body_to_ned(phi: float, theta: float, psi: float) -> tuple[float, ...]:
     """Row-major body-to-NED matrix L_IS (MOTION_ENV_QLC 1.1) as a flat tuple of plain floats."""
-    sf, cf = math.sin(phi), math.cos(phi)
-    st, ct = math.sin(theta), math.cos(theta)
-    sp, cp = math.sin(psi), math.cos(psi)
-    return (ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
-            ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
-            -st, sf * ct, cf * ct)
+    return transpose(euler_dcm(phi, theta, psi))

@@ -16,11 +16,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from upset_common.physics import ISA_SEA_LEVEL_DENSITY, STANDARD_GRAVITY
-
-DEG = math.pi / 180.0
-G0 = STANDARD_GRAVITY                   # m/s2, standard gravity
-RHO_SL = ISA_SEA_LEVEL_DENSITY          # kg/m3: the airspeed indicator's reference (EAS)
+from upset_common.physics import DEG  # noqa: F401 (re-exported)
+from upset_common.physics import ISA_SEA_LEVEL_DENSITY as RHO_SL  # noqa: F401 (EAS reference, kg/m3)
+from upset_common.physics import STANDARD_GRAVITY as G0  # noqa: F401 (re-exported)
 
 
 def clamp(x: float, low: float, high: float) -> float:

@@ -6,15 +6,16 @@ of ``b747_facts.json`` (see ``docs`` of the shared data folder, SOURCES.md).
 
 from __future__ import annotations
 
-import math
-
-from upset_common.physics import AIR_GAS_CONSTANT, FOOT
+from upset_common.physics import (
+    AIR_GAS_CONSTANT,
+    DEG,  # noqa: F401 (re-exported)
+    FOOT,
+)
 
 # ---------------------------------------------------------------- conversions
 LBF_TO_N = 4.4482216152605
 FT_TO_M = FOOT
 IN_TO_M = 0.0254
-DEG_TO_RAD = math.pi / 180.0
 
 # ---------------------------------------------------------------- ISA sea level
 GAMMA_AIR = 1.4

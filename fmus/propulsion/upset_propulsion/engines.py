@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .constants import (
-    DEG_TO_RAD,
+    DEG,
     IDLE_THRUST_FRACTION,
     N_ENGINES,
     RATED_THRUST_N,
@@ -50,7 +50,7 @@ class PropulsionParameters:
     spool_up_time_constant: float = SPOOL_UP_TIME_CONSTANT
     spool_down_time_constant: float = SPOOL_DOWN_TIME_CONSTANT
     throttle_ratio: float = THROTTLE_RATIO
-    thrust_line_angle: float = THRUST_LINE_ANGLE_DEG * DEG_TO_RAD
+    thrust_line_angle: float = THRUST_LINE_ANGLE_DEG * DEG
     positions: tuple[tuple[float, float, float], ...] = field(default_factory=default_engine_positions_m)
     failed: tuple[bool, ...] = (False,) * N_ENGINES
     failure_time: float = 0.0
