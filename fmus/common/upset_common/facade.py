@@ -260,17 +260,20 @@ class UnitSlave(Fmi2Slave):
             self._ranged_plan[vr] = self._lenient_plan[vr] = (name, None, None, False)
         self._meta[name] = VariableMeta(name, causality.name, unit, depends_on, low, high)
 
-    def add_parameters_from(self, settings: type, skip: Iterable[str] = ()) -> tuple[str, ...]:
+    def add_parameters_from(self, settings: type, skip: Iterable[str] = (),
+                            starts: dict[str, object] | None = None) -> tuple[str, ...]:
         """Declare one parameter per field of the dataclass ``settings`` that carries setting
         metadata (``upset_common.settings.setting``: unit, range, description); bool and int
-        fields become Integer parameters, str fields String parameters, float fields Real ones."""
+        fields become Integer parameters, str fields String parameters, float fields Real ones.
+        The start value is the field's default unless ``starts`` gives another."""
         defaults = settings()
+        starts = starts or {}
         declared = []
         for item in dataclasses.fields(settings):
             meta = item.metadata
             if "description" not in meta or item.name in skip:
                 continue
-            default = getattr(defaults, item.name)
+            default = starts.get(item.name, getattr(defaults, item.name))
             low, high, text = meta["low"], meta["high"], meta["description"]
             if isinstance(default, bool | int):
                 self.add_integer_parameter(item.name, int(default), text,

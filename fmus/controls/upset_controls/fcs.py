@@ -31,6 +31,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from upset_common.settings import setting
+
 from .actuators import clip, flap_traverse, rate_limited
 from .constants import (
     AILERON_RATE_DEG_S,
@@ -81,6 +83,8 @@ def _rad(limits_deg: tuple[float, float]) -> tuple[float, float]:
     return limits_deg[0] * DEG, limits_deg[1] * DEG
 
 
+#: Range of the failure times [s] (negative: never).
+TIME_RANGE = (-1.0e6, 1.0e6)
 LIMITS: dict[str, tuple[float, float]] = {
     "elevator": _rad(ELEVATOR_LIMITS_DEG),
     "stabilizer": _rad(STABILIZER_LIMITS_DEG),
@@ -115,29 +119,48 @@ class ControlInputs:
 class ControlsParameters:
     """Rates [rad/s], times [s], angles [rad]; failure settings as in the module docstring."""
 
-    elevator_rate: float = ELEVATOR_RATE_DEG_S * DEG
-    aileron_rate: float = AILERON_RATE_DEG_S * DEG
-    rudder_rate: float = RUDDER_RATE_DEG_S * DEG
-    stab_trim_rate: float = STAB_RATE_LOW_SPEED_DEG_S * DEG
-    stab_trim_rate_high_speed: float = STAB_RATE_HIGH_SPEED_DEG_S * DEG
-    gear_transit_time: float = GEAR_TRANSIT_TIME_S
-    outboard_aileron_unlock_flap: float = OUTBOARD_AILERON_UNLOCK_FLAP_DEG * DEG
-    init_elevator: float = 0.0
-    init_column: float = 0.0
-    init_stabilizer: float = 0.0
-    init_flaps: float = 0.0
-    init_gear: float = 0.0
-    jam_surface: str = ""
-    jam_time: float = 0.0
-    jam_value: float = 0.0
-    jam_hold_current: bool = False
-    rudder_hardover_time: float = -1.0
-    rudder_hardover_rate: float = RUDDER_HARDOVER_RATE_DEG_S * DEG
-    rudder_hardover_target: float = RUDDER_HARDOVER_TARGET_DEG * DEG
-    stab_runaway_time: float = -1.0
-    stab_runaway_direction: int = 1
-    stab_runaway_rate: float = 0.0
-    stab_runaway_end_time: float = -1.0
+    elevator_rate: float = setting(ELEVATOR_RATE_DEG_S * DEG, "elevator actuator rate limit", "rad/s",
+                                   1e-3, 10.0)
+    aileron_rate: float = setting(
+        AILERON_RATE_DEG_S * DEG, "aileron actuator rate limit", "rad/s", 1e-3, 10.0)
+    rudder_rate: float = setting(RUDDER_RATE_DEG_S * DEG, "rudder actuator rate limit", "rad/s", 1e-3, 10.0)
+    stab_trim_rate: float = setting(STAB_RATE_LOW_SPEED_DEG_S * DEG,
+                                    "stabilizer trim rate up to 180 kt (D6-30643 graph 8.3-2)", "rad/s",
+                                    1e-5, 1.0)
+    stab_trim_rate_high_speed: float = setting(
+        STAB_RATE_HIGH_SPEED_DEG_S * DEG, "stabilizer trim rate from 250 kt", "rad/s", 1e-5, 1.0)
+    gear_transit_time: float = setting(GEAR_TRANSIT_TIME_S, "gear up <-> down time", "s", 0.1, 120.0)
+    outboard_aileron_unlock_flap: float = setting(
+        OUTBOARD_AILERON_UNLOCK_FLAP_DEG * DEG,
+        "flap angle at which the outboard ailerons are fully unlocked",
+        "rad", 0.0, 30 * DEG)
+    init_elevator: float = setting(0.0, "elevator at the start", "rad", *LIMITS["elevator"])
+    init_column: float = setting(0.0, "column at a trimmed start: the elevator starts at its command", "1",
+                                 -1.0, 1.0)
+    init_stabilizer: float = setting(0.0, "stabilizer at the start", "rad", *LIMITS["stabilizer"])
+    init_flaps: float = setting(0.0, "flaps at the start", "rad", *LIMITS["flaps"])
+    init_gear: float = setting(0.0, "gear at the start (0 up, 1 down)", "1", 0.0, 1.0)
+    jam_surface: str = setting(
+        "", "jammed surface: '' (none), elevator, stabilizer, rudder, aileron (all four), "
+        "aileron_left_inboard, ... _right_outboard")
+    jam_time: float = setting(0.0, "time of the jam (negative: never)", "s", *TIME_RANGE)
+    jam_value: float = setting(0.0, "jammed position (aileron: right wing)", "rad", -30 * DEG, 30 * DEG)
+    jam_hold_current: bool = setting(False, "1: jam where the surface is at jam_time", low=0, high=1)
+    rudder_hardover_time: float = setting(
+        -1.0, "time of the rudder hardover (negative: never)", "s", *TIME_RANGE)
+    rudder_hardover_rate: float = setting(
+        RUDDER_HARDOVER_RATE_DEG_S * DEG, "hardover rate", "rad/s", 1e-4, 10.0)
+    rudder_hardover_target: float = setting(RUDDER_HARDOVER_TARGET_DEG * DEG,
+                                            "hardover end position (+ = trailing edge left, nose left)",
+                                            "rad", *LIMITS["rudder"])
+    stab_runaway_time: float = setting(
+        -1.0, "time of the stabilizer runaway (negative: never)", "s", *TIME_RANGE)
+    stab_runaway_direction: int = setting(
+        1, "+1 nose up (to -12 deg), -1 nose down (to +3 deg)", low=-1, high=1)
+    stab_runaway_rate: float = setting(0.0, "runaway rate (0: the trim-rate schedule)", "rad/s", 0.0, 1.0)
+    stab_runaway_end_time: float = setting(
+        -1.0, "stabilizer trim cutout: the runaway stops, trim works again (negative: never)", "s",
+        *TIME_RANGE)
 
     def validate(self) -> None:
         """Raise ValueError naming the parameter when a value is not usable."""
