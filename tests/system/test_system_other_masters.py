@@ -5,6 +5,8 @@
 * the packed system (``default.ssp``, as ``upset build`` writes it) under fmpy's SSP simulation
   and under libcosim (libcosimpy, in a subprocess: it must not share the process, and so the
   Python interpreter pythonfmu runs in, with this master);
+* the seven units as one FMU container made from ``default.ssp`` by FMU Manipulation Toolbox
+  (``fmu-manipulation-toolbox``, extra ``thirdparty``), run in fmpy (in a subprocess as well);
 * a bad input value under fmpy: the message names unit and variable (the FMI status is fmi2Fatal,
   not fmi2Error: a known limitation, see the xfail).
 """
@@ -14,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import shutil
 import subprocess
 import sys
 import textwrap
@@ -113,6 +116,42 @@ def test_libcosim_runs_the_packed_system_from_the_defaults(default_ssp):
         assert all(math.isfinite(v) for v in out[name]), name
     assert abs(out["V_tas"][-1] - start.V_tas) < 10.0
     assert abs(out["altitude"][-1] - start.height) < 50.0
+
+
+_CONTAINER_SCRIPT = textwrap.dedent("""
+    import json, sys
+    from pathlib import Path
+    import numpy as np
+    from fmpy import simulate_fmu
+    from fmu_manipulation_toolbox.assembly import Assembly
+    folder, duration, step = Path(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
+    Assembly("default.ssp", fmu_directory=folder, default_step_size=step).make_fmu()
+    names = ["eom.V_tas", "eom.altitude", "eom.alpha", "eom.theta"]
+    result = simulate_fmu(str(folder / "default.fmu"), stop_time=duration, step_size=step,
+                          output_interval=step, output=names)
+    out = {name: [float(v) for v in result[name]] for name in names}
+    out["time"] = [float(t) for t in result["time"]]
+    print("RESULT " + json.dumps(out))
+""")
+
+
+def test_an_fmu_container_of_the_seven_units_runs_in_fmpy(default_ssp, tmp_path):
+    pytest.importorskip("fmu_manipulation_toolbox")
+    shutil.copy(default_ssp, tmp_path / "default.ssp")
+    duration = 1.0
+    command = [sys.executable, "-c", _CONTAINER_SCRIPT, str(tmp_path), str(duration), str(STEP)]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    lines = [line for line in done.stdout.splitlines() if line.startswith("RESULT ")]
+    assert done.returncode == 0 and lines, done.stderr[-2000:] + done.stdout[-2000:]
+    out = json.loads(lines[-1].removeprefix("RESULT "))
+    assert out["time"][-1] == pytest.approx(duration)
+    start = DEFAULT_FLIGHT_CONDITION
+    assert out["eom.V_tas"][0] == pytest.approx(start.V_tas)
+    assert out["eom.altitude"][0] == pytest.approx(start.height)
+    for name in ("eom.V_tas", "eom.altitude", "eom.alpha", "eom.theta"):
+        assert all(math.isfinite(v) for v in out[name]), name
+    assert abs(out["eom.V_tas"][-1] - start.V_tas) < 10.0      # untrimmed: near the start after 1 s
+    assert out["eom.V_tas"][1] != out["eom.V_tas"][0]           # and moving
 
 
 def _bad_step_status(build_fmu) -> tuple[int, str]:
