@@ -1,8 +1,9 @@
 """FMI 2.0 facade of the aero unit (variables and evaluation only; physics in upset_aero).
 
 Direct feedthrough: every output is a function of the current inputs, evaluated
-lazily in ``evaluate()`` (docs/icd.md, Aero). Bad input - NaN/inf, values
-outside the physical ranges declared below, ``V_tas <= 0`` or ``rho <= 0`` -
+lazily in ``evaluate()`` (docs/icd.md, Aero). Bad input - NaN/inf, values outside
+the signal ranges of upset_common.signals (from the first doStep), ``V_tas <= 0`` or
+``rho <= 0`` (in initialization mode such inputs leave the outputs as they are) -
 raises an error naming the unit and the variable, which pythonfmu reports as
 fmi2Fatal with the message in the FMU log. Deflections beyond the data are
 extrapolated or held per variant and raise bit 32 (CONTROL) of

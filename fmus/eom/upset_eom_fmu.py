@@ -4,7 +4,7 @@ Variables as in docs/icd.md section Eom. No direct feedthrough: every output is
 computed at the end of ``do_step`` (or at ``exit_initialization_mode``) from the
 state and the inputs held over the step. Errors (bad parameters, non-finite
 inputs, a non-finite state) raise with a message naming the unit and variable;
-pythonfmu reports them as fmi2Fatal/fmi2Error with the message in the FMU log.
+pythonfmu reports them as fmi2Fatal with the message in the FMU log.
 """
 
 from __future__ import annotations

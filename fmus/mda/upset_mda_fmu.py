@@ -4,7 +4,7 @@ Variables as in docs/icd.md section Mda (plus ``limit_scale`` and the optional `
 ``parameter_file`` parameters). No direct feedthrough: every output is computed in ``do_step``
 from the inputs held over the step. Errors (an unknown parameter set, a hexapod whose neutral
 pose is unreachable, non-finite inputs) raise with a message naming the unit and the variable or
-file; pythonfmu reports them as fmi2Error/fmi2Fatal with the message in the FMU log.
+file; pythonfmu reports them as fmi2Fatal with the message in the FMU log.
 """
 
 from __future__ import annotations
