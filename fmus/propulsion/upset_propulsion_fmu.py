@@ -5,7 +5,7 @@ from __future__ import annotations
 from pythonfmu import Fmi2Causality, Fmi2Variability, Integer
 
 from upset_common.facade import UnitSlave, VariableMeta
-from upset_propulsion.constants import DEG, N_ENGINES, default_engine_positions_m
+from upset_propulsion.constants import N_ENGINES, default_engine_positions_m
 from upset_propulsion.engines import PropulsionModel, PropulsionParameters
 
 ENGINES = range(1, N_ENGINES + 1)
@@ -24,26 +24,13 @@ class Propulsion(UnitSlave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        defaults = PropulsionParameters()
         for n in ENGINES:
             self.add_signal_input(f"throttle_{n}", f"throttle of engine {n} (0 idle .. 1 max)")
         self.add_signal_input("V_tas", "true airspeed")
         self.add_signal_input("rho", "air density")
         self.add_signal_input("speed_of_sound", "speed of sound")
 
-        self.add_parameter("rated_thrust", defaults.rated_thrust, "N",
-                           "sea-level static maximum thrust per engine (JT9D-7, TCDS E20EA)", 1.0, 1.0e6)
-        self.add_parameter("idle_fraction", defaults.idle_fraction, "1",
-                           "idle thrust as a fraction of the lapsed maximum", 0.0, 0.5)
-        self.add_parameter("spool_time_constant", defaults.spool_up_time_constant, "s",
-                           "first-order spool-up time constant", 0.01, 60.0)
-        self.add_parameter("spool_down_time_constant", defaults.spool_down_time_constant, "s",
-                           "first-order spool-down time constant", 0.01, 60.0)
-        self.add_parameter("throttle_ratio", defaults.throttle_ratio, "1",
-                           "Mattingly throttle ratio TR of the lapse model", 0.5, 1.5)
-        self.add_parameter("thrust_line_angle", defaults.thrust_line_angle, "rad",
-                           "thrust-line inclination to the body x axis, positive nose up",
-                           -10 * DEG, 10 * DEG)
+        self.add_parameters_from(PropulsionParameters)
         for n, position in zip(ENGINES, default_engine_positions_m(), strict=True):
             for axis, value, bound in zip("xyz", position, (50.0, 50.0, 20.0), strict=True):
                 self.add_parameter(f"engine_{axis}_{n}", value, "m",
@@ -54,9 +41,6 @@ class Propulsion(UnitSlave):
         self.add_parameter("init_throttle", -1.0, "1",
                            "throttle the engines are spooled to at the start (all four); negative: "
                            "in equilibrium with the throttle inputs at initialization", -1.0, 1.0)
-        self.add_parameter("engine_failure_time", 0.0, "s",
-                           "time the engines flagged engine_failed_n fail (0: failed from the start)",
-                           0.0, 1.0e6)
 
         for n in ENGINES:
             self.add_output(f"thrust_{n}", 0.0, "N", f"thrust of engine {n}")
@@ -75,14 +59,10 @@ class Propulsion(UnitSlave):
     def start(self) -> None:
         """Build the core from the parameters and start it from the current inputs."""
         parameters = PropulsionParameters(
-            rated_thrust=self.rated_thrust, idle_fraction=self.idle_fraction,
-            spool_up_time_constant=self.spool_time_constant,
-            spool_down_time_constant=self.spool_down_time_constant,
-            throttle_ratio=self.throttle_ratio, thrust_line_angle=self.thrust_line_angle,
+            **self.settings_values(PropulsionParameters),
             positions=tuple((getattr(self, f"engine_x_{n}"), getattr(self, f"engine_y_{n}"),
                              getattr(self, f"engine_z_{n}")) for n in ENGINES),
-            failed=self._failed_flags(),
-            failure_time=self.engine_failure_time)
+            failed=self._failed_flags())
         try:
             self.core = PropulsionModel(parameters)
         except ValueError as exc:

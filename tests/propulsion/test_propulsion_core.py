@@ -77,7 +77,7 @@ def test_right_outboard_engine_out_yaws_nose_right():
 
 
 def test_engine_failing_in_flight_spins_down_with_the_spool_down_lag():
-    params = PropulsionParameters(failed=(True, False, False, False), failure_time=5.0)
+    params = PropulsionParameters(failed=(True, False, False, False), engine_failure_time=5.0)
     model = PropulsionModel(params)
     model.initialize([1] * 4, 0.0)
     for k in range(50):                                          # 0 .. 5 s: still running
@@ -128,7 +128,7 @@ def test_thrust_falls_with_mach_at_sea_level():
 
 @pytest.mark.parametrize("dt", [0.01, 0.1, 0.5])
 def test_spool_up_reaches_63_2_percent_at_one_time_constant(dt):
-    params = PropulsionParameters(spool_up_time_constant=2.5)
+    params = PropulsionParameters(spool_time_constant=2.5)
     model = PropulsionModel(params)
     model.initialize([0] * 4)
     idle = params.idle_fraction
@@ -141,7 +141,7 @@ def test_spool_up_reaches_63_2_percent_at_one_time_constant(dt):
 
 
 def test_spool_down_uses_its_own_time_constant():
-    model = PropulsionModel(PropulsionParameters(spool_up_time_constant=5.0, spool_down_time_constant=1.0))
+    model = PropulsionModel(PropulsionParameters(spool_time_constant=5.0, spool_down_time_constant=1.0))
     model.initialize([1] * 4)
     for k in range(10):
         model.step(k * 0.1, 0.1, [0] * 4)
@@ -150,7 +150,7 @@ def test_spool_down_uses_its_own_time_constant():
 
 
 @pytest.mark.parametrize("field, value", [("rated_thrust", -1.0), ("idle_fraction", 1.5),
-                                          ("spool_up_time_constant", 0.0)])
+                                          ("spool_time_constant", 0.0)])
 def test_unphysical_parameters_are_rejected_by_name(field, value):
     with pytest.raises(ValueError, match="parameter '(rated_thrust|idle_fraction|spool_time_constant)'"):
         PropulsionModel(PropulsionParameters(**{field: value}))

@@ -9,7 +9,7 @@ Per engine i (1 = left outboard .. 4 = right outboard, docs/icd.md):
 * thrust  T_i = s_i * T_rated * alpha(M, theta, delta)  (alpha: :mod:`.lapse`).
 
 A failed engine (fuel cut / flame-out) commands zero: it spins down with the
-spool-down lag from its failure time (``failure_time``, or the step at which its flag
+spool-down lag from its failure time (``engine_failure_time``, or the step at which its flag
 is raised during a run) and then gives zero thrust (windmilling drag is not modelled).
 An engine failed from the start has zero thrust from the start.
 
@@ -26,6 +26,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from upset_common.settings import setting
 
 from .constants import (
     DEG,
@@ -45,34 +47,39 @@ from .lapse import temperature_pressure_ratios, thrust_lapse
 class PropulsionParameters:
     """Everything that defines the engine installation (SI units, angles in rad)."""
 
-    rated_thrust: float = RATED_THRUST_N
-    idle_fraction: float = IDLE_THRUST_FRACTION
-    spool_up_time_constant: float = SPOOL_UP_TIME_CONSTANT
-    spool_down_time_constant: float = SPOOL_DOWN_TIME_CONSTANT
-    throttle_ratio: float = THROTTLE_RATIO
-    thrust_line_angle: float = THRUST_LINE_ANGLE_DEG * DEG
+    rated_thrust: float = setting(
+        RATED_THRUST_N, "sea-level static maximum thrust per engine (JT9D-7, TCDS E20EA)", "N", 1.0, 1.0e6)
+    idle_fraction: float = setting(
+        IDLE_THRUST_FRACTION, "idle thrust as a fraction of the lapsed maximum", "1", 0.0, 0.5)
+    spool_time_constant: float = setting(SPOOL_UP_TIME_CONSTANT, "first-order spool-up time constant", "s",
+                                         0.01, 60.0)
+    spool_down_time_constant: float = setting(
+        SPOOL_DOWN_TIME_CONSTANT, "first-order spool-down time constant", "s", 0.01, 60.0)
+    throttle_ratio: float = setting(THROTTLE_RATIO, "Mattingly throttle ratio TR of the lapse model", "1",
+                                    0.5, 1.5)
+    thrust_line_angle: float = setting(THRUST_LINE_ANGLE_DEG * DEG,
+                                       "thrust-line inclination to the body x axis, positive nose up", "rad",
+                                       -10 * DEG, 10 * DEG)
     positions: tuple[tuple[float, float, float], ...] = field(default_factory=default_engine_positions_m)
     failed: tuple[bool, ...] = (False,) * N_ENGINES
-    failure_time: float = 0.0
+    engine_failure_time: float = setting(
+        0.0, "time the engines flagged engine_failed_n fail (0: failed from the start)", "s", 0.0, 1.0e6)
 
     def validate(self) -> None:
         """Raise ValueError naming the parameter when a value is not physical."""
         checks = {
             "rated_thrust": self.rated_thrust > 0.0,
             "idle_fraction": 0.0 <= self.idle_fraction < 1.0,
-            "spool_time_constant": self.spool_up_time_constant > 0.0,
+            "spool_time_constant": self.spool_time_constant > 0.0,
             "spool_down_time_constant": self.spool_down_time_constant > 0.0,
             "throttle_ratio": self.throttle_ratio > 0.0,
         }
         for name, ok in checks.items():
             if not ok:
-                raise ValueError(f"parameter '{name}' = {getattr(self, _ATTRIBUTE.get(name, name))} "
+                raise ValueError(f"parameter '{name}' = {getattr(self, name)} "
                                  "is not physical")
         if len(self.positions) != N_ENGINES or len(self.failed) != N_ENGINES:
             raise ValueError(f"need {N_ENGINES} engine positions and failure flags")
-
-
-_ATTRIBUTE = {"spool_time_constant": "spool_up_time_constant"}
 
 
 @dataclass
@@ -126,7 +133,7 @@ class PropulsionModel:
 
     def failed_at(self, time: float) -> list[bool]:
         """Which engines are failed at this time [s]."""
-        active = time >= self.parameters.failure_time - 1e-12
+        active = time >= self.parameters.engine_failure_time - 1e-12
         return [bool(flag) and active for flag in self.parameters.failed]
 
     def commanded_setting(self, throttles, time: float) -> np.ndarray:
@@ -146,7 +153,7 @@ class PropulsionModel:
         """Advance the spool states from time to time + dt with the throttles held."""
         command = self._commands(throttles, time)
         p = self.parameters
-        up, down = p.spool_up_time_constant, p.spool_down_time_constant
+        up, down = p.spool_time_constant, p.spool_down_time_constant
         spool = self.spool
         self.spool = [lag_update(spool[i], command[i], dt, up, down) for i in range(N_ENGINES)]
 
