@@ -1,0 +1,99 @@
+"""The pilot's settings are its FMU parameters, and the phase-exit thresholds are settings.
+
+Every ``PilotSettings`` / ``Thresholds`` field with setting metadata is a parameter of the built
+Pilot FMU with the field's unit, range and default; the thresholds that were literals in the
+phase logic keep their values and move the phase exits when changed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+from fmpy import read_model_description
+
+from upset_pilot import ControlScript, PilotCore, PilotSettings
+from upset_pilot.laws import DEG
+from upset_pilot.pilot import Phase
+from upset_pilot.recognition import AircraftState, Thresholds
+
+PHASE_EXITS = {"alpha_rate_filter_time": 0.3, "level_bank": 10 * DEG, "level_roll_rate": 5 * DEG,
+               "windshear_exit_climb_rate": 2.0, "pullout_pitch_tolerance": 3 * DEG,
+               "stall_recovery_min_time": 2.0}
+
+
+def state(**overrides) -> AircraftState:
+    values = dict(alpha=3 * DEG, beta=0.0, V_tas=80.0, p=0.0, q=0.0, r=0.0, phi=0.0, theta=3 * DEG,
+                  gamma=0.0, nz=1.0, altitude=600.0, vel_down=0.0)
+    values.update(overrides)
+    return AircraftState(**values)
+
+
+def pilot_in(phase: Phase, **settings) -> PilotCore:
+    pilot = PilotCore(PilotSettings(**settings), ControlScript.from_json(""))
+    pilot.phase = phase
+    return pilot
+
+
+@pytest.mark.parametrize("settings", [PilotSettings, Thresholds])
+def test_every_setting_is_a_parameter_with_its_unit_range_and_default(build_fmu, settings):
+    variables = {v.name: v for v in read_model_description(str(build_fmu("pilot"))).modelVariables}
+    defaults = settings()
+    fields = [f for f in dataclasses.fields(settings) if "description" in f.metadata]
+    assert fields
+    for item in fields:
+        variable = variables[item.name]
+        meta = item.metadata
+        assert variable.causality == "parameter", item.name
+        assert float(variable.start) == pytest.approx(float(getattr(defaults, item.name))), item.name
+        assert variable.description == meta["description"]
+        if variable.type == "Real":
+            assert variable.unit == meta["unit"], item.name
+            for bound, declared in ((meta["low"], variable.min), (meta["high"], variable.max)):
+                assert (declared is None) if math.isinf(bound) else float(declared) == bound, item.name
+
+
+def test_the_phase_exit_thresholds_keep_their_values():
+    defaults = PilotSettings()
+    for name, value in PHASE_EXITS.items():
+        assert getattr(defaults, name) == pytest.approx(value), name
+
+
+def test_the_roll_to_level_exit_follows_level_bank_and_level_roll_rate():
+    level = state(phi=8 * DEG, p=3 * DEG)
+    assert pilot_in(Phase.ROLL_TO_LEVEL)._phase_complete(0.0, level)
+    assert not pilot_in(Phase.ROLL_TO_LEVEL, level_bank=5 * DEG)._phase_complete(0.0, level)
+    assert not pilot_in(Phase.ROLL_TO_LEVEL, level_roll_rate=2 * DEG)._phase_complete(0.0, level)
+
+
+def test_the_pull_out_exit_follows_the_pitch_tolerance():
+    near = state(theta=10 * DEG + 2.5 * DEG, gamma=1 * DEG)     # climb_pitch 10 deg
+    assert pilot_in(Phase.PULL_OUT)._phase_complete(0.0, near)
+    assert not pilot_in(Phase.PULL_OUT, pullout_pitch_tolerance=2 * DEG)._phase_complete(0.0, near)
+
+
+def test_the_stall_unload_lasts_its_minimum_time():
+    unloaded = state(alpha=5 * DEG)
+    pilot = pilot_in(Phase.STALL_UNLOAD)
+    assert not pilot._phase_complete(1.9, unloaded) and pilot._phase_complete(2.1, unloaded)
+    assert not pilot_in(Phase.STALL_UNLOAD, stall_recovery_min_time=3.0)._phase_complete(2.1, unloaded)
+
+
+def test_the_windshear_escape_ends_climbing_faster_than_its_exit_rate():
+    pilot = pilot_in(Phase.WINDSHEAR_ESCAPE)
+    pilot.energy_rate = 1.0
+    climbing = state(vel_down=-2.5)
+    assert pilot._phase_complete(11.0, climbing)
+    slower = pilot_in(Phase.WINDSHEAR_ESCAPE, windshear_exit_climb_rate=3.0)
+    slower.energy_rate = 1.0
+    assert not slower._phase_complete(11.0, climbing)
+
+
+def test_the_alpha_rate_filter_time_sets_the_reading_lag():
+    fast, slow = pilot_in(Phase.MONITOR), pilot_in(Phase.MONITOR, alpha_rate_filter_time=1.0)
+    for pilot in (fast, slow):
+        pilot._update_alpha_rate(0.0, 0.1)
+        pilot._update_alpha_rate(0.01, 0.1)                     # 0.1 rad/s step in the rate
+    assert fast.alpha_rate == pytest.approx(0.1 * 0.1 / 0.3)
+    assert slow.alpha_rate == pytest.approx(0.1 * 0.1 / 1.0)
