@@ -159,8 +159,8 @@ class Synload(UnitSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_input("u1", 0.0, "1")
-        self.add_input("u2", 0.0, "1")
+        self.add_input("u1", 0.0, "")  # no unit: a load input takes any signal, copied unchanged
+        self.add_input("u2", 0.0, "")
         self.add_parameter("work", 20.0, "1", low=0.0)
         self.add_parameter("limit_rate", 0.05, "rad/s")
         self.add_output("y1", 0.0, "1")

@@ -157,12 +157,15 @@ class UnitSlave(Fmi2Slave):
         self,
         name: str,
         start: float,
-        unit: str = "1",
+        unit: str = "",
         description: str = "",
         low: float = -math.inf,
         high: float = math.inf,
     ) -> None:
-        """Declare a continuous Real input; values outside [low, high] are rejected."""
+        """Declare a continuous Real input; values outside [low, high] are rejected.
+
+        ``unit`` is the SI unit, ``"1"`` for a dimensionless value; ``""`` declares none (a
+        third-party-style variable the master copies unchanged)."""
         self._add_real(name, start, Fmi2Causality.input, None, unit, description, low, high)
 
     def add_signal_input(self, name: str, description: str = "") -> None:
@@ -175,7 +178,7 @@ class UnitSlave(Fmi2Slave):
         self,
         name: str,
         start: float = 0.0,
-        unit: str = "1",
+        unit: str = "",
         description: str = "",
         depends_on: Sequence[str] | None = (),
     ) -> None:
@@ -195,7 +198,7 @@ class UnitSlave(Fmi2Slave):
         self,
         name: str,
         start: float,
-        unit: str = "1",
+        unit: str = "",
         description: str = "",
         low: float = -math.inf,
         high: float = math.inf,
