@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import math
-
 from pythonfmu import Fmi2Causality, Fmi2Variability, Integer
 
 from upset_common.facade import UnitSlave, VariableMeta
-from upset_propulsion.constants import DEG_TO_RAD, N_ENGINES, default_engine_positions_m
+from upset_propulsion.constants import N_ENGINES, default_engine_positions_m
 from upset_propulsion.engines import PropulsionModel, PropulsionParameters
 
 ENGINES = range(1, N_ENGINES + 1)
@@ -26,26 +24,13 @@ class Propulsion(UnitSlave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        defaults = PropulsionParameters()
         for n in ENGINES:
-            self.add_input(f"throttle_{n}", 0.0, "1", f"throttle of engine {n} (0 idle .. 1 max)", 0.0, 1.0)
-        self.add_input("V_tas", 0.0, "m/s", "true airspeed", 0.0, 450.0)
-        self.add_input("rho", 1.225, "kg/m3", "air density", 0.01, 2.0)
-        self.add_input("speed_of_sound", 340.294, "m/s", "speed of sound", 200.0, 400.0)
+            self.add_signal_input(f"throttle_{n}", f"throttle of engine {n} (0 idle .. 1 max)")
+        self.add_signal_input("V_tas", "true airspeed")
+        self.add_signal_input("rho", "air density")
+        self.add_signal_input("speed_of_sound", "speed of sound")
 
-        self.add_parameter("rated_thrust", defaults.rated_thrust, "N",
-                           "sea-level static maximum thrust per engine (JT9D-7, TCDS E20EA)", 1.0, 1.0e6)
-        self.add_parameter("idle_fraction", defaults.idle_fraction, "1",
-                           "idle thrust as a fraction of the lapsed maximum", 0.0, 0.5)
-        self.add_parameter("spool_time_constant", defaults.spool_up_time_constant, "s",
-                           "first-order spool-up time constant", 0.01, 60.0)
-        self.add_parameter("spool_down_time_constant", defaults.spool_down_time_constant, "s",
-                           "first-order spool-down time constant", 0.01, 60.0)
-        self.add_parameter("throttle_ratio", defaults.throttle_ratio, "1",
-                           "Mattingly throttle ratio TR of the lapse model", 0.5, 1.5)
-        self.add_parameter("thrust_line_angle", defaults.thrust_line_angle, "rad",
-                           "thrust-line inclination to the body x axis, positive nose up",
-                           -10 * DEG_TO_RAD, 10 * DEG_TO_RAD)
+        self.add_parameters_from(PropulsionParameters)
         for n, position in zip(ENGINES, default_engine_positions_m(), strict=True):
             for axis, value, bound in zip("xyz", position, (50.0, 50.0, 20.0), strict=True):
                 self.add_parameter(f"engine_{axis}_{n}", value, "m",
@@ -56,9 +41,6 @@ class Propulsion(UnitSlave):
         self.add_parameter("init_throttle", -1.0, "1",
                            "throttle the engines are spooled to at the start (all four); negative: "
                            "in equilibrium with the throttle inputs at initialization", -1.0, 1.0)
-        self.add_parameter("engine_failure_time", 0.0, "s",
-                           "time the engines flagged engine_failed_n fail (0: failed from the start)",
-                           0.0, 1.0e6)
 
         for n in ENGINES:
             self.add_output(f"thrust_{n}", 0.0, "N", f"thrust of engine {n}")
@@ -74,32 +56,13 @@ class Propulsion(UnitSlave):
                                        setter=self._integer_setter(name, 0, 1)))
         self._meta[name] = VariableMeta(name, "parameter")
 
-    def enter_initialization_mode(self) -> None:
-        self._initializing = True
-
-    def exit_initialization_mode(self) -> None:
-        self._start()
-        self._initializing = False
-
-    def get_real(self, vrs):
-        # In initialization mode the outputs follow the parameters and inputs set so far, so the
-        # master's initialization sweep hands the trimmed surfaces/thrust to the other units.
-        if getattr(self, "_initializing", False) and self._dirty:
-            self._start()
-            self._dirty = False
-        return super().get_real(vrs)
-
-    def _start(self) -> None:
+    def start(self) -> None:
         """Build the core from the parameters and start it from the current inputs."""
         parameters = PropulsionParameters(
-            rated_thrust=self.rated_thrust, idle_fraction=self.idle_fraction,
-            spool_up_time_constant=self.spool_time_constant,
-            spool_down_time_constant=self.spool_down_time_constant,
-            throttle_ratio=self.throttle_ratio, thrust_line_angle=self.thrust_line_angle,
+            **self.settings_values(PropulsionParameters),
             positions=tuple((getattr(self, f"engine_x_{n}"), getattr(self, f"engine_y_{n}"),
                              getattr(self, f"engine_z_{n}")) for n in ENGINES),
-            failed=self._failed_flags(),
-            failure_time=self.engine_failure_time)
+            failed=self._failed_flags())
         try:
             self.core = PropulsionModel(parameters)
         except ValueError as exc:
@@ -109,13 +72,12 @@ class Propulsion(UnitSlave):
         self.core.initialize(start, 0.0)
         self._publish()
 
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def step(self, current_time: float, step_size: float) -> None:
         if self._failed_version != self.parameter_version:  # a failure flag may have been set
             self.core.set_failed(self._failed_flags())
             self._failed_version = self.parameter_version
         self.core.step(current_time, step_size, self._throttles())
         self._publish()
-        return True
 
     def _failed_flags(self) -> tuple[bool, ...]:
         return tuple(bool(getattr(self, name)) for name in FAILED_NAMES)
@@ -130,6 +92,4 @@ class Propulsion(UnitSlave):
         for name, value in zip(THRUST_NAMES, thrust, strict=True):
             attributes[name] = float(value)
         for (name, _), value in zip(FORCE_OUTPUTS, forces, strict=True):
-            if not math.isfinite(value):
-                self.fail(f"output '{name}' became non-finite")
             attributes[name] = float(value)
