@@ -543,8 +543,13 @@ class Simulation:
     # ------------------------------------------------------------------ the run
     def run(self, duration: float, log_path: Path | None = None, metadata: dict[str, str] | None = None,
             record: bool = True, progress: Callable[[float, float], None] | None = None,
-            logger_factory: Callable | None = None) -> RunResult:
+            logger_factory: Callable | None = None,
+            step_hook: Callable[[float], str | None] | None = None) -> RunResult:
         """Step the system for ``duration`` seconds; log to ``log_path`` (MCAP) when given.
+
+        ``step_hook(t)`` is called at every communication point after logging, before stepping
+        (wall-clock pacing, live inputs, :meth:`apply_event_now`); a returned text ends the run
+        there as a stop with that reason.
 
         Raises :class:`RunError` on an FMU failure, after closing the log with the error recorded.
         The returned :class:`RunResult` holds the trajectories when ``record``.
@@ -571,7 +576,7 @@ class Simulation:
                                   for name, u in units.items()}
             self._initialize(units)
             loop_start = _time.perf_counter()
-            done = self._loop(units, steps, logger, progress)
+            done = self._loop(units, steps, logger, progress, step_hook)
             loop_time = _time.perf_counter() - loop_start
         except BaseException as exc:
             error = str(exc) or type(exc).__name__
@@ -703,7 +708,7 @@ class Simulation:
         for u in state:
             gather_and_set(u, t)
 
-    def _loop(self, units: dict[str, _Unit], steps: int, logger, progress) -> int:
+    def _loop(self, units: dict[str, _Unit], steps: int, logger, progress, step_hook=None) -> int:
         """The per-step loop (allocation-free apart from ctypes call frames)."""
         state = [units[n] for n in self.schedule.state_units]
         feed = [units[n] for n in self.schedule.feedthrough_units]
@@ -756,6 +761,9 @@ class Simulation:
                 if progress is not None:
                     progress(t, t)  # the run ends here: the callback's last call has t == t_end
                 return k
+            if step_hook is not None and (reason := step_hook(t)):
+                self.stopped = f"{reason} at t = {t:.3f} s"
+                return k
             if k == steps:
                 break
             for u in every:
@@ -782,6 +790,11 @@ class Simulation:
                 self.stopped = f"{stop.reason}: {stop.describe(value)} at t = {t:.3f} s"
                 return True
         return False
+
+    def apply_event_now(self, index: int, t: float) -> None:
+        """Apply the run's event ``index`` (of :attr:`events`, in time order) at ``t``, from a
+        ``step_hook``: ahead of its time (an event at ``math.inf`` fires only this way)."""
+        self._apply_event(self._event_plan[index], t)
 
     def _apply_event(self, plan, t: float) -> None:
         event, unit, slot, _vr = plan

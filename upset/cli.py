@@ -9,6 +9,8 @@
     upset run SCENARIO.toml [--variant V] [--seed N] [--duration S] [--use U=F.fmu ...]
               [--map F.toml ...] [--set TARGET=VALUE ...] [--out DIR] [--no-trim] [--no-report]
     upset replay LOG.mcap --component UNIT [--use UNIT=F.fmu] [--out F.mcap]
+    upset fly SCENARIO.toml [--duration S] [--port P] [--speed X] [--flightgear HOST:PORT]
+              [--motion HOST:PORT] [--origin LAT,LON[,ELEV]] [--events-on-time] [--out DIR] [--no-report]
     upset campaign CAMPAIGN.toml [--workers N | --cluster local:N | --scheduler ADDR] [--out DIR]
     upset report LOG.mcap|CAMPAIGN_DIR [-o PAGE] [--csv DIR] [--parquet DIR]
 
@@ -125,6 +127,49 @@ def _cmd_run(args) -> int:
     from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
 
     return report_scenario_run(log_path, out, write_report=not args.no_report)
+
+
+def _cmd_fly(args) -> int:
+    """Fly a scenario in real time from the browser cockpit; report every flight's log."""
+    from master.pacing import PacingReport
+    from upset.fly.loop import FlyOptions, FlySession  # the cockpit server: loaded only for flying
+    from upset.fly.packets import Origin, parse_address
+
+    scenario = load_scenario(args.scenario)
+    values = {} if args.variant is None else {"aero.variant": args.variant}
+    values.update(parse_settings(args.set, "fly"))
+    scenario = apply_values(scenario, values, args.seed, args.duration)
+    try:
+        flightgear = parse_address(args.flightgear, "--flightgear") if args.flightgear else None
+        motion = parse_address(args.motion, "--motion") if args.motion else None
+        options = FlyOptions(speed=args.speed, port=args.port, serve=not args.no_cockpit,
+                             flightgear=flightgear, motion=motion,
+                             origin=Origin.parse(args.origin) if args.origin else Origin(),
+                             events_on_time=args.events_on_time)
+    except ValueError as exc:
+        raise SystemExit(f"upset fly: {exc}") from exc
+    out = Path(args.out) if args.out else OUT_ROOT / f"{scenario.name}_fly"
+    session = FlySession(scenario, out, options).start()
+    if session.trim:
+        print("trim    " + ", ".join(f"{k} {v}" for k, v in session.trim.items()))
+    if session.url:
+        print(f"cockpit {session.url}  (open it in a browser: keyboard or gamepad)", flush=True)
+    print(f"fly {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, "
+          f"{args.speed:g}x real time", file=sys.stderr)
+    try:
+        records = session.fly(progress=progress_printer())
+    finally:
+        session.close()
+    from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
+
+    for record in records:
+        print(f"flight {record.flight}: {record.log_path}  ({record.steps} steps, {record.ended})")
+        print(f"  {PacingReport(**record.pacing).describe()}")
+        if record.takeovers:
+            print(f"  human pilot took over at t = {', '.join(f'{t:.2f}' for t in record.takeovers)} s")
+        if not args.no_report:
+            report_scenario_run(record.log_path, record.log_path.parent, write_report=True)
+    return 0
 
 
 def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:
@@ -288,6 +333,28 @@ def make_parser() -> argparse.ArgumentParser:
                    "--set aero.aero_asym=1 --set 'pilot.reaction_delay=2 s' (repeatable)")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_run)
+    p = sub.add_parser("fly", help="fly a scenario in real time: browser cockpit, human pilot, "
+                       "hardware outputs")
+    p.add_argument("scenario", type=Path)
+    p.add_argument("--variant", help="aerodynamic model variant (aero.variant)")
+    p.add_argument("--seed", type=int, help="override the scenario's seed")
+    p.add_argument("--duration", type=float, metavar="SECONDS", help="override the scenario's duration")
+    p.add_argument("--set", action="append", default=[], metavar="TARGET=VALUE",
+                   help="set a unit parameter, initial or recovery value (as upset run)")
+    p.add_argument("--port", type=int, default=8747, help="cockpit port on 127.0.0.1 (default 8747; 0: any)")
+    p.add_argument("--speed", type=float, default=1.0, help="simulated seconds per wall second (default 1)")
+    p.add_argument("--no-cockpit", action="store_true", help="no cockpit server (pacing and outputs only)")
+    p.add_argument("--flightgear", metavar="HOST:PORT",
+                   help="send FlightGear native-fdm (FGNetFDM v24) UDP packets there (off by default)")
+    p.add_argument("--motion", metavar="HOST:PORT",
+                   help="send the motion platform's pose and actuator lengths there (UDP, off by default)")
+    p.add_argument("--origin", metavar="LAT,LON[,ELEV]",
+                   help="where the flat earth's origin is on the globe for FlightGear (deg, deg, m)")
+    p.add_argument("--events-on-time", action="store_true",
+                   help="the scenario's events also fire at their own times (default: on their trigger only)")
+    p.add_argument("--out", type=Path, help="output folder (default out/<scenario>_fly)")
+    p.add_argument("--no-report", action="store_true", help="logs only (no figures)")
+    p.set_defaults(func=_cmd_fly)
     p = sub.add_parser("replay", help="run one component alone over an earlier run's log")
     p.add_argument("log", type=Path, help="the run log (.mcap) whose recorded signals drive the unit")
     p.add_argument("--component", required=True, help="the component to replay (e.g. mda)")

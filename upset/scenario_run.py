@@ -186,6 +186,16 @@ def prepared_simulation(scenario, reuse: str = "reset", use: tuple = ()):
                                    scenario.events, scenario.log_inputs, seed, use, scenario.stops)
 
 
+def scenario_metadata(scenario, trimmed: dict | None) -> dict[str, str]:
+    """The run log's metadata of a scenario run (what the reports and the recovery criteria read)."""
+    meta = {"scenario": scenario.name, "scenario_file": str(scenario.source_path),
+            "system_file": str(scenario.system_path), "recovery": json.dumps(dict(scenario.recovery)),
+            "initial": json.dumps(dict(scenario.initial)), "seed": str(scenario.seed)}
+    if trimmed is not None:
+        meta["trim"] = json.dumps(trimmed)
+    return meta
+
+
 def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = None,
                  reuse: str = "reset", trim: bool = True, trim_ignores: tuple[str, ...] = (),
                  trim_dir: str | Path | None = None, use: tuple = (), progress=None) -> dict:
@@ -198,11 +208,7 @@ def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = Non
     """
     simulation = prepared_simulation(scenario, reuse, use)
     trimmed = trim_simulation(simulation, scenario, trim_ignores, trim_dir) if trim else None
-    meta = {"scenario": scenario.name, "scenario_file": str(scenario.source_path),
-            "system_file": str(scenario.system_path), "recovery": json.dumps(dict(scenario.recovery)),
-            "initial": json.dumps(dict(scenario.initial)), "seed": str(scenario.seed)}
-    if trimmed is not None:
-        meta["trim"] = json.dumps(trimmed)
+    meta = scenario_metadata(scenario, trimmed)
     meta.update(metadata or {})
     result = simulation.run(scenario.duration, Path(log_path), meta, record=False, progress=progress)
     return {"wall_time": result.wall_time, "steps": result.steps, "stopped": result.stopped,

@@ -6,8 +6,9 @@ import math
 import operator
 
 from upset_common.facade import UnitSlave
+from upset_pilot.human import HUMAN_INPUTS, MANUAL_ON, human_controls
 from upset_pilot.laws import DEG, RHO_SL
-from upset_pilot.pilot import PilotCore, PilotSettings
+from upset_pilot.pilot import Phase, PilotCore, PilotSettings
 from upset_pilot.recognition import AircraftState, Thresholds
 from upset_pilot.script import ControlScript, ScriptError
 
@@ -94,7 +95,15 @@ class Pilot(UnitSlave):
         self.add_integer_output("phase", 0, "recovery phase (upset_pilot.pilot.Phase)")
         self.add_integer_output("upset_kind", 0, "recognised upset (upset_pilot.recognition.Upset)")
         self.add_integer_output("stick_shaker", 0, "1 while alpha exceeds the stick-shaker alpha")
+        self._add_human_inputs()
         self.core: PilotCore | None = None
+
+    def _add_human_inputs(self) -> None:
+        """``manual_control`` (>= 0.5: a human flies) and the human's controls ``manual_<control>``."""
+        self.add_input("manual_control", 0.0, "1", "0: the unit's own pilot flies, 1: a human flies "
+                       "(the outputs are the manual_* inputs)", 0.0, 1.0)
+        for name, (low, high, unit) in HUMAN_INPUTS.items():
+            self.add_input(f"manual_{name}", max(low, 0.0), unit, f"human pilot's {name}", low, high)
 
     def enter_initialization_mode(self) -> None:
         """Parameters are final: publish the trimmed controls so the master can propagate them."""
@@ -136,6 +145,8 @@ class Pilot(UnitSlave):
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         controls = self.core.step(current_time + step_size, step_size, self._state(), self.stabilizer)
+        if self.manual_control >= MANUAL_ON:
+            controls = human_controls({name: getattr(self, f"manual_{name}") for name in HUMAN_INPUTS})
         self._publish(controls)
         return True
 
@@ -149,7 +160,7 @@ class Pilot(UnitSlave):
         attributes.update(zip(CONTROL_OUTPUTS, values, strict=True))
         attributes.update(zip(THROTTLE_OUTPUTS, controls.throttle))  # noqa: B905 (1..4 as before)
         core = self.core
-        self.phase = int(core.phase)
+        self.phase = int(Phase.HUMAN if self.manual_control >= MANUAL_ON else core.phase)
         self.upset_kind = int(core.upset)
         self.stick_shaker = int(core.stick_shaker)
         if not math.isfinite(sum(values)):  # a NaN or infinity in any of them

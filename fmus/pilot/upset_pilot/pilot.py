@@ -72,6 +72,7 @@ class Phase(enum.IntEnum):
     WINDSHEAR_ESCAPE = 6
     PULL_OUT = 7
     STABILISED = 8
+    HUMAN = 9          # a person flies (the facade's manual_control input; upset_pilot.human)
 
 
 RECOVERY_PHASE = {
