@@ -4,6 +4,14 @@
 set -uo pipefail
 cd "$(dirname "$0")"
 source scripts/venv.sh || exit 1
+# Headless Chromium for the browser tests (tests/fly): Debian's packages, installed only when
+# missing and only as root (elsewhere those tests skip).
+if ! command -v chromium >/dev/null 2>&1 || ! command -v chromedriver >/dev/null 2>&1; then
+  if [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then
+    { apt-get update -qq && apt-get install -y -qq chromium chromium-driver; } >/dev/null 2>&1 \
+      || echo "test.sh: chromium could not be installed; the browser tests will skip" >&2
+  fi
+fi
 .venv/bin/ruff check . || exit 1
 .venv/bin/python -m pytest -q "$@"
 rc=$?

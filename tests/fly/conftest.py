@@ -1,0 +1,93 @@
+"""Fixtures of the flying tests: the built system, a scenario flown in a background thread, headless Chromium."""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+import threading
+from pathlib import Path
+
+import pytest
+
+from upset.fly.loop import FlyOptions, FlySession
+from upset.scenario import load_scenario
+from upset.scenario_run import apply_values
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIO = ROOT / "scenarios" / "s1_nagoya_deep_stall.toml"
+UNITS = ("atmosphere", "eom", "aero", "propulsion", "controls", "mda", "pilot")
+CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                  "--disable-dev-shm-usage", "--window-size=1400,1000")
+
+
+@pytest.fixture(scope="session")
+def built_system(build_fmu) -> None:
+    """Every FMU of the default system built (only what changed)."""
+    for unit in UNITS:
+        build_fmu(unit)
+
+
+class Flight:
+    """A :class:`FlySession` flown in a background thread (``start`` / ``join``)."""
+
+    def __init__(self, session: FlySession, duration: float) -> None:
+        self.session, self.duration = session, duration
+        self.records: list = []
+        self.error: BaseException | None = None
+        self.thread = threading.Thread(target=self._fly, daemon=True)
+
+    def _fly(self) -> None:
+        try:
+            self.records = self.session.fly(self.duration)
+        except BaseException as exc:  # noqa: BLE001 - re-raised in join
+            self.error = exc
+
+    def start(self) -> Flight:
+        self.thread.start()
+        return self
+
+    def join(self, timeout: float = 60.0) -> list:
+        self.thread.join(timeout)
+        assert not self.thread.is_alive(), "the flight did not end"
+        if self.error is not None:
+            raise self.error
+        return self.records
+
+
+@pytest.fixture
+def fly_session(built_system, tmp_path):
+    """``make(scenario_path=SCENARIO, **options) -> FlySession`` (closed after the test)."""
+    sessions: list[FlySession] = []
+
+    def make(scenario_path: Path = SCENARIO, **options) -> FlySession:
+        scenario = apply_values(load_scenario(scenario_path), {}, None, None)
+        options.setdefault("port", 0)
+        session = FlySession(scenario, tmp_path / f"fly{len(sessions)}", FlyOptions(**options)).start()
+        sessions.append(session)
+        return session
+
+    yield make
+    for session in sessions:
+        session.close()
+
+
+@pytest.fixture(scope="module")
+def chromium():
+    """A headless Chromium (Debian's chromium and chromium-driver) driven by selenium."""
+    webdriver = pytest.importorskip("selenium.webdriver")
+    binary, driver_path = shutil.which("chromium"), shutil.which("chromedriver")
+    if binary is None or driver_path is None:
+        pytest.skip("chromium and chromium-driver are not installed (test.sh installs them as root)")
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = binary
+    profile = tempfile.mkdtemp(prefix="upset-chromium-")
+    for flag in (*CHROMIUM_FLAGS, f"--user-data-dir={profile}"):
+        options.add_argument(flag)
+    driver = webdriver.Chrome(service=Service(driver_path), options=options)
+    driver.set_page_load_timeout(30)
+    yield driver
+    driver.quit()
+    shutil.rmtree(profile, ignore_errors=True)

@@ -1,0 +1,1 @@
+"""Flying a scenario in real time: pacing, the browser cockpit, the human pilot, hardware outputs."""
