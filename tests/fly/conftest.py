@@ -1,4 +1,4 @@
-"""Fixtures of the flying tests: the built system, a scenario flown in a background thread, headless Chromium."""
+"""Fixtures of the flying tests: the built system, a scenario flown in a thread, headless Chromium."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ structure per packet, version 24, the layout of ``src/Network/net_fdm.hxx`` in F
 source at commit ecfdf354 (2013-10-27, ``FG_NET_FDM_VERSION = 24``, before version 25 added the
 fuel-tank details). Every field is in network byte order (big-endian), as FlightGear's
 ``native_fdm.cxx`` swaps them; the layout below is written from the header's field list
-(:data:`FDM_FIELDS`: 424 bytes, no padding beyond the header's own ``padding`` word).
+(:data:`FDM_FIELDS`: 408 bytes, no padding beyond the header's own ``padding`` word).
 
 **Motion platform** (:data:`MOTION_PACKET`, docs/fly.md): the platform pose and the six actuator
 extensions of the motion-cueing unit, one packet per communication step, big-endian.
