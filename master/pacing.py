@@ -9,13 +9,19 @@ run) moves the origin so that the run goes on at pace from there instead of raci
 Figures (:meth:`WallClockPacer.report`): ``late_step_share`` (share of points later than
 ``late_tolerance``), ``worst_lateness_ms``, ``mean_lateness_ms``, ``resyncs`` and ``cpu_share``
 (process CPU seconds / wall seconds since the first point).
+
+:func:`realtime_priority` runs the calling thread under the real-time scheduler (Linux
+``SCHED_FIFO``) while the run is paced, so that other processes on a loaded machine do not delay
+its wake-ups; it needs root or ``CAP_SYS_NICE`` and says what it did.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 
@@ -100,3 +106,26 @@ class WallClockPacer:
         return PacingReport(self.points, self.late_points, self.late_points / points,
                             1e3 * self.worst_lateness, 1e3 * self.total_lateness / points, self.resyncs,
                             wall, cpu / wall if wall > 0 else 0.0)
+
+
+@contextlib.contextmanager
+def realtime_priority(priority: int) -> Iterator[str]:
+    """Within the block, the calling thread runs under ``SCHED_FIFO`` at ``priority`` (1..99; 0: leave
+    the scheduling as it is); yields a description of the scheduling in force. The earlier policy is
+    restored at the end; where the system refuses (not root, not Linux) the thread runs as before."""
+    if priority <= 0:
+        yield "normal scheduling"
+        return
+    if not hasattr(os, "sched_setscheduler"):
+        yield f"normal scheduling (SCHED_FIFO {priority} asked for: not available on this system)"
+        return
+    policy, parameters = os.sched_getscheduler(0), os.sched_getparam(0)
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (PermissionError, OSError) as exc:
+        yield f"normal scheduling (SCHED_FIFO {priority} refused: {exc.strerror or exc})"
+        return
+    try:
+        yield f"SCHED_FIFO priority {priority}"
+    finally:
+        os.sched_setscheduler(0, policy, parameters)

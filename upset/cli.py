@@ -9,7 +9,7 @@
     upset run SCENARIO.toml [--variant V] [--seed N] [--duration S] [--use U=F.fmu ...]
               [--map F.toml ...] [--set TARGET=VALUE ...] [--out DIR] [--no-trim] [--no-report]
     upset replay LOG.mcap --component UNIT [--use UNIT=F.fmu] [--out F.mcap]
-    upset fly SCENARIO.toml [--duration S] [--port P] [--speed X] [--flightgear HOST:PORT]
+    upset fly SCENARIO.toml [--duration S] [--port P] [--speed X] [--rt-priority N] [--flightgear HOST:PORT]
               [--motion HOST:PORT] [--origin LAT,LON[,ELEV]] [--events-on-time] [--out DIR] [--no-report]
     upset campaign CAMPAIGN.toml [--workers N | --cluster local:N | --scheduler ADDR] [--out DIR]
     upset report LOG.mcap|CAMPAIGN_DIR [-o PAGE] [--csv DIR] [--parquet DIR]
@@ -145,7 +145,7 @@ def _cmd_fly(args) -> int:
         options = FlyOptions(speed=args.speed, port=args.port, serve=not args.no_cockpit,
                              flightgear=flightgear, motion=motion,
                              origin=Origin.parse(args.origin) if args.origin else Origin(),
-                             events_on_time=args.events_on_time)
+                             events_on_time=args.events_on_time, realtime_priority=args.rt_priority)
     except ValueError as exc:
         raise SystemExit(f"upset fly: {exc}") from exc
     out = Path(args.out) if args.out else OUT_ROOT / f"{scenario.name}_fly"
@@ -164,7 +164,7 @@ def _cmd_fly(args) -> int:
 
     for record in records:
         print(f"flight {record.flight}: {record.log_path}  ({record.steps} steps, {record.ended})")
-        print(f"  {PacingReport(**record.pacing).describe()}")
+        print(f"  {PacingReport(**record.pacing).describe()}; {record.scheduling}")
         if record.takeovers:
             print(f"  human pilot took over at t = {', '.join(f'{t:.2f}' for t in record.takeovers)} s")
         if not args.no_report:
@@ -344,6 +344,9 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, default=8747, help="cockpit port on 127.0.0.1 (default 8747; 0: any)")
     p.add_argument("--speed", type=float, default=1.0, help="simulated seconds per wall second (default 1)")
     p.add_argument("--no-cockpit", action="store_true", help="no cockpit server (pacing and outputs only)")
+    p.add_argument("--rt-priority", type=int, default=0, metavar="N",
+                   help="fly under the real-time scheduler, SCHED_FIFO priority N (1..99; root or "
+                   "CAP_SYS_NICE): keeps pace on a loaded machine (default 0: normal scheduling)")
     p.add_argument("--flightgear", metavar="HOST:PORT",
                    help="send FlightGear native-fdm (FGNetFDM v24) UDP packets there (off by default)")
     p.add_argument("--motion", metavar="HOST:PORT",

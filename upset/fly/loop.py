@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from master.logging import RunLogger
-from master.pacing import WallClockPacer
+from master.pacing import WallClockPacer, realtime_priority
 from master.runner import TimeTable
 from upset.fly.aircraft_state import RowReader
 from upset.fly.packets import Origin, UdpSender, encode_fdm, encode_motion, fdm_fields
@@ -60,6 +60,7 @@ class FlyOptions:
     events_on_time: bool = False                  # scenario events also fire at their own times
     state_every: int = 3                          # publish the cockpit state every N steps
     late_tolerance: float = 0.002                 # s: a step later than this counts as late
+    realtime_priority: int = 0                    # SCHED_FIFO priority of the flight (0: normal)
     max_flights: int = 100                        # restarts end after this many flights
 
 
@@ -76,11 +77,13 @@ class FlightRecord:
     ended: str = ""
     pacing: dict[str, float] = field(default_factory=dict)
     steps: int = 0
+    scheduling: str = ""
 
     def as_metadata(self) -> dict[str, str]:
         return {"flight": str(self.flight), "takeovers": json.dumps(self.takeovers),
                 "hand_backs": json.dumps(self.hand_backs), "events": json.dumps(self.events),
-                "pauses": json.dumps(self.pauses), "ended": self.ended, "pacing": json.dumps(self.pacing)}
+                "pauses": json.dumps(self.pauses), "ended": self.ended, "pacing": json.dumps(self.pacing),
+                "scheduling": json.dumps(self.scheduling)}
 
 
 def manual_variables() -> list[str]:
@@ -304,16 +307,17 @@ class FlySession:
     def fly(self, duration: float | None = None, progress=None) -> list[FlightRecord]:
         """Fly until a flight ends other than by "restart"; returns every flight's record."""
         duration = self.scenario.duration if duration is None else duration
-        for flight in range(1, self.options.max_flights + 1):
-            record = self.fly_once(flight, duration, progress)
-            if record.ended != RESTART:
-                break
+        with realtime_priority(self.options.realtime_priority) as scheduling:
+            for flight in range(1, self.options.max_flights + 1):
+                record = self.fly_once(flight, duration, progress, scheduling)
+                if record.ended != RESTART:
+                    break
         return self.records
 
-    def fly_once(self, flight: int, duration: float, progress=None) -> FlightRecord:
+    def fly_once(self, flight: int, duration: float, progress=None, scheduling: str = "") -> FlightRecord:
         """One flight from the trim, logged to ``<out>/flight_<n>/<scenario>.mcap``."""
         log_path = self.out_dir / f"flight_{flight}" / f"{self.scenario.name}.mcap"
-        record = FlightRecord(flight, log_path)
+        record = FlightRecord(flight, log_path, scheduling=scheduling)
         self.records.append(record)
         hook = FlightHook(self, record)
 
