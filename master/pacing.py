@@ -3,8 +3,9 @@
 A :class:`WallClockPacer` is called once per communication point (the runner's ``step_hook``,
 :meth:`master.runner.Simulation.run`). Point ``t`` is due at wall time
 ``origin + (t - t_first) / speed``; a point reached early sleeps until then, a point reached late
-is counted with its lateness. A point later than ``resync_after`` (a stall of the machine, a paused
-run) moves the origin so that the run goes on at pace from there instead of racing to catch up.
+is counted with its lateness. A point later than ``resync_after`` (the machine busy elsewhere,
+a paused run) moves the origin so that the run goes on at pace from there instead of racing to
+catch up.
 
 Figures (:meth:`WallClockPacer.report`): ``late_step_share`` (share of points later than
 ``late_tolerance``), ``worst_lateness_ms``, ``mean_lateness_ms``, ``resyncs`` and ``cpu_share``
