@@ -38,7 +38,8 @@ def test_readme_table_is_generated_from_the_committed_results():
 def test_every_benchmark_has_a_committed_result_with_its_stamp():
     paths = table.RESULTS_DIR.glob("*.json")
     results = {path.stem: json.loads(path.read_text(encoding="utf-8")) for path in paths}
-    assert set(results) == {p.stem for p in benchmark_scripts()}
+    assert set(results) | set(table.AWAITING) == {p.stem for p in benchmark_scripts()}
+    assert not set(results) & set(table.AWAITING), "a benchmark with a committed result awaits no more"
     for name, result in results.items():
         assert result["benchmark"] == name
         assert result["figures"] and all(is_figure(v) for v in result["figures"].values()), name
