@@ -21,6 +21,7 @@ names to the new FMU's (``old = "new"`` for a single ``--use``, or ``[unit]`` ta
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import tomllib
 from pathlib import Path
@@ -156,9 +157,11 @@ def _cmd_fly(args) -> int:
         print(f"cockpit {session.url}  (open it in a browser: keyboard or gamepad)", flush=True)
     print(f"fly {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, "
           f"{args.speed:g}x real time", file=sys.stderr)
+    previous = signal.signal(signal.SIGINT, _end_flight_on_interrupt(session))
     try:
         records = session.fly(progress=progress_printer())
     finally:
+        signal.signal(signal.SIGINT, previous)
         session.close()
     from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
 
@@ -170,6 +173,17 @@ def _cmd_fly(args) -> int:
         if not args.no_report:
             report_scenario_run(record.log_path, record.log_path.parent, write_report=True)
     return 0
+
+
+def _end_flight_on_interrupt(session):
+    """A SIGINT handler: the first Ctrl-C ends the flight at the next step (its log complete), the
+    second interrupts as usual."""
+    def handler(signum, frame) -> None:
+        if session.end_requested:
+            raise KeyboardInterrupt
+        print("\nending the flight (Ctrl-C again to interrupt)", file=sys.stderr)
+        session.request_end()
+    return handler
 
 
 def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:

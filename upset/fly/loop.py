@@ -262,6 +262,7 @@ class FlySession:
         self.senders: list[UdpSender] = []
         self.outputs: list[Callable] = self._hardware_outputs()
         self.records: list[FlightRecord] = []
+        self.end_requested = False
 
     def _setup(self) -> dict[str, object]:
         events = [{"index": k, "target": f"{e.component}.{e.variable}", "value": e.value,
@@ -293,6 +294,11 @@ class FlySession:
         for table in tables.values():
             table.values[0] = 0.0
         return tables
+
+    def request_end(self) -> None:
+        """End the flight at its next step (as the page's "end"; no restart follows)."""
+        self.end_requested = True
+        self.link.command({"command": "end"})
 
     @property
     def url(self) -> str | None:

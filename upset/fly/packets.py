@@ -101,7 +101,11 @@ class Origin:
 
 
 def fdm_fields(view: AircraftView, origin: Origin, unix_time: int = 0) -> dict[str, object]:
-    """The FGNetFDM fields of an aircraft state (SI in, the header's units out: ft, fps, ft/s2)."""
+    """The FGNetFDM fields of an aircraft state (SI in, the header's units out: ft, fps, ft/s2, kt).
+
+    The surface fields are the pilot's normalised controls in FlightGear's signs: elevator
+    positive trailing edge down (``-column``: a pull raises it), left aileron ``wheel`` and right
+    aileron ``-wheel`` (right roll positive), rudder ``pedal`` (right pedal positive)."""
     lat, lon = origin.geodetic(view.north, view.east)
     fields: dict[str, object] = {name: ([0] * count if count > 1 else 0) for name, _, count in FDM_FIELDS}
     fields.update(
@@ -114,7 +118,7 @@ def fdm_fields(view: AircraftView, origin: Origin, unix_time: int = 0) -> dict[s
         stall_warning=float(view.stick_shaker), slip_deg=math.degrees(view.beta),
         num_engines=FDM_MAX_ENGINES, eng_state=[ENGINE_RUNNING] * FDM_MAX_ENGINES,
         num_wheels=FDM_MAX_WHEELS, gear_pos=[view.gear] * FDM_MAX_WHEELS, cur_time=unix_time,
-        visibility=20000.0, elevator=view.column, left_aileron=view.wheel, right_aileron=-view.wheel,
+        visibility=20000.0, elevator=-view.column, left_aileron=view.wheel, right_aileron=-view.wheel,
         rudder=view.pedal, left_flap=view.flaps_fraction, right_flap=view.flaps_fraction,
         speedbrake=view.speedbrake, spoilers=view.speedbrake)
     return fields
