@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import Flight
+from flying import Flight
 
 from master.logging import read_log
 from upset.fly.loop import read_fly_record

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import time
 
-from conftest import SCENARIO, Flight
+from flying import SCENARIO, Flight
 
 from analysis.flight import Flight as FlightAnalysis
 from master.logging import read_log, read_metadata

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from conftest import Flight
+from flying import Flight
 
 from master.logging import read_metadata
 from upset.fly.loop import read_fly_record

@@ -7,7 +7,7 @@ import math
 import socket
 
 import pytest
-from conftest import Flight
+from flying import Flight
 
 from master.logging import read_log
 from upset.fly.aircraft_state import AircraftView

@@ -8,7 +8,7 @@ import urllib.error
 import urllib.request
 
 import pytest
-from conftest import SCENARIO, Flight
+from flying import SCENARIO, Flight
 
 from master.logging import read_log
 from upset.fly.loop import END, RESTART, read_fly_record

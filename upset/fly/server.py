@@ -138,6 +138,8 @@ class _Handler(BaseHTTPRequestHandler):
             self._send(HTTPStatus.OK, json.dumps(self.server.link.setup).encode(), "application/json")
         elif path == "/events":
             self._stream()
+        elif path == "/favicon.ico":
+            self._send(HTTPStatus.NO_CONTENT, b"", "image/x-icon")
         else:
             self._send(HTTPStatus.NOT_FOUND, f"no {path} here".encode(), "text/plain")
 

@@ -356,9 +356,10 @@ function showState(s) {
   $("worst-late").textContent = fixed(s.worst_lateness_ms, 1);
 }
 
+let drawn = null;                       // the state last drawn (draw only what is new)
 function frame(now) {
   pollGamepad(now);
-  if (state) { drawPfd(state); drawGMeter(state.nz); }
+  if (state && state !== drawn) { drawPfd(state); drawGMeter(state.nz); drawn = state; }
   requestAnimationFrame(frame);
 }
 
