@@ -96,3 +96,23 @@ def test_arrow_key_takes_over_and_moves_the_column_in_the_log(fly_session, chrom
     assert after["manual_column"].iloc[-1] == pytest.approx(scripted_column + 3 * KEY_STEP, abs=1e-9)
     controls = log["controls"]                                # and the elevator follows the column
     assert controls["elevator"].iloc[-1] < controls[controls["time"] <= taken_at]["elevator"].iloc[-1]
+
+
+FAKE_GAMEPAD = """const pad = {axes: [0.0, 0.5, 0.0, 0.0], connected: true, id: 'test pad', mapping: 'standard',
+  buttons: Array.from({length: 17}, () => ({pressed: false, value: 0}))};
+navigator.getGamepads = () => [pad];"""
+
+
+def test_gamepad_stick_takes_over_and_sets_the_column_through_the_gamepad_api(fly_session, chromium):
+    session = fly_session()
+    _open_cockpit(chromium, session)
+    flight = Flight(session, duration=2.5).start()
+    _wait(lambda: _page_time(chromium) >= 0.8, "the flight to reach t = 0.8 s")
+    chromium.execute_script(FAKE_GAMEPAD)       # a stick pulled half way back (axis 1 = +0.5)
+    records = flight.join()
+    pilot = read_log(records[0].log_path)["pilot"]
+    taken_at = read_fly_record(records[0].log_path)["takeovers"][0]
+    scripted_column = pilot[pilot["time"] <= taken_at]["column"].iloc[-1]
+    assert pilot["phase"].iloc[-1] == HUMAN_PHASE
+    assert pilot["column"].iloc[-1] == pytest.approx(scripted_column + 0.5, abs=1e-9)
+    assert pilot["wheel"].iloc[-1] == pytest.approx(pilot[pilot["time"] <= taken_at]["wheel"].iloc[-1])
