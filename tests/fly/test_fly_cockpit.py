@@ -115,4 +115,5 @@ def test_gamepad_stick_takes_over_and_sets_the_column_through_the_gamepad_api(fl
     scripted_column = pilot[pilot["time"] <= taken_at]["column"].iloc[-1]
     assert pilot["phase"].iloc[-1] == HUMAN_PHASE
     assert pilot["column"].iloc[-1] == pytest.approx(scripted_column + 0.5, abs=1e-9)
-    assert pilot["wheel"].iloc[-1] == pytest.approx(pilot[pilot["time"] <= taken_at]["wheel"].iloc[-1])
+    scripted_wheel = pilot[pilot["time"] <= taken_at]["wheel"].iloc[-1]
+    assert pilot["wheel"].iloc[-1] == pytest.approx(scripted_wheel)
