@@ -98,8 +98,8 @@ def test_arrow_key_takes_over_and_moves_the_column_in_the_log(fly_session, chrom
     assert controls["elevator"].iloc[-1] < controls[controls["time"] <= taken_at]["elevator"].iloc[-1]
 
 
-FAKE_GAMEPAD = """const pad = {axes: [0.0, 0.5, 0.0, 0.0], connected: true, id: 'test pad', mapping: 'standard',
-  buttons: Array.from({length: 17}, () => ({pressed: false, value: 0}))};
+FAKE_GAMEPAD = """const pad = {axes: [0.0, 0.5, 0.0, 0.0], connected: true, id: 'test pad',
+  mapping: 'standard', buttons: Array.from({length: 17}, () => ({pressed: false, value: 0}))};
 navigator.getGamepads = () => [pad];"""
 
 
