@@ -133,7 +133,7 @@ def _cmd_run(args) -> int:
 def _cmd_fly(args) -> int:
     """Fly a scenario in real time from the browser cockpit; report every flight's log."""
     from master.pacing import PacingReport
-    from upset.fly.loop import FlyOptions, FlySession  # the cockpit server: loaded only for flying
+    from upset.fly.loop import FlyError, FlyOptions, FlySession  # the cockpit server: only for flying
     from upset.fly.packets import Origin, parse_address
 
     scenario = load_scenario(args.scenario)
@@ -150,7 +150,10 @@ def _cmd_fly(args) -> int:
     except ValueError as exc:
         raise SystemExit(f"upset fly: {exc}") from exc
     out = Path(args.out) if args.out else OUT_ROOT / f"{scenario.name}_fly"
-    session = FlySession(scenario, out, options).start()
+    try:
+        session = FlySession(scenario, out, options).start()
+    except (FlyError, OSError) as exc:      # no manual mode; the cockpit port taken
+        raise SystemExit(f"upset fly: {exc}") from exc
     if session.trim:
         print("trim    " + ", ".join(f"{k} {v}" for k, v in session.trim.items()))
     if session.url:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import time
 
 import numpy as np
@@ -11,6 +12,7 @@ from flying import Flight
 
 from master.logging import read_log
 from upset.fly.loop import read_fly_record
+from upset.fly.server import WEB_DIR
 
 HUMAN_PHASE = 9          # upset_pilot.pilot.Phase.HUMAN
 KEY_STEP = 0.05          # column per arrow-key press (cockpit.js STEP)
@@ -117,3 +119,18 @@ def test_gamepad_stick_takes_over_and_sets_the_column_through_the_gamepad_api(fl
     assert pilot["column"].iloc[-1] == pytest.approx(scripted_column + 0.5, abs=1e-9)
     scripted_wheel = pilot[pilot["time"] <= taken_at]["wheel"].iloc[-1]
     assert pilot["wheel"].iloc[-1] == pytest.approx(scripted_wheel)
+
+
+def _js_names(constant: str) -> list[str]:
+    text = (WEB_DIR / "cockpit.js").read_text(encoding="utf-8")
+    body = re.search(rf"const {constant} = \[(.*?)\];", text, re.S).group(1)
+    return re.findall(r'"([^"]+)"', body)
+
+
+def test_the_pages_phase_and_upset_names_are_the_pilot_units_enums():
+    from upset_pilot.pilot import Phase
+    from upset_pilot.recognition import Upset
+
+    assert _js_names("PHASES") == [p.name.lower().replace("_", " ") for p in Phase]
+    assert [n.replace(" / ", " ").replace("-", " ") for n in _js_names("UPSETS")] == \
+        [u.name.lower().replace("_", " ") for u in Upset]

@@ -44,7 +44,7 @@ def test_a_flown_log_has_the_scripted_runs_channels_reports_and_qlc(fly_session,
     assert set(flown) == set(scripted)
     for unit in scripted:
         extra = [c for c in flown[unit].columns if c not in scripted[unit].columns]
-        assert extra == ([*manual_variables()] if unit == "pilot" else []), unit
+        assert extra == (manual_variables(session.controls) if unit == "pilot" else []), unit
     # the human's pull flies the airplane: pitching up harder than the scripted pilot's trimmed column
     assert flown["eom"]["q"].iloc[-1] > scripted["eom"]["q"].iloc[-1] + 0.01
     assert flown["eom"]["nz"].max() > 1.05

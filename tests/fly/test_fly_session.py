@@ -99,11 +99,12 @@ def test_pause_holds_the_flight_and_end_stops_it(fly_session):
     assert record.ended == END
     fly = read_fly_record(record.log_path)
     assert len(fly["pauses"]) == 1 and fly["pauses"][0]["wall_s"] >= 1.4
-    assert fly["pacing"]["late_points"] <= 0.2 * fly["pacing"]["points"]       # the pause is no lateness
+    # the 1.5 s pause is no lateness (counted, it would be a 1,500 ms late step and a resync)
+    assert fly["pacing"]["worst_lateness_ms"] < 250.0 and fly["pacing"]["resyncs"] == 0
 
 
 @pytest.mark.parametrize("path, body, message", [
-    ("/input", {"controls": {"column": 3.0}}, "control 'column' = 3 1 outside [-1, 1]"),
+    ("/input", {"controls": {"column": 3.0}}, "control 'column' = 3 outside [-1, 1]"),
     ("/input", {"controls": {"colum": 0.1}}, "control 'colum' is not one of"),
     ("/input", {"controls": {"wheel": "left"}}, "control 'wheel' = 'left' is not a finite number"),
     ("/command", {"command": "barrel roll"}, "command 'barrel roll' is not one of"),

@@ -4,6 +4,9 @@ The runner writes one row per unit per step (its Real outputs, Integer outputs, 
 ``master.runner``); a :class:`RowReader` knows where each signal sits in those rows and builds an
 :class:`AircraftView` (SI, the ICD's names and frames: docs/icd.md) for the cockpit, FlightGear and
 the motion platform. The signal names are the units' own (their facades are the source of truth).
+
+Nothing here imports a unit's package: the FMUs run in this interpreter and must find their own
+bundled copies (docs/architecture.md, module-name isolation).
 """
 
 from __future__ import annotations
@@ -12,13 +15,10 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
 
-from analysis.unit_packages import import_unit_module
+from analysis.qlc import equivalent_airspeed
+from upset.scenario import FT, UNITS
 
-_PHYSICS = import_unit_module("common", "physics")
-FT = _PHYSICS.FOOT                    # m per ft
-KT = _PHYSICS.KNOT                    # m/s per kt
-RHO_SL = _PHYSICS.ISA_SEA_LEVEL_DENSITY
-G0 = _PHYSICS.STANDARD_GRAVITY
+KT = UNITS["kt"][1]                   # m/s per kt
 
 #: AircraftView field -> (unit, signal) in the log rows
 SIGNALS: dict[str, tuple[str, str]] = {
@@ -101,7 +101,7 @@ class AircraftView:
     @property
     def equivalent_airspeed(self) -> float:
         """EAS [m/s] = TAS sqrt(rho / rho_SL) (the airspeed tape; CAS at these Mach numbers)."""
-        return self.V_tas * math.sqrt(max(self.rho, 0.0) / RHO_SL)
+        return float(equivalent_airspeed(self.V_tas, max(self.rho, 0.0)))
 
     @property
     def calibrated_airspeed_kt(self) -> float:

@@ -31,12 +31,15 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from fmpy import read_model_description
+
 from master.logging import RunLogger
 from master.pacing import WallClockPacer, realtime_priority
 from master.runner import TimeTable
+from master.ssp import read_ssd
 from upset.fly.aircraft_state import RowReader
 from upset.fly.packets import Origin, UdpSender, encode_fdm, encode_motion, fdm_fields
-from upset.fly.server import HUMAN_INPUTS, CockpitLink, CockpitServer
+from upset.fly.server import CockpitLink, CockpitServer, ControlRanges
 from upset.scenario_run import prepared_simulation, scenario_metadata, trim_simulation
 
 PILOT = "pilot"
@@ -86,16 +89,42 @@ class FlightRecord:
                 "scheduling": json.dumps(self.scheduling)}
 
 
-def manual_variables() -> list[str]:
+class FlyError(ValueError):
+    """The system cannot be flown by a person (its pilot unit has no manual mode)."""
+
+
+def human_controls(system_path: Path | str) -> ControlRanges:
+    """The human pilot's controls of a system: its pilot FMU's ``manual_<control>`` Real inputs with
+    their ``min``, ``max`` and unit from the modelDescription (the unit is the source of truth)."""
+    fmu = read_ssd(system_path).source_path(PILOT)
+    try:
+        variables = read_model_description(str(fmu)).modelVariables
+    except Exception as exc:  # noqa: BLE001 - a missing or broken FMU, named
+        raise FlyError(f"pilot FMU {fmu}: cannot read its modelDescription ({exc})") from exc
+    inputs = {v.name: v for v in variables if v.causality == "input" and v.type == "Real"}
+    if MANUAL_SWITCH not in inputs:
+        raise FlyError(f"pilot FMU {fmu} has no input '{MANUAL_SWITCH}': it has no manual mode for a "
+                       "human pilot (docs/fly.md)")
+    ranges: ControlRanges = {}
+    for name, v in inputs.items():
+        if not name.startswith(MANUAL_PREFIX) or name == MANUAL_SWITCH:
+            continue
+        if v.min is None or v.max is None:
+            raise FlyError(f"pilot FMU {fmu}: input '{name}' declares no min and max")
+        ranges[name[len(MANUAL_PREFIX):]] = (float(v.min), float(v.max), v.unit or "")
+    return ranges
+
+
+def manual_variables(controls: ControlRanges) -> list[str]:
     """The pilot unit's manual-mode inputs: the switch, then one per human control."""
-    return [MANUAL_SWITCH] + [MANUAL_PREFIX + name for name in HUMAN_INPUTS]
+    return [MANUAL_SWITCH] + [MANUAL_PREFIX + name for name in controls]
 
 
-def fly_scenario(scenario, events_on_time: bool = False):
+def fly_scenario(scenario, controls: ControlRanges, events_on_time: bool = False):
     """A copy of ``scenario`` for flying: the manual inputs held by time tables and logged, the
     scenario's events armed (they fire on their trigger only, unless ``events_on_time``)."""
-    tables = [TimeTable(PILOT, name, [0.0], [0.0], "step") for name in manual_variables()]
-    logged = [f"{PILOT}.{name}" for name in manual_variables()]
+    tables = [TimeTable(PILOT, name, [0.0], [0.0], "step") for name in manual_variables(controls)]
+    logged = [f"{PILOT}.{name}" for name in manual_variables(controls)]
     events = scenario.events if events_on_time else [dataclasses.replace(e, time=math.inf)
                                                      for e in scenario.events]
     return dataclasses.replace(scenario, timetables=[*scenario.timetables, *tables], events=events,
@@ -252,11 +281,12 @@ class FlySession:
 
     def __init__(self, scenario, out_dir: Path, options: FlyOptions | None = None) -> None:
         self.options = options or FlyOptions()
-        self.scenario = fly_scenario(scenario, self.options.events_on_time)
+        self.controls = human_controls(scenario.system_path)
+        self.scenario = fly_scenario(scenario, self.controls, self.options.events_on_time)
         self.out_dir = Path(out_dir)
         self.simulation = prepared_simulation(self.scenario, reuse="reinstantiate")
         self.trim = trim_simulation(self.simulation, self.scenario)
-        self.link = CockpitLink(self._setup())
+        self.link = CockpitLink(self._setup(), self.controls)
         self.server = CockpitServer(self.link, self.options.host, self.options.port) if self.options.serve \
             else None
         self.senders: list[UdpSender] = []
@@ -271,7 +301,7 @@ class FlySession:
         return {"scenario": self.scenario.name, "description": self.scenario.description,
                 "step": self.scenario.step, "duration": self.scenario.duration, "events": events,
                 "controls": {name: {"low": low, "high": high, "unit": unit}
-                             for name, (low, high, unit) in HUMAN_INPUTS.items()}}
+                             for name, (low, high, unit) in self.controls.items()}}
 
     def _hardware_outputs(self) -> list[Callable]:
         outputs: list[Callable] = []
@@ -288,7 +318,7 @@ class FlySession:
 
     def manual_tables(self) -> dict[str, TimeTable]:
         """The run's time tables holding the pilot's manual inputs, by variable (reset to 0)."""
-        names = set(manual_variables())
+        names = set(manual_variables(self.controls))
         tables = {t.variable: t for t in self.simulation.timetables
                   if t.component == PILOT and t.variable in names}
         for table in tables.values():

@@ -9,8 +9,8 @@ Stdlib only (``http.server``), bound to 127.0.0.1 by default, no network beyond 
                    :data:`STREAM_RATE` per second): :meth:`AircraftView.cockpit` plus the run's
                    status (``paused``, ``flight``, pacing figures, events fired)
 ``POST /input``    JSON ``{"controls": {name: value}, "take_over": bool}``: the human pilot's
-                   controls (names and ranges of :data:`HUMAN_INPUTS`); ``take_over`` hands
-                   the controls to the human from the next step
+                   controls (the names and ranges of the pilot unit's ``manual_*`` inputs);
+                   ``take_over`` hands the controls to the human from the next step
 ``POST /command``  JSON ``{"command": name, "index": i}``: one of :data:`COMMANDS`
 =================  ==========================================================================
 
@@ -28,13 +28,11 @@ from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
-from analysis.unit_packages import import_unit_module
-
 WEB_DIR = Path(__file__).resolve().parent / "web"
 STATIC_FILES = {"/": ("index.html", "text/html"), "/index.html": ("index.html", "text/html"),
                 "/cockpit.js": ("cockpit.js", "text/javascript"), "/cockpit.css": ("cockpit.css", "text/css")}
-#: name -> (low, high, unit) of the human pilot's controls (the pilot unit's own table)
-HUMAN_INPUTS: dict[str, tuple[float, float, str]] = import_unit_module("pilot", "human").HUMAN_INPUTS
+#: name -> (low, high, unit) of each human control (read from the pilot FMU: upset.fly.loop.human_controls)
+ControlRanges = dict[str, tuple[float, float, str]]
 COMMANDS = ("take_over", "hand_back", "pause", "resume", "restart", "end", "trigger")
 STREAM_RATE = 30.0               # states per second on /events at most
 MAX_BODY = 16384                 # bytes of a POST body
@@ -47,12 +45,12 @@ class CockpitRequestError(ValueError):
 class CockpitLink:
     """What the fly loop and the page exchange; every method is safe from any thread."""
 
-    def __init__(self, setup: dict[str, object]) -> None:
-        self.setup = setup
+    def __init__(self, setup: dict[str, object], ranges: ControlRanges) -> None:
+        self.setup, self.ranges = setup, ranges
         self._lock = threading.Lock()
         self._new_state = threading.Condition(self._lock)
         self._state, self._state_id = "{}", 0
-        self._human = {name: max(low, 0.0) for name, (low, _, _) in HUMAN_INPUTS.items()}
+        self._human = {name: min(max(0.0, low), high) for name, (low, high, _) in ranges.items()}
         self._commands: deque[dict[str, object]] = deque()
         self._command_ready = threading.Event()
         self.closed = False
@@ -72,7 +70,7 @@ class CockpitLink:
 
     # -- the human pilot's controls and the page's commands, to the loop
     def set_controls(self, controls: dict[str, object]) -> None:
-        values = {name: _control_value(name, value) for name, value in controls.items()}
+        values = {name: _control_value(self.ranges, name, value) for name, value in controls.items()}
         with self._lock:
             self._human.update(values)
 
@@ -112,14 +110,15 @@ class CockpitLink:
             self._new_state.notify_all()
 
 
-def _control_value(name: str, value: object) -> float:
-    if name not in HUMAN_INPUTS:
-        raise CockpitRequestError(f"control {name!r} is not one of {', '.join(HUMAN_INPUTS)}")
-    low, high, unit = HUMAN_INPUTS[name]
+def _control_value(ranges: ControlRanges, name: str, value: object) -> float:
+    if name not in ranges:
+        raise CockpitRequestError(f"control {name!r} is not one of {', '.join(ranges)}")
+    low, high, unit = ranges[name]
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         raise CockpitRequestError(f"control '{name}' = {value!r} is not a finite number")
     if not low <= value <= high:
-        raise CockpitRequestError(f"control '{name}' = {value:g} {unit} outside [{low:g}, {high:g}]")
+        shown = f"{value:g} {unit}" if unit else f"{value:g}"
+        raise CockpitRequestError(f"control '{name}' = {shown} outside [{low:g}, {high:g}]")
     return float(value)
 
 

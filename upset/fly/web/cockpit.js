@@ -3,7 +3,7 @@
 "use strict";
 
 const DEG = Math.PI / 180;
-const PHASES = ["script", "monitor", "reacting", "stall unload", "nose-high unload", "roll to level",
+const PHASES = ["script", "monitor", "reacting", "stall unload", "nose high unload", "roll to level",
   "windshear escape", "pull out", "stabilised", "human"];
 const UPSETS = ["none", "stall", "windshear", "nose high", "nose low / high bank", "yaw / roll divergence"];
 const STEP = 0.05;                      // column / wheel / pedal per key press
