@@ -146,7 +146,8 @@ def _cmd_fly(args) -> int:
         options = FlyOptions(speed=args.speed, port=args.port, serve=not args.no_cockpit,
                              flightgear=flightgear, motion=motion,
                              origin=Origin.parse(args.origin) if args.origin else Origin(),
-                             events_on_time=args.events_on_time, realtime_priority=args.rt_priority)
+                             events_on_time=args.events_on_time, realtime_priority=args.rt_priority,
+                             hold_at_end=not (args.no_cockpit or args.exit_at_end))
     except ValueError as exc:
         raise SystemExit(f"upset fly: {exc}") from exc
     out = Path(args.out) if args.out else OUT_ROOT / f"{scenario.name}_fly"
@@ -372,6 +373,8 @@ def make_parser() -> argparse.ArgumentParser:
                    help="where the flat earth's origin is on the globe for FlightGear (deg, deg, m)")
     p.add_argument("--events-on-time", action="store_true",
                    help="the scenario's events also fire at their own times (default: on their trigger only)")
+    p.add_argument("--exit-at-end", action="store_true",
+                   help="end when a flight ends by itself (default: the cockpit offers restart or end)")
     p.add_argument("--out", type=Path, help="output folder (default out/<scenario>_fly)")
     p.add_argument("--no-report", action="store_true", help="logs only (no figures)")
     p.set_defaults(func=_cmd_fly)

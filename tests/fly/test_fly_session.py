@@ -119,3 +119,22 @@ def test_bad_cockpit_requests_are_refused_naming_the_field(fly_session, path, bo
     assert refused.value.code == 400
     assert message in refused.value.read().decode()
     assert session.link.controls()["column"] == 0.0           # nothing applied
+
+
+def test_held_at_the_end_a_flight_offers_restart_then_end(fly_session):
+    session = fly_session(hold_at_end=True)
+    flight = Flight(session, duration=0.5).start()
+    end = time.monotonic() + 30
+    while not _over(session.link.last_state(), flight=1) and time.monotonic() < end:
+        time.sleep(0.05)
+    assert session.link.last_state()["ended"] == "completed"       # the page says the flight is over
+    assert _post(session, "/command", {"command": "restart"}) == 204
+    while not _over(session.link.last_state(), flight=2) and time.monotonic() < end:
+        time.sleep(0.05)
+    assert _post(session, "/command", {"command": "end"}) == 204
+    records = flight.join()
+    assert [(r.flight, r.ended) for r in records] == [(1, "completed"), (2, "completed")]
+
+
+def _over(state: dict, flight: int) -> bool:
+    return state.get("flight") == flight and "ended" in state

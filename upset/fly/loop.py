@@ -61,6 +61,7 @@ class FlyOptions:
     motion: tuple[str, int] | None = None         # motion-platform packets to this address
     origin: Origin = field(default_factory=Origin)
     events_on_time: bool = False                  # scenario events also fire at their own times
+    hold_at_end: bool = False                     # after a flight ends by itself, wait for restart/end
     state_every: int = 3                          # publish the cockpit state every N steps
     late_tolerance: float = 0.002                 # s: a step later than this counts as late
     realtime_priority: int = 0                    # SCHED_FIFO priority of the flight (0: normal)
@@ -185,7 +186,6 @@ class FlightHook:
         self.human = False
         self.paused = False
         self.steps = 0
-        self.view = None
 
     def __call__(self, t: float) -> str | None:
         reason = self._apply_commands(t)
@@ -236,21 +236,21 @@ class FlightHook:
         while self.paused:
             self.link.wait_for_command(0.1)
             reason = self._apply_commands(t)
-            self._publish(t, force=True)
+            self._publish(t, force=True, hardware=False)      # the platform holds still
             if reason:
                 return reason
         self.record.pauses.append({"t": t, "wall_s": time.perf_counter() - start})
         self.pacer.rebase(t)
         return None
 
-    def _publish(self, t: float, force: bool = False) -> None:
+    def _publish(self, t: float, force: bool = False, hardware: bool = True) -> None:
         options = self.session.options
         logger = self.logger
         if logger is None or not logger.rows:
             return
         if self.reader is None:
             self.reader = RowReader(logger.columns)
-        outputs = self.session.outputs
+        outputs = self.session.outputs if hardware else []
         due = force or self.steps % options.state_every == 0
         if not (due or outputs):
             return
@@ -346,9 +346,25 @@ class FlySession:
         with realtime_priority(self.options.realtime_priority) as scheduling:
             for flight in range(1, self.options.max_flights + 1):
                 record = self.fly_once(flight, duration, progress, scheduling)
-                if record.ended != RESTART:
+                if record.ended == RESTART:
+                    continue
+                held = self.options.hold_at_end and record.ended != END
+                if not held or self._after_flight(record) != RESTART:
                     break
         return self.records
+
+    def _after_flight(self, record: FlightRecord) -> str:
+        """A flight ended by itself (its duration, a stop condition): the page says so and offers
+        "restart" or "end"; returns the pilot's choice."""
+        state = self.link.last_state()
+        state.update(ended=record.ended)
+        self.link.publish(state)
+        while not self.end_requested:
+            self.link.wait_for_command(0.5)
+            for command in self.link.take_commands():
+                if command["command"] in ("restart", "end"):
+                    return RESTART if command["command"] == "restart" else END
+        return END
 
     def fly_once(self, flight: int, duration: float, progress=None, scheduling: str = "") -> FlightRecord:
         """One flight from the trim, logged to ``<out>/flight_<n>/<scenario>.mcap``."""

@@ -102,7 +102,16 @@ class CockpitLink:
         return taken
 
     def wait_for_command(self, timeout: float) -> None:
-        self._command_ready.wait(timeout)
+        """Return when a command is waiting, or after ``timeout`` seconds."""
+        if self._commands:
+            return
+        self._command_ready.clear()
+        if not self._commands:          # a command queued just before the clear is not missed
+            self._command_ready.wait(timeout)
+
+    def last_state(self) -> dict[str, object]:
+        with self._lock:
+            return json.loads(self._state)
 
     def close(self) -> None:
         with self._new_state:

@@ -344,7 +344,7 @@ function showState(s) {
   pilot.textContent = s.human ? "HUMAN PILOT" : "SCRIPTED PILOT";
   pilot.className = s.human ? "human" : "auto";
   $("take-over").textContent = human.active ? "Hand back" : "Take over";
-  $("pause-status").textContent = s.paused ? "PAUSED" : "";
+  $("pause-status").textContent = s.ended ? `FLIGHT OVER (${s.ended}): restart or end` : s.paused ? "PAUSED" : "";
   $("pause").textContent = s.paused ? "Resume" : "Pause";
   const p = s.platform;
   $("plat-x").textContent = fixed(p.x, 3); $("plat-y").textContent = fixed(p.y, 3); $("plat-z").textContent = fixed(p.z, 3);
