@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import time
 import urllib.error
 import urllib.request
@@ -11,7 +12,7 @@ import pytest
 from flying import SCENARIO, Flight
 
 from master.logging import read_log
-from upset.fly.loop import END, RESTART, read_fly_record
+from upset.fly.loop import END, RESTART, FlyOptions, read_fly_record
 
 EVENT = '\n[[event]]\ntime = "2 s"\ntarget = "propulsion.engine_failed_1"\nvalue = 1\n'
 
@@ -138,3 +139,12 @@ def test_held_at_the_end_a_flight_offers_restart_then_end(fly_session):
 
 def _over(state: dict, flight: int) -> bool:
     return state.get("flight") == flight and "ended" in state
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"speed": 0.0}, "--speed 0.0"), ({"speed": math.inf}, "--speed"),
+    ({"realtime_priority": 120}, "--rt-priority 120"),
+])
+def test_bad_fly_options_are_refused_naming_the_option(options, message):
+    with pytest.raises(ValueError, match=message):
+        FlyOptions(**options)

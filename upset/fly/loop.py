@@ -67,6 +67,14 @@ class FlyOptions:
     realtime_priority: int = 0                    # SCHED_FIFO priority of the flight (0: normal)
     max_flights: int = 100                        # restarts end after this many flights
 
+    def __post_init__(self) -> None:
+        if not (self.speed > 0 and math.isfinite(self.speed)):
+            raise ValueError(f"--speed {self.speed!r}: must be a positive number")
+        if not 0 <= self.realtime_priority <= 99:
+            raise ValueError(f"--rt-priority {self.realtime_priority}: must be 0 (off) or 1..99")
+        if self.state_every < 1:
+            raise ValueError(f"state_every {self.state_every}: must be at least 1 step")
+
 
 @dataclass
 class FlightRecord:

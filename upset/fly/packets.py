@@ -196,7 +196,11 @@ class UdpSender:
     """Sends datagrams to one address; a send that fails (nobody listening) is counted, not raised."""
 
     def __init__(self, address: tuple[str, int]) -> None:
-        self.address = address
+        host, port = address
+        try:
+            self.address = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)[0][4]
+        except socket.gaierror as exc:
+            raise OSError(f"UDP output {host}:{port}: cannot resolve '{host}' ({exc.strerror})") from None
         self.socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.socket.setblocking(False)
         self.sent = self.failed = 0
