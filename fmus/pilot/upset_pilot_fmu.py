@@ -5,7 +5,8 @@ from __future__ import annotations
 import operator
 
 from upset_common.facade import UnitSlave
-from upset_pilot.pilot import PilotCore, PilotSettings
+from upset_pilot.human import HUMAN_INPUTS, MANUAL_ON, human_controls
+from upset_pilot.pilot import Phase, PilotCore, PilotSettings
 from upset_pilot.recognition import AircraftState, Thresholds
 from upset_pilot.script import ControlScript, ScriptError
 
@@ -41,7 +42,15 @@ class Pilot(UnitSlave):
         self.add_integer_output("phase", 0, "recovery phase (upset_pilot.pilot.Phase)")
         self.add_integer_output("upset_kind", 0, "recognised upset (upset_pilot.recognition.Upset)")
         self.add_integer_output("stick_shaker", 0, "1 while alpha exceeds the stick-shaker alpha")
+        self._add_human_inputs()
         self.core: PilotCore | None = None
+
+    def _add_human_inputs(self) -> None:
+        """``manual_control`` (>= 0.5: a human flies) and the human's controls ``manual_<control>``."""
+        self.add_input("manual_control", 0.0, "1", "0: the unit's own pilot flies, 1: a human flies "
+                       "(the outputs are the manual_* inputs)", 0.0, 1.0)
+        for name, (low, high, unit) in HUMAN_INPUTS.items():
+            self.add_input(f"manual_{name}", max(low, 0.0), unit, f"human pilot's {name}", low, high)
 
     def start(self) -> None:
         """Start the core from the parameters and publish the controls at the start time."""
@@ -66,11 +75,13 @@ class Pilot(UnitSlave):
                              self.theta, self.gamma, self.nz, self.altitude, self.vel_down, self.rho)
 
     def _publish(self, controls) -> None:
+        if self.manual_control >= MANUAL_ON:
+            controls = human_controls({name: getattr(self, f"manual_{name}") for name in HUMAN_INPUTS})
         values = _read_controls(controls)
         attributes = self.__dict__
         attributes.update(zip(CONTROL_OUTPUTS, values, strict=True))
         attributes.update(zip(THROTTLE_OUTPUTS, controls.throttle))  # noqa: B905 (1..4 as before)
         core = self.core
-        self.phase = int(core.phase)
+        self.phase = int(Phase.HUMAN if self.manual_control >= MANUAL_ON else core.phase)
         self.upset_kind = int(core.upset)
         self.stick_shaker = int(core.stick_shaker)
