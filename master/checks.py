@@ -13,7 +13,7 @@ import difflib
 from dataclasses import dataclass, field
 
 from master.interface import BASE_UNIT_NAMES, FmuInterface, UnitDef
-from master.ssp import Connection, System
+from master.ssp import Component, Connection, ParameterBinding, ParameterValue, System
 
 
 def _si(name: str, factor: float = 1.0, offset: float = 0.0, **exponents: int) -> UnitDef:
@@ -274,3 +274,53 @@ def check_system(system: System, fmus: dict[str, FmuInterface],
     if problems:
         raise SystemCheckError(problems)
     return report
+
+
+def convert_parameter_units(system: System, fmus: dict) -> System:
+    """A copy of ``system`` whose Real parameter values with a ``unit`` are in their FMU variable's unit.
+
+    ``fmus``: component -> :class:`master.interface.FmuInterface`. The value's unit is looked up in
+    its set's ``ssv:Units``, then as for connections (the FMU's unit
+    definitions, ``ssd:Units``, the known units). A value for a variable without a unit, or not of
+    the FMU, is left to the system check. Raises :class:`SystemCheckError` naming
+    every parameter whose unit is undefined or not convertible, with both units.
+    """
+    problems: list[str] = []
+    components = {}
+    for name, component in system.components.items():
+        fmu = fmus.get(name)
+        bindings = [_binding_in_fmu_units(binding, name, fmu, system, problems) if fmu else binding
+                    for binding in component.bindings]
+        components[name] = Component(name, component.source, component.connectors, bindings, component.type)
+    if problems:
+        raise SystemCheckError(problems)
+    return System(system.name, components, system.connections, system.units, system.base_dir,
+                  system.start_time, system.stop_time, system.description, system.enumerations)
+
+
+def _binding_in_fmu_units(binding: ParameterBinding, component: str, fmu, system: System,
+                          problems: list[str]) -> ParameterBinding:
+    values = []
+    for value in binding.values:
+        name = value.name[len(binding.prefix):] if value.name.startswith(binding.prefix) else value.name
+        variable = fmu.variables.get(name)
+        if not value.unit or value.type != "Real" or variable is None or not variable.unit \
+                or variable.unit == value.unit:
+            values.append(value)
+            continue
+        given = binding.units[value.unit].definition() if value.unit in binding.units \
+            else _unit_def(value.unit, fmu, system)
+        wanted = _unit_def(variable.unit, fmu, system)
+        where = f"{component}: parameter '{name}' ({binding.source or 'inline parameter set'})"
+        conversion = unit_conversion(given, wanted) if given and wanted else None
+        if given is None or wanted is None:
+            missing = value.unit if given is None else variable.unit
+            problems.append(f"{where}: unit '{missing}' has no definition; cannot convert "
+                            f"'{value.unit}' to the FMU's '{variable.unit}'")
+        elif conversion is None:
+            problems.append(f"{where}: unit '{value.unit}' is not convertible to the FMU's "
+                            f"'{variable.unit}'")
+        else:
+            converted = conversion.scale * float(value.value) + conversion.offset
+            values.append(ParameterValue(value.name, value.type, converted, variable.unit))
+    return ParameterBinding(values, binding.source, binding.prefix, binding.name, binding.units)

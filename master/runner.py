@@ -53,11 +53,20 @@ from pathlib import Path
 
 import numpy as np
 
-from master.checks import CheckReport, SystemCheckError, _a, check_system, check_value, closest
+from master.checks import (
+    CheckReport,
+    SystemCheckError,
+    _a,
+    check_system,
+    check_value,
+    closest,
+    convert_parameter_units,
+)
 from master.instances import LOG_SINKS, InstancePool, free_instance, new_instance
 from master.interface import FmuInterface, read_interface
+from master.logging import RunLogger
 from master.ordering import Schedule, schedule
-from master.ssp import Component, Connection, ParameterBinding, System, convert_parameter_units
+from master.ssp import Component, Connection, ParameterBinding, System, read_ssd
 
 _STATUS = ["ok", "warning", "discard", "error", "fatal", "pending"]
 #: Connection sweeps in initialization mode before fmi2ExitInitializationMode: at least the first,
@@ -818,8 +827,6 @@ class Simulation:
 
     def _open_logger(self, log_path, metadata, logger_factory, duration):
         if logger_factory is None:
-            from master.logging import RunLogger
-
             logger_factory = RunLogger
         import fmpy
 
@@ -1188,8 +1195,6 @@ def run_system(system: System | Path | str, duration: float | None, step: float,
     :class:`master.checks.SystemCheckError`, :class:`master.ordering.AlgebraicLoopError` or
     :class:`SetupError` before the run when the request does not fit.
     """
-    from master.ssp import read_ssd
-
     if not isinstance(system, System):
         system = read_ssd(system)
     if isinstance(use, dict):

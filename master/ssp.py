@@ -7,7 +7,7 @@ Supported subset of SSP 1.0 (``SystemStructure.ssd``, zipped ``.ssp``):
   Real ``unit``, Enumeration ``name``) and ``ssd:ParameterBindings`` (inline
   ``ssd:ParameterValues`` holding an ``ssv:ParameterSet``, or an external ``.ssv`` file named by
   ``source``; optional ``prefix``; Real values may carry a ``unit``, defined in the set's
-  ``ssv:Units`` or the system's ``ssd:Units``, see :func:`convert_parameter_units`);
+  ``ssv:Units`` or the system's ``ssd:Units``, see :func:`master.checks.convert_parameter_units`);
 * ``ssd:Connections`` between component connectors;
 * ``ssd:Units`` (``ssc:Unit`` with ``ssc:BaseUnit``), ``ssd:Enumerations`` and
   ``ssd:DefaultExperiment`` (start and stop time).
@@ -31,6 +31,8 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from xml.etree import ElementTree as ET
+
+from master.interface import BASE_UNIT_NAMES, UnitDef, read_interface
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -143,8 +145,6 @@ class Unit:
 
     def definition(self):
         """This unit as a :class:`master.interface.UnitDef` (exponents in FMI ``BaseUnit`` order)."""
-        from master.interface import BASE_UNIT_NAMES, UnitDef
-
         return UnitDef(self.name, tuple(self.exponents.get(n, 0) for n in BASE_UNIT_NAMES),
                        self.factor, self.offset)
 
@@ -528,60 +528,6 @@ def write_ssd(system: System, path: Path | str, annotations: list[ET.Element] | 
     return path
 
 
-def convert_parameter_units(system: System, fmus: dict) -> System:
-    """A copy of ``system`` whose Real parameter values with a ``unit`` are in their FMU variable's unit.
-
-    ``fmus``: component -> :class:`master.interface.FmuInterface`. The value's unit is looked up in
-    its set's ``ssv:Units``, then as for connections (:mod:`master.checks`: the FMU's unit
-    definitions, ``ssd:Units``, the known units). A value for a variable without a unit, or not of
-    the FMU, is left to the system check. Raises :class:`master.checks.SystemCheckError` naming
-    every parameter whose unit is undefined or not convertible, with both units.
-    """
-    from master.checks import SystemCheckError
-
-    problems: list[str] = []
-    components = {}
-    for name, component in system.components.items():
-        fmu = fmus.get(name)
-        bindings = [_binding_in_fmu_units(binding, name, fmu, system, problems) if fmu else binding
-                    for binding in component.bindings]
-        components[name] = Component(name, component.source, component.connectors, bindings, component.type)
-    if problems:
-        raise SystemCheckError(problems)
-    return System(system.name, components, system.connections, system.units, system.base_dir,
-                  system.start_time, system.stop_time, system.description, system.enumerations)
-
-
-def _binding_in_fmu_units(binding: ParameterBinding, component: str, fmu, system: System,
-                          problems: list[str]) -> ParameterBinding:
-    from master.checks import _unit_def, unit_conversion
-
-    values = []
-    for value in binding.values:
-        name = value.name[len(binding.prefix):] if value.name.startswith(binding.prefix) else value.name
-        variable = fmu.variables.get(name)
-        if not value.unit or value.type != "Real" or variable is None or not variable.unit \
-                or variable.unit == value.unit:
-            values.append(value)
-            continue
-        given = binding.units[value.unit].definition() if value.unit in binding.units \
-            else _unit_def(value.unit, fmu, system)
-        wanted = _unit_def(variable.unit, fmu, system)
-        where = f"{component}: parameter '{name}' ({binding.source or 'inline parameter set'})"
-        conversion = unit_conversion(given, wanted) if given and wanted else None
-        if given is None or wanted is None:
-            missing = value.unit if given is None else variable.unit
-            problems.append(f"{where}: unit '{missing}' has no definition; cannot convert "
-                            f"'{value.unit}' to the FMU's '{variable.unit}'")
-        elif conversion is None:
-            problems.append(f"{where}: unit '{value.unit}' is not convertible to the FMU's "
-                            f"'{variable.unit}'")
-        else:
-            converted = conversion.scale * float(value.value) + conversion.offset
-            values.append(ParameterValue(value.name, value.type, converted, variable.unit))
-    return ParameterBinding(values, binding.source, binding.prefix, binding.name, binding.units)
-
-
 def declare_connectors(system: System, fmus: dict | None = None) -> None:
     """Declare a connector for every connected variable that has none (some masters, e.g.
     libcosim, resolve connections through connectors only).  With ``fmus``
@@ -618,8 +564,6 @@ def write_ssp(system: System, path: Path | str, annotations: list[ET.Element] | 
         fmus[entry] = fmu
         packed.add_component(Component(name, entry, list(component.connectors),
                                        list(component.bindings), component.type))
-    from master.interface import read_interface
-
     declare_connectors(packed, {name: read_interface(system.source_path(name)) for name in packed.components})
     with tempfile.TemporaryDirectory(prefix="upset_ssp_") as tmp:
         write_ssd(packed, Path(tmp) / SSD_NAME, annotations)
