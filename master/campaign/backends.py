@@ -12,19 +12,29 @@ gives the result of an item whose worker died with it.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import multiprocessing
 import os
+import signal
 import sys
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 
-from master.campaign.records import started_marker
-from master.campaign.worker_exit import exit_without_teardown
+from master.campaign.records import started_marker, watch_interrupts
+from master.campaign.worker_exit import die_with_parent, exit_without_teardown
 
 Job = Callable[[object, object], object]
+
+
+def local_worker_setup() -> None:
+    """The initializer of every local-pool worker: it ends with its parent, without teardown, and
+    records an interrupted run as interrupted (:func:`master.campaign.records.watch_interrupts`)."""
+    exit_without_teardown()
+    die_with_parent()
+    watch_interrupts()
 
 
 def _no_crash_handler(item) -> object:
@@ -123,11 +133,11 @@ class LocalPoolBackend:
     def _pool(self) -> ProcessPoolExecutor:
         if self.pool is None:
             self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=self.context,
-                                            initializer=exit_without_teardown)
+                                            initializer=local_worker_setup)
         return self.pool
 
     def _alone(self, request, payload, job, on_crash) -> dict:
-        pool = ProcessPoolExecutor(max_workers=1, mp_context=self.context, initializer=exit_without_teardown)
+        pool = ProcessPoolExecutor(max_workers=1, mp_context=self.context, initializer=local_worker_setup)
         try:
             return pool.submit(job, request, payload).result()
         except BrokenProcessPool:
@@ -159,7 +169,9 @@ class LocalPoolBackend:
                         remaining.pop(request.index, None)
                         yield record
             except BaseException:
-                # Ctrl-C reaches the workers too; wait for them so no result file lands later
+                # the workers record their runs in progress as interrupted and start no other;
+                # wait for them so no result file lands later
+                self.interrupt_workers()
                 self.close(cancel=True, wait=True)
                 raise
             if not broken:
@@ -174,6 +186,14 @@ class LocalPoolBackend:
                 started_marker(request).unlink(missing_ok=True)
                 remaining.pop(request.index, None)
                 yield self._alone(request, payload, job, on_crash)
+
+    def interrupt_workers(self) -> None:
+        """SIGINT to every worker of the pool (a Ctrl-C to the process group reached them already;
+        a repeated SIGINT is ignored by the worker)."""
+        processes = getattr(self.pool, "_processes", None) or {}
+        for pid in list(processes):
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.kill(pid, signal.SIGINT)
 
     def close(self, cancel: bool = False, wait: bool | None = None) -> None:
         if self.pool is not None:

@@ -6,9 +6,15 @@ preparation phase, its figures). A campaign is any object with ``name``, ``targe
 names, the table's value columns), ``plan()`` (the :class:`RunPlan` s, in index order),
 ``digest()`` (changes when the runs would) and ``state()`` (what ``campaign.json`` records).
 
+One campaign process writes into an output folder at a time (:class:`FolderLock`). The folder's
+campaign instance (a random id in ``campaign.json``, new when the folder is created or restarted)
+tags every request, record and log; a record of another instance (written by a worker of an
+earlier campaign in the folder) is ignored, reported, and its run done again.
+
 Output folder::
 
-    campaign.json          the plan (every run's values and seed) and its digest
+    .lock                  the lock of the campaign process writing the folder (its pid)
+    campaign.json          the plan (every run's values and seed), its digest and instance id
     runs/<run_id>.json     one result per finished run (written atomically by the worker)
     logs/<run_id>.mcap     the run logs
     results.parquet        one row per run (:mod:`master.campaign.results`)
@@ -17,7 +23,9 @@ Output folder::
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import secrets
 import shutil
 import sys
 from collections.abc import Callable
@@ -28,12 +36,16 @@ from typing import Protocol
 import pandas as pd
 
 from master.campaign.backends import Progress, make_backend
+from master.campaign.folder_lock import FolderLock, FolderLockedError
 from master.campaign.records import (
+    STATUS_FAILED,
+    STATUS_INTERRUPTED,
     MetricsFunction,
     RunFunction,
     RunRequest,
     crash_record,
     execute_run,
+    interrupts_watched,
     write_json_atomic,
 )
 from master.campaign.results import FigureJob, render_figure, results_frame, write_parquet
@@ -119,14 +131,20 @@ class CampaignResult:
     table_path: Path
     figures: list[Path]
     executed: list[str]  # run ids executed by this call (the others were already done)
+    #: result files found in runs/ that this campaign instance did not write (ignored)
+    foreign: list[str] = field(default_factory=list)
 
     @property
     def failed(self) -> int:
-        return int((self.table["status"] == "failed").sum())
+        return int((self.table["status"] == STATUS_FAILED).sum())
+
+    @property
+    def interrupted(self) -> int:
+        return int((self.table["status"] == STATUS_INTERRUPTED).sum())
 
     @property
     def completed(self) -> int:
-        return int((self.table["status"] != "pending").sum())
+        return int((~self.table["status"].isin(["pending", STATUS_INTERRUPTED])).sum())
 
 
 def _plan_state(campaign: Campaign, plans: list[RunPlan]) -> dict:
@@ -136,8 +154,9 @@ def _plan_state(campaign: Campaign, plans: list[RunPlan]) -> dict:
                      for p in plans]}
 
 
-def prepare_out_dir(campaign: Campaign, plans: list[RunPlan], out_dir: Path, restart: bool) -> None:
-    """Create the folder or check it holds this same campaign (then its finished runs are kept)."""
+def prepare_out_dir(campaign: Campaign, plans: list[RunPlan], out_dir: Path, restart: bool) -> str:
+    """Create the folder or check it holds this same campaign (then its finished runs are kept);
+    returns the folder's campaign instance id."""
     state_path = out_dir / PLAN_FILE
     state = _plan_state(campaign, plans)
     if state_path.exists() and not restart:
@@ -150,15 +169,25 @@ def prepare_out_dir(campaign: Campaign, plans: list[RunPlan], out_dir: Path, res
                 f"{out_dir} holds another version of campaign '{old.get('campaign')}' (the campaign file, "
                 "what it runs or the master seed changed). Use another --out, or --restart to "
                 "discard its runs.")
-        return
+        if old.get("instance"):
+            return str(old["instance"])
+        state["instance"] = secrets.token_hex(8)  # a folder written before instance ids: adopt it
+        write_json_atomic(state_path, state)
+        return state["instance"]
     if restart:
         for sub in ("runs", "logs", "figures"):
             shutil.rmtree(out_dir / sub, ignore_errors=True)
+    state["instance"] = secrets.token_hex(8)
     write_json_atomic(state_path, state)
+    return state["instance"]
 
 
-def load_records(out_dir: Path, plans: list[RunPlan]) -> dict[int, dict]:
-    """The finished runs' records in ``out_dir/runs`` by plan index."""
+def load_records(out_dir: Path, plans: list[RunPlan], instance: str | None = None,
+                 foreign: list[str] | None = None) -> dict[int, dict]:
+    """The finished runs' records in ``out_dir/runs`` by plan index.
+
+    With ``instance``, a record of another campaign instance is ignored and its file named in
+    ``foreign``."""
     records = {}
     for plan in plans:
         path = out_dir / "runs" / f"{plan.run_id}.json"
@@ -167,9 +196,19 @@ def load_records(out_dir: Path, plans: list[RunPlan]) -> dict[int, dict]:
                 record = json.loads(path.read_text(encoding="utf-8"))
             except ValueError:
                 continue  # a torn file cannot exist (atomic writes), but never trust it: rerun
+            if instance is not None and record.get("instance", "") != instance:
+                if foreign is not None and str(path) not in foreign:
+                    foreign.append(str(path))
+                continue
             if record.get("index") == plan.index:
                 records[plan.index] = record
     return records
+
+
+def _report_foreign(foreign: list[str], instance: str, progress: bool) -> None:
+    if foreign and progress:
+        sys.stderr.write(f"ignored {len(foreign)} result file(s) not written by this campaign instance "
+                         f"({instance}), e.g. {foreign[0]}; those runs are done again\n")
 
 
 def _prepare_phase(phase: PreparePhase, requests: list[RunRequest], backend, progress: bool) -> None:
@@ -194,8 +233,9 @@ def _prepare_phase(phase: PreparePhase, requests: list[RunRequest], backend, pro
 
 
 def _todo(plans: list[RunPlan], records: dict[int, dict], retry_failed: bool) -> list[RunPlan]:
-    return [p for p in plans if p.index not in records
-            or (retry_failed and records[p.index].get("status") == "failed")]
+    """The runs to execute: never run, interrupted, and (``retry_failed``) failed."""
+    redo = {STATUS_INTERRUPTED, STATUS_FAILED} if retry_failed else {STATUS_INTERRUPTED}
+    return [p for p in plans if p.index not in records or records[p.index].get("status") in redo]
 
 
 def run_campaign(campaign: Campaign, app: CampaignApp, out_dir: Path | str, *,
@@ -214,12 +254,30 @@ def run_campaign(campaign: Campaign, app: CampaignApp, out_dir: Path | str, *,
     """
     out_dir = Path(out_dir)
     plans = campaign.plan()
-    prepare_out_dir(campaign, plans, out_dir, restart)
-    records = load_records(out_dir, plans)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    lock = FolderLock(out_dir, progress=progress)
+    try:
+        lock.acquire()
+    except FolderLockedError as exc:
+        raise CampaignStateError(str(exc)) from None
+    with lock, interrupts_watched():
+        return _run_locked(campaign, app, out_dir, plans, workers=workers, cluster=cluster,
+                           scheduler=scheduler, backend=backend, retry_failed=retry_failed, restart=restart,
+                           reuse=reuse, progress=progress, figures=figures, request_extra=request_extra)
+
+
+def _run_locked(campaign: Campaign, app: CampaignApp, out_dir: Path, plans: list[RunPlan], *, workers,
+                cluster, scheduler, backend, retry_failed: bool, restart: bool, reuse: str, progress: bool,
+                figures: bool, request_extra: dict | None) -> CampaignResult:
+    """:func:`run_campaign` once the output folder is locked."""
+    instance = prepare_out_dir(campaign, plans, out_dir, restart)
+    foreign: list[str] = []
+    records = load_records(out_dir, plans, instance, foreign)
+    _report_foreign(foreign, instance, progress)
     todo = _todo(plans, records, retry_failed)
-    requests = [app.make_request(plan, out_dir, reuse) for plan in todo]
-    if request_extra:
-        requests = [type(r)(**{**r.__dict__, "extra": dict(request_extra)}) for r in requests]
+    requests = [dataclasses.replace(app.make_request(plan, out_dir, reuse), instance=instance,
+                                    **({"extra": dict(request_extra)} if request_extra else {}))
+                for plan in todo]
     own_backend = backend is None
     executed: list[str] = []
     todo_indices = {p.index for p in todo}
@@ -229,7 +287,7 @@ def run_campaign(campaign: Campaign, app: CampaignApp, out_dir: Path | str, *,
         try:
             if requests:
                 backend = backend or make_backend(workers, cluster, scheduler)
-                bar = Progress(len(plans), len(kept), sum(r.get("status") == "failed" for r in kept),
+                bar = Progress(len(plans), len(kept), sum(r.get("status") == STATUS_FAILED for r in kept),
                                backend.workers, enabled=progress)
                 if progress:
                     sys.stderr.write(f"campaign {campaign.name}: {len(requests)} of {len(plans)} runs to do "
@@ -249,7 +307,8 @@ def run_campaign(campaign: Campaign, app: CampaignApp, out_dir: Path | str, *,
         finally:
             if bar is not None:
                 bar.close()
-            records.update(load_records(out_dir, plans))
+            late: list[str] = []
+            records.update(load_records(out_dir, plans, instance, late))
             table = results_frame(list(records.values()), plans, campaign.targets, app)
             table_path = write_parquet(table, out_dir / "results.parquet")
         jobs = app.figures(table, campaign.targets, out_dir / "figures") if (figures and app.figures) else []
@@ -257,7 +316,8 @@ def run_campaign(campaign: Campaign, app: CampaignApp, out_dir: Path | str, *,
     finally:
         if own_backend and backend is not None:
             backend.close()
-    return CampaignResult(campaign, out_dir, table, table_path, figure_paths, executed)
+    foreign += [path for path in late if path not in foreign]
+    return CampaignResult(campaign, out_dir, table, table_path, figure_paths, executed, foreign)
 
 
 def render_figures(jobs: list[FigureJob], backend=None) -> list[Path]:

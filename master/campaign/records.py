@@ -4,22 +4,68 @@ A worker process (local pool or Dask) calls :func:`execute_run` for each request
 campaign's :class:`~master.campaign.engine.CampaignApp`. It calls the application's run function
 (which writes the run's MCAP log at ``request.log_path``), computes the row of the results table
 from that log with the application's metrics function, and writes ``runs/<run_id>.json``
-atomically (temporary file, then ``os.replace``). A run that raises is recorded with its error;
-``KeyboardInterrupt`` and ``SystemExit`` are not caught (they stop the campaign, which resumes later).
+atomically (temporary file, then ``os.replace``). A run that raises is recorded with its error.
+
+An interrupt (SIGINT, Ctrl-C) while :func:`watch_interrupts` is active marks the process as
+interrupted: the run in progress is recorded with status ``interrupted`` (whatever error the
+interrupt turned into inside a unit), runs that have not started yet are not started, and
+``KeyboardInterrupt`` stops the campaign; a resume reruns the interrupted runs.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
+import signal
+import threading
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 RESULT_VERSION = 1
+STATUS_OK, STATUS_FAILED, STATUS_INTERRUPTED = "ok", "failed", "interrupted"
+
+_INTERRUPTED = threading.Event()  # set by the first SIGINT while watch_interrupts is active
+
+
+def _on_interrupt(_signum: int, _frame: object) -> None:
+    """SIGINT: the first one marks the process interrupted and raises KeyboardInterrupt; a repeated
+    one is ignored so that the interrupted run's record is written whole."""
+    if _INTERRUPTED.is_set():
+        return
+    _INTERRUPTED.set()
+    raise KeyboardInterrupt
+
+
+def watch_interrupts() -> None:
+    """Install the SIGINT handler of a campaign worker process (main thread only)."""
+    _INTERRUPTED.clear()
+    signal.signal(signal.SIGINT, _on_interrupt)
+
+
+@contextlib.contextmanager
+def interrupts_watched() -> Iterator[None]:
+    """:func:`watch_interrupts` for the duration of a ``with`` block in the main thread (a campaign
+    running serially); restores the previous handler. Elsewhere, does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    watch_interrupts()
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        _INTERRUPTED.clear()
+
+
+def interrupted() -> bool:
+    """True once this process received SIGINT while watched."""
+    return _INTERRUPTED.is_set()
 
 
 @dataclass(frozen=True)
@@ -39,6 +85,7 @@ class RunRequest:
     result_path: str
     reuse: str = "reset"  # "reset" | "reinstantiate": keep the worker's FMU instances or not
     extra: dict[str, object] = field(default_factory=dict)
+    instance: str = ""  # the campaign instance (campaign.json) the run belongs to
 
 
 #: ``run_function(request)`` writes the run's MCAP log at ``request.log_path``; it may return a dict
@@ -81,11 +128,12 @@ def started_marker(request) -> Path:
 
 
 def _record(request: RunRequest, status_error: str | None, trace: str, metrics: dict, wall_time: float | None,
-            info: object) -> dict:
+            info: object, status: str | None = None) -> dict:
     return {
-        "version": RESULT_VERSION, "campaign": request.campaign, "index": request.index,
-        "run_id": request.run_id, "values": request.values, "seed": request.seed,
-        "status": "failed" if status_error else "ok", "error": status_error, "traceback": trace,
+        "version": RESULT_VERSION, "campaign": request.campaign, "instance": request.instance,
+        "index": request.index, "run_id": request.run_id, "values": request.values, "seed": request.seed,
+        "status": status or (STATUS_FAILED if status_error else STATUS_OK), "error": status_error,
+        "traceback": trace,
         "log_path": request.log_path, "metrics": {k: plain(v) for k, v in metrics.items()},
         "wall_time": wall_time, "worker_pid": os.getpid() if wall_time is not None else None,
         "run_info": info if isinstance(info, dict) else None,
@@ -94,7 +142,12 @@ def _record(request: RunRequest, status_error: str | None, trace: str, metrics: 
 
 def execute_run(request: RunRequest, app) -> dict[str, object]:
     """Run one request with the application ``app`` (a :class:`~master.campaign.engine.CampaignApp`),
-    compute its metrics, write its result file; returns the record."""
+    compute its metrics, write its result file; returns the record.
+
+    Interrupted (see the module docstring): a run not started yet raises ``KeyboardInterrupt`` at
+    once; the run in progress is recorded as ``interrupted``, then ``KeyboardInterrupt`` is raised."""
+    if interrupted():
+        raise KeyboardInterrupt(f"campaign interrupted before run {request.run_id} started")
     marker = started_marker(request)
     marker.parent.mkdir(parents=True, exist_ok=True)
     marker.write_text(str(os.getpid()))
@@ -106,6 +159,12 @@ def execute_run(request: RunRequest, app) -> dict[str, object]:
         info = app.run(request)
     except Exception as exc:  # noqa: BLE001 - a failing run is recorded, the campaign goes on
         error, trace = error_text(exc), traceback.format_exc(limit=8)
+    except KeyboardInterrupt:
+        _INTERRUPTED.set()
+    if interrupted():
+        _write_interrupted(request, app.metric_names, time.perf_counter() - start, error)
+        marker.unlink(missing_ok=True)
+        raise KeyboardInterrupt(f"campaign interrupted during run {request.run_id}")
     metrics: dict[str, object] = dict.fromkeys(app.metric_names)
     metrics_error = None
     if Path(request.log_path).exists():
@@ -121,6 +180,15 @@ def execute_run(request: RunRequest, app) -> dict[str, object]:
     write_json_atomic(Path(request.result_path), record)
     marker.unlink(missing_ok=True)
     return record
+
+
+def _write_interrupted(request: RunRequest, metric_names: tuple[str, ...], wall_time: float,
+                       error: str | None) -> None:
+    reason = "interrupted (SIGINT) while running; a resume runs it again"
+    if error:
+        reason += f" (the interrupt surfaced as: {error})"
+    record = _record(request, reason, "", dict.fromkeys(metric_names), wall_time, None, STATUS_INTERRUPTED)
+    write_json_atomic(Path(request.result_path), record)
 
 
 def crash_record(request: RunRequest, metric_names: tuple[str, ...]) -> dict:

@@ -7,7 +7,9 @@ of attack grows with the pilot's reaction delay; the pilot recovers when the del
 ``recover_below`` (2.5 s). The seed adds reproducible "turbulence". Behaviour switches in
 ``request.extra``: ``fail_index`` (raise), ``interrupt_at`` (KeyboardInterrupt), ``kill_at``
 (SIGKILL the campaign process, then exit hard), ``crash_at`` (the worker exits hard),
-``marker_dir`` (one file per execution).
+``marker_dir`` (one file per execution), ``sleep`` (seconds before the log is written; with
+``unit_swallows_interrupt`` a KeyboardInterrupt during it becomes the error a unit reports, as
+an FMU turns an interrupt into an FMI error).
 """
 
 from __future__ import annotations
@@ -88,7 +90,12 @@ def fake_run(request) -> None:
     if request.index in extra.get("fail_index", ()):
         raise RuntimeError(f"deliberate failure of run {request.run_id}")
     if extra.get("sleep"):
-        time.sleep(float(extra["sleep"]))
+        try:
+            time.sleep(float(extra["sleep"]))
+        except KeyboardInterrupt:
+            if not extra.get("unit_swallows_interrupt"):
+                raise
+            raise RuntimeError("unit 'atmosphere' failed in fmi2DoStep: unknown error") from None
     metadata = {"campaign": request.campaign, "run_id": request.run_id,
                 "recovery": '{"hold_time": 3.0}'}
     write_fake_log(Path(request.log_path), request.values, request.seed, metadata,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import signal
 import subprocess
@@ -22,8 +23,13 @@ ROOT = HERE.parent.parent
 ALL_RUNS = {f"r{i:04d}" for i in range(9)}
 
 
+def _statuses(out: Path) -> dict[str, str]:
+    return {p.stem: json.loads(p.read_text())["status"] for p in (out / "runs").glob("*.json")}
+
+
 def _done(out: Path) -> set[str]:
-    return {p.stem for p in (out / "runs").glob("*.json")}
+    """The runs with a final result (interrupted runs are done again on resume)."""
+    return {run for run, status in _statuses(out).items() if status != "interrupted"}
 
 
 def _executed(marker_dir: Path) -> list[str]:
@@ -78,8 +84,11 @@ def test_resume_after_keyboard_interrupt(campaign_file, tmp_path, workers):
                      request_extra={"interrupt_at": 3, "sleep": 0.05})
     done_before = _done(out)
     assert "r0003" not in done_before and {"r0000", "r0001"} <= done_before
+    assert _statuses(out)["r0003"] == "interrupted"
     partial = pd.read_parquet(out / "results.parquet")  # the table is written on the way out
-    assert set(partial.loc[partial["status"] == "pending", "run_id"]) == ALL_RUNS - done_before
+    assert set(partial.loc[partial["status"].isin(["pending", "interrupted"]), "run_id"]) == \
+        ALL_RUNS - done_before
+    assert not (partial["status"] == "failed").any()
     result = run_campaign(campaign_file, out, workers=workers, run_function=fake_run, progress=False,
                           request_extra={"marker_dir": str(marker)})
     assert _executed(marker) == sorted(ALL_RUNS - done_before)
