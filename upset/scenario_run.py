@@ -202,7 +202,7 @@ def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = Non
             "system_file": str(scenario.system_path), "recovery": json.dumps(dict(scenario.recovery)),
             "initial": json.dumps(dict(scenario.initial)), "seed": str(scenario.seed)}
     if trimmed is not None:
-        meta["trim"] = json.dumps(trimmed)
+        meta["trim"] = json.dumps(trimmed, sort_keys=True)  # the same bytes from the memo or the cache
     meta.update(metadata or {})
     result = simulation.run(scenario.duration, Path(log_path), meta, record=False, progress=progress)
     return {"wall_time": result.wall_time, "steps": result.steps, "stopped": result.stopped,

@@ -62,7 +62,8 @@ def request_scenario(request: ScenarioRunRequest):
 
 def run_scenario_request(request: ScenarioRunRequest) -> dict:
     """The default run function: the base scenario with the request's values, on the real system."""
-    metadata = {"campaign": request.campaign, "run_id": request.run_id, "run_index": str(request.index),
+    metadata = {"campaign": request.campaign, "campaign_instance": request.instance,
+                "run_id": request.run_id, "run_index": str(request.index),
                 "campaign_values": json.dumps(request.values, sort_keys=True)}
     return run_scenario(request_scenario(request), Path(request.log_path), metadata, request.reuse,
                         request.trim, tuple(request.trim_ignores), request.trim_dir)
