@@ -51,6 +51,61 @@ _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*(\S.*?)?\s*$")
 INTERPOLATIONS = ("linear", "step")
 _NAME = re.compile(r"[A-Za-z0-9_.-]+")
+#: seeds are FMI Integers (int32) and the campaign derives them with 31 bits: 0 .. 2**31 - 1
+SEED_MAX = 2**31 - 1
+#: the longest run and the smallest step a scenario may ask for [s]
+DURATION_MAX = 86_400.0
+STEP_MIN = 1e-6
+
+
+class Quantity(float):
+    """A value converted to SI from a 'value unit' string, remembering the string and its dimension
+    (so that it can be checked against the unit an FMU declares for the parameter it sets)."""
+
+    text: str
+    dimension: str
+
+    def __new__(cls, value: float, text: str, dimension: str) -> Quantity:
+        quantity = super().__new__(cls, value)
+        quantity.text, quantity.dimension = text, dimension
+        return quantity
+
+    def __reduce__(self) -> tuple:
+        return (Quantity, (float(self), self.text, self.dimension))
+
+
+def file_name_problem(name: str) -> str | None:
+    """Why ``name`` cannot name files and folders (None: it can): empty, '.', '..', or a character
+    other than letters, digits, '_', '-', '.'."""
+    if not name or name.strip(".") == "":
+        return f"{name!r} cannot name a file or folder"
+    if not _NAME.fullmatch(name):
+        return f"'{name}' must be letters, digits, '_', '-' or '.'"
+    return None
+
+
+def run_time_problem(duration: float, step: float) -> str | None:
+    """Why a run of ``duration`` at ``step`` [s] cannot be flown (None: it can)."""
+    if not 0 < duration <= DURATION_MAX:
+        return f"duration {duration:g} s is outside (0, {DURATION_MAX:g}] s"
+    if step > duration:
+        return f"step {step:g} s is longer than the duration {duration:g} s"
+    if not step >= STEP_MIN:
+        return f"step {step:g} s is below the smallest step {STEP_MIN:g} s"
+    steps = round(duration / step)
+    if abs(steps * step - duration) > 1e-9 * max(duration, 1.0):
+        return (f"step {step:g} s does not divide the duration {duration:g} s "
+                f"({duration / step:.6g} steps; e.g. duration {steps * step:g} s)")
+    return None
+
+
+def seed_problem(seed: object) -> str | None:
+    """Why ``seed`` is not a seed (None: it is one): an integer in [0, SEED_MAX]."""
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        return f"seed {seed!r} is not an integer"
+    if not 0 <= seed <= SEED_MAX:
+        return f"seed {seed} is outside [0, {SEED_MAX}] (2**31 - 1)"
+    return None
 
 
 # -- errors ------------------------------------------------------------------------------------
@@ -184,7 +239,7 @@ SCENARIO_KEYS = {
     "system": _Key("str", default="systems/default.ssd"),
     "duration": _Key("quantity", TIME, required=True, positive=True),
     "step": _Key("quantity", TIME, default=0.01, positive=True),
-    "seed": _Key("int", default=0, low=0),
+    "seed": _Key("int", default=0, low=0, high=SEED_MAX),
 }
 INITIAL_KEYS = {
     "altitude": _Key("quantity", LENGTH, low=0.0),
@@ -503,6 +558,8 @@ def _show(limit: float | None, spec: _Key, unbounded: str) -> str:
     """A range limit for a message, in deg for angles."""
     if limit is None:
         return unbounded
+    if spec.kind == "int":
+        return str(int(limit))
     if spec.dimension == ANGLE:
         return f"{limit / DEG:g} deg"
     unit = SI_UNIT.get(spec.dimension or "", "")
@@ -530,7 +587,8 @@ def _parameter_value(check: _Checker, raw: object, path: str) -> object:
         return raw
     if isinstance(raw, str):
         if is_quantity_like(raw):
-            return check.quantity(raw, None, path)
+            value = check.quantity(raw, None, path)
+            return None if value is None else Quantity(value, raw, parse_quantity(raw)[1])
         return raw
     if isinstance(raw, list | dict):
         try:
@@ -709,8 +767,10 @@ def _log_inputs(check: _Checker, data: dict) -> list[str]:
 
 def _check_run_times(check: _Checker, run: dict[str, Any]) -> None:
     duration, step = run.get("duration"), run.get("step")
-    if duration is not None and step is not None and step > duration:
-        check.add("scenario.step", f"step {step:g} s is longer than the duration {duration:g} s")
+    if duration is not None and step is not None:
+        problem = run_time_problem(duration, step)
+        if problem:
+            check.add("scenario.step" if problem.startswith("step") else "scenario.duration", problem)
 
 
 # -- entry point -------------------------------------------------------------------------------
@@ -748,9 +808,8 @@ def load_scenario(path: Path | str, *, check_files: bool = True) -> Scenario:
     if "scenario" not in data:
         check.add("scenario", "missing section [scenario]")
     run = check.keyed(check.table(data, "scenario"), SCENARIO_KEYS, "scenario")
-    if "name" in run and not _NAME.fullmatch(run["name"]):
-        check.add("scenario.name", f"'{run['name']}' must be letters, digits, '_', '-' or '.' "
-                  "(it names the log and figure files)")
+    if "name" in run and file_name_problem(run["name"]):
+        check.add("scenario.name", f"{file_name_problem(run['name'])} (it names the log and figure files)")
     _check_run_times(check, run)
     initial = check.keyed(check.table(data, "initial"), INITIAL_KEYS, "initial")
     recovery = check.keyed(check.table(data, "recovery"), RECOVERY_KEYS, "recovery")

@@ -19,7 +19,8 @@ from master.campaign.records import error_text, write_json_atomic
 from master.interface import read_interface
 from master.reuse import simulation_class
 from master.ssp import read_ssd
-from upset.targets import Target
+from upset.scenario import Quantity, run_time_problem, seed_problem
+from upset.targets import Target, unit_dimension
 from upset.trim import TrimMapping, TrimRequest, trim, trim_parameters
 
 #: scenario ``[initial]`` key -> (component, variable) set as a start value (until trim is solved).
@@ -54,7 +55,7 @@ def apply_values(scenario, values: dict[str, object], seed: int | None, duration
     for name, value in values.items():
         target = Target.parse(name)
         if target.section == "scenario":
-            head[target.variable] = int(value) if target.variable == "seed" else float(value)
+            head[target.variable] = _seed(value) if target.variable == "seed" else float(value)
         elif target.section == "initial":
             initial[target.variable] = float(value)
         elif target.section == "recovery":
@@ -62,8 +63,45 @@ def apply_values(scenario, values: dict[str, object], seed: int | None, duration
         else:
             parameters.setdefault(target.component, {})[target.variable] = value
     if seed is not None and "scenario.seed" not in values:
-        head["seed"] = int(seed)
+        head["seed"] = seed
+    problem = seed_problem(head["seed"]) or run_time_problem(head["duration"], head["step"])
+    if problem:
+        field_path = "scenario.seed" if problem.startswith("seed") else \
+            "scenario.step" if problem.startswith("step") else "scenario.duration"
+        raise scenario.error(field_path, problem)
     return replace(scenario, parameters=parameters, initial=initial, recovery=recovery, **head)
+
+
+class ParameterUnitError(ValueError):
+    """A unit parameter set with a quantity of another dimension than the unit its FMU declares."""
+
+
+def check_parameter_units(system, parameters: dict[str, dict[str, object]]) -> None:
+    """Every quantity given with a unit (:class:`upset.scenario.Quantity`) has the dimension of the
+    unit the FMU's modelDescription declares for that parameter; raises ParameterUnitError."""
+    for component, values in parameters.items():
+        if component not in system.components:
+            continue
+        variables = None
+        for name, value in values.items():
+            if not isinstance(value, Quantity):
+                continue
+            if variables is None:
+                variables = read_interface(system.source_path(component)).variables
+            declared = variables[name].unit if name in variables else None
+            wanted = unit_dimension(declared)
+            if wanted is not None and wanted != value.dimension:
+                raise ParameterUnitError(
+                    f"{component}.{name} = '{value.text}': that is a {value.dimension}, but the FMU of "
+                    f"'{component}' declares {name} in '{declared}' (a {wanted})")
+
+
+def _seed(value: object) -> object:
+    """An integral seed value as int (a float such as 3.0 from a table); anything else as it is,
+    for :func:`upset.scenario.seed_problem` to name."""
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
 
 
 def run_parameters(scenario, system) -> tuple[dict[str, dict[str, object]], int | None]:
@@ -182,6 +220,7 @@ def prepared_simulation(scenario, reuse: str = "reset", use: tuple = ()):
     ``use``: :class:`master.runner.Swap` s replacing components' FMUs (``upset run --use``)."""
     system = _system(Path(scenario.system_path))
     parameters, seed = run_parameters(scenario, system)
+    check_parameter_units(system, parameters)
     return simulation_class(reuse)(system, scenario.step, parameters, scenario.timetables,
                                    scenario.events, scenario.log_inputs, seed, use, scenario.stops)
 

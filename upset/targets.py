@@ -9,7 +9,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from upset.scenario import INITIAL_KEYS, RECOVERY_KEYS, SCENARIO_KEYS, is_quantity_like, parse_quantity
+from upset.scenario import (
+    INITIAL_KEYS,
+    RECOVERY_KEYS,
+    SCENARIO_KEYS,
+    UNITS,
+    Quantity,
+    is_quantity_like,
+    parse_quantity,
+)
 
 SECTIONS = ("scenario", "initial", "recovery")
 
@@ -37,12 +45,19 @@ def dimension_of(target: Target) -> str | None:
     return None if keys is None else keys[target.variable].dimension
 
 
+def unit_dimension(unit: str | None) -> str | None:
+    """The dimension of a unit an FMU declares ('s' -> time); None for no unit or one not known here."""
+    return UNITS[unit][0] if unit in UNITS else None
+
+
 def value_in_si(value: object, target: str) -> object:
-    """A value for a target: numbers and plain strings as they are, quantity strings in SI."""
+    """A value for a target: numbers and plain strings as they are, quantity strings in SI (for a
+    unit parameter a :class:`~upset.scenario.Quantity`, checked against the FMU's unit at run time)."""
     if isinstance(value, str) and is_quantity_like(value):
-        dimension = dimension_of(Target.parse(target))
+        parsed = Target.parse(target)
+        dimension = dimension_of(parsed)
         number, got = parse_quantity(value, dimension)
         if dimension is not None and got != dimension:
             raise ValueError(f"{target}: '{value}' is a {got}, expected a {dimension}")
-        return number
+        return Quantity(number, value, got) if parsed.section == "parameter" else number
     return value

@@ -41,13 +41,14 @@ from upset.scenario import (
     ScenarioIssue,
     _lookup_line,
     field_lines,
+    file_name_problem,
     is_quantity_like,
     load_scenario,
     nearest,
     parse_quantity,
     suggest_unit,
 )
-from upset.targets import Target, dimension_of
+from upset.targets import Target, dimension_of, unit_dimension
 
 DISTRIBUTIONS = ("uniform", "normal", "choice")
 #: keys of each distribution table (``unit`` converts plain numbers; ``integer`` rounds the draw)
@@ -205,6 +206,7 @@ class _Check:
     def __init__(self, path: Path, lines: dict[str, int]) -> None:
         self.path, self.lines = path, lines
         self.issues: list[ScenarioIssue] = []
+        self.targets: _Targets | None = None  # the base scenario's parameters, once known
 
     def add(self, field_path: str, message: str, suggestion: str | None = None) -> None:
         self.issues.append(ScenarioIssue(str(self.path), _lookup_line(self.lines, field_path), field_path,
@@ -294,6 +296,13 @@ def _value(check: _Check, raw: object, target: Target, path: str, unit_factor: f
         wanted = dimension_of(target)
         if wanted is not None and got != wanted:
             check.add(path, f"'{raw}' is a {got}, expected a {wanted} for {target.name}")
+            return None
+        variable = check.targets.variable(target.component, target.variable) if (
+            check.targets is not None and target.section == "parameter") else None
+        declared = unit_dimension(variable.unit) if variable is not None else None
+        if declared is not None and declared != got:
+            check.add(path, f"'{raw}' is a {got}, but the FMU of '{target.component}' declares "
+                      f"{target.variable} in '{variable.unit}' (a {declared})")
             return None
         return value
     check.add(path, f"expected a number, a 'value unit' string, a string or a boolean, got "
@@ -501,8 +510,9 @@ def load_campaign(path: Path | str) -> Campaign:
         raise CampaignError(check.issues)
     check.unknown(head, CAMPAIGN_KEYS, "campaign")
     name = head.get("name")
-    if not isinstance(name, str) or not name.strip() or any(c in name for c in "/\\"):
-        check.add("campaign.name", f"expected a non-empty name without slashes, got {name!r}")
+    if not isinstance(name, str) or file_name_problem(name):
+        problem = file_name_problem(name) if isinstance(name, str) else f"expected a string, got {name!r}"
+        check.add("campaign.name", f"{problem} (it names the output folder)")
     description = head.get("description", "")
     if not isinstance(description, str):
         check.add("campaign.description", f"expected a string, got {description!r}")
@@ -553,6 +563,7 @@ def load_campaign(path: Path | str) -> Campaign:
     if scenario is None:
         raise CampaignError(check.issues)
     targets = _Targets(scenario)
+    check.targets = targets
     grid = _grid(check, data, targets)
     random = _random(check, data, targets, grid)
     if check.issues:
