@@ -32,7 +32,14 @@ from master.ssp import SspError, read_ssd, read_ssp
 from upset.build import BuildError, build_all
 from upset.paths import DEFAULT_BUILD_DIR, OUT_ROOT
 from upset.scenario import ScenarioError, load_scenario
-from upset.scenario_run import CampaignTrimError, apply_values, run_scenario
+from upset.scenario_run import (
+    CampaignTrimError,
+    DiskFullError,
+    ParameterUnitError,
+    RunFailedError,
+    apply_values,
+    run_scenario,
+)
 from upset.system_file import DEFAULT_SSD, DEFAULT_TOML, write_default_ssd, write_system_ssp
 from upset.targets import value_in_si
 from upset.trim import TrimError
@@ -320,7 +327,8 @@ def main(argv: list[str] | None = None) -> int:
     args = make_parser().parse_args(argv)
     expected: tuple[type[BaseException], ...] = (SystemCheckError, InterfaceError, AlgebraicLoopError,
                                                  RunError, SetupError, SspError, ScenarioError,
-                                                 BuildError, TrimError, CampaignTrimError, ReplayError)
+                                                 BuildError, TrimError, CampaignTrimError, ReplayError,
+                                                 RunFailedError, DiskFullError, ParameterUnitError)
     try:
         return args.func(args)
     except expected as exc:

@@ -10,8 +10,10 @@ with the scenario's time tables, events, stops and logged inputs.
 from __future__ import annotations
 
 import copy
+import errno
 import hashlib
 import json
+import os
 from dataclasses import replace
 from pathlib import Path
 
@@ -225,6 +227,42 @@ def prepared_simulation(scenario, reuse: str = "reset", use: tuple = ()):
                                    scenario.events, scenario.log_inputs, seed, use, scenario.stops)
 
 
+class RunFailedError(RuntimeError):
+    """A run failed; its partial log is kept beside the previous complete one (named in the message)."""
+
+
+class DiskFullError(RuntimeError):
+    """No space was left for the run log (the message names the file)."""
+
+
+def partial_path(log_path: Path) -> Path:
+    """``<name>.mcap.partial``: where a run logs until it completes."""
+    return log_path.with_name(log_path.name + ".partial")
+
+
+def run_logged(simulation, duration: float, log_path: Path, meta: dict[str, str], progress):
+    """Run into ``<log>.partial`` and rename it to ``log_path`` once complete, so that a failed run
+    never replaces an earlier complete log; a failed run's partial log stays for diagnosis."""
+    partial = partial_path(log_path)
+    log_path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        result = simulation.run(duration, partial, meta, record=False, progress=progress)
+    except KeyboardInterrupt:
+        raise
+    except OSError as exc:
+        if exc.errno != errno.ENOSPC:
+            raise
+        raise DiskFullError(f"no space left on the device for the run log {partial} (kept as far as it "
+                            f"got; the previous log {log_path}, if any, is unchanged)") from None
+    except Exception as exc:
+        if not partial.exists():
+            raise
+        raise RunFailedError(f"{type(exc).__name__}: {exc} (the partial log of the failed run is kept at "
+                             f"{partial}; the previous log {log_path}, if any, is unchanged)") from exc
+    os.replace(partial, log_path)
+    return result
+
+
 def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = None,
                  reuse: str = "reset", trim: bool = True, trim_ignores: tuple[str, ...] = (),
                  trim_dir: str | Path | None = None, use: tuple = (), progress=None) -> dict:
@@ -243,7 +281,7 @@ def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = Non
     if trimmed is not None:
         meta["trim"] = json.dumps(trimmed, sort_keys=True)  # the same bytes from the memo or the cache
     meta.update(metadata or {})
-    result = simulation.run(scenario.duration, Path(log_path), meta, record=False, progress=progress)
+    result = run_logged(simulation, scenario.duration, Path(log_path), meta, progress)
     return {"wall_time": result.wall_time, "steps": result.steps, "stopped": result.stopped,
             "reused_fmus": len(simulation.reused), "fresh_fmus": simulation.fresh,
             "simulation": type(simulation).__name__, "trim": trimmed}

@@ -167,7 +167,7 @@ def execute_run(request: RunRequest, app) -> dict[str, object]:
         raise KeyboardInterrupt(f"campaign interrupted during run {request.run_id}")
     metrics: dict[str, object] = dict.fromkeys(app.metric_names)
     metrics_error = None
-    if Path(request.log_path).exists():
+    if error is None and Path(request.log_path).exists():  # a failed run's log may be an earlier one
         try:
             metrics.update(app.metrics(request.log_path))
         except Exception as exc:  # noqa: BLE001 - e.g. a run that failed before its first step
