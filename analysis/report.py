@@ -31,9 +31,11 @@ import hashlib
 import html
 import json
 import math
+import os
 import sys
 import tempfile
 import traceback
+import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -53,7 +55,7 @@ from analysis.mda_figures import (
 )
 from analysis.qlc import opposing_fraction
 from analysis.recovery import RecoveryCriteria
-from master.logging import export_csv, export_parquet, read_log, read_metadata
+from master.logging import LogDamageWarning, LogError, export_csv, export_parquet, read_log, read_metadata
 
 #: Section ids of the run report, in page order (tests check every one is present).
 RUN_SECTIONS = ("summary", "scenario", "provenance", "time-histories", "qlc", "motion-cueing")
@@ -397,6 +399,19 @@ def _motion_section(flight: Flight, metadata: Mapping[str, str], title: str, fig
     return "\n".join(parts)
 
 
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to a temporary file beside ``path``, then rename it: a failed write never
+    replaces an earlier complete file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
 def write_run_report(log_path: Path | str, out_path: Path | str, *, figure_dir: Path | str | None = None,
                      mda: str = "auto", strict: bool = False) -> Path:
     """Write the self-contained HTML report of one run log (MCAP) to ``out_path``; returns it.
@@ -433,9 +448,10 @@ def write_run_report(log_path: Path | str, out_path: Path | str, *, figure_dir: 
         sections = [_guarded(_Section(sid, heading), strict, build)
                     for sid, (heading, build) in builders.items()]
         page = _page(f"Run report: {title}", [(s.sid, s.heading, s.body) for s in sections],
-                     subtitle=f"Log {log_path.name}, status {metadata.get('status', '?')}.")
-    out_path.parent.mkdir(parents=True, exist_ok=True)
-    out_path.write_text(page, encoding="utf-8")
+                     subtitle=f"Log {log_path.name}, status {metadata.get('status', '?')}"
+                     + (f"; the log is {metadata['damage']}: what precedes the damage is shown." if
+                        metadata.get("damage") else "."))
+    write_text_atomic(out_path, page)
     return out_path
 
 
@@ -558,7 +574,7 @@ def write_campaign_report(results_parquet: Path | str, out_path: Path | str,
     page = _page(f"Campaign report: {results.parent.name}", sections,
                  subtitle=f"{len(frame)} runs from {results.name}.")
     out_path.parent.mkdir(parents=True, exist_ok=True)
-    out_path.write_text(page, encoding="utf-8")
+    write_text_atomic(out_path, page)
     return out_path
 
 
@@ -623,6 +639,19 @@ def report_main(argv: Sequence[str] | None = None) -> int:
     """``upset report``: returns 0 on success, 1 with a message on stderr when the input is wrong."""
     args = make_report_parser().parse_args(argv)
     target: Path = args.target
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", LogDamageWarning)
+        code = _report(args, target)
+    for warning in caught:
+        if issubclass(warning.category, LogDamageWarning):
+            print(f"upset report: warning: {warning.message}; the report and exports hold what was "
+                  "salvaged", file=sys.stderr)
+            break
+    return code
+
+
+def _report(args, target: Path) -> int:
+    """``upset report`` once the arguments are parsed."""
     try:
         if target.is_dir() or target.suffix.lower() == ".parquet":
             results = find_results_table(target) if target.is_dir() else target
@@ -634,7 +663,7 @@ def report_main(argv: Sequence[str] | None = None) -> int:
             out = args.out or target.with_suffix(".html")
             written = [write_run_report(target, out, figure_dir=args.figures, mda=args.mda)]
             written += export_run(target, args.csv, args.parquet)
-    except (ReportError, OSError, ValueError) as exc:
+    except (ReportError, LogError, OSError, ValueError) as exc:
         print(f"upset report: {exc}", file=sys.stderr)
         return 1
     for path in written:

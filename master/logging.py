@@ -81,6 +81,10 @@ try:
 except ImportError:  # pragma: no cover
     lz4_frame = None
 
+#: what the MCAP reader raises on a file cut short or damaged (CRC, framing, a decompressor's error)
+_READ_ERRORS: tuple[type[BaseException], ...] = (McapError, EOFError, ValueError, struct.error, zlib.error,
+                                                 RuntimeError, *(() if zstandard is None else
+                                                                 (zstandard.ZstdError,)))
 RUN_METADATA_NAME = "run"
 SUMMARY_METADATA_NAME = "summary"
 TIME_FIELD = "time"
@@ -95,7 +99,12 @@ _TYPE_NAME_BAD = re.compile(r"[^A-Za-z0-9_]")
 
 
 class LogError(RuntimeError):
-    """Misuse of a run log (unknown channel, wrong value count, write after close)."""
+    """Misuse of a run log (unknown channel, wrong value count, write after close), or a file that
+    is not an MCAP log."""
+
+
+class LogDamageWarning(UserWarning):
+    """A run log is damaged (not merely cut short): what precedes the damage is read."""
 
 
 def _package_versions() -> dict[str, str]:
@@ -494,13 +503,22 @@ class _LogContents:
         self.messages: dict[int, list[Message]] = {}
         self.metadata: dict[str, dict[str, str]] = {}
         self.complete = False
+        self.damage: str | None = None  # where the file is damaged (None: it is not)
 
 
 def _scan(path: Path | str) -> _LogContents:
-    """Read every record; a file cut short (hard kill) yields everything before the cut."""
+    """Read every record; a file cut short (hard kill) yields everything before the cut, a damaged
+    one (a corrupt chunk) everything before the damage, with a :class:`LogDamageWarning` saying where."""
+    import warnings
+
     contents = _LogContents()
     data = Path(path).read_bytes()
-    reader = StreamReader(io.BytesIO(data), validate_crcs=True)
+    if not data.startswith(_MCAP_MAGIC):
+        raise LogError(f"{path} is not an MCAP run log (it does not start with the MCAP magic bytes"
+                       f"{'; the file is empty' if not data else ''})")
+    stream = io.BytesIO(data)
+    reader = StreamReader(stream, validate_crcs=True)
+    record_start = 0
     try:
         for record in reader.records:
             if isinstance(record, Message):
@@ -511,10 +529,15 @@ def _scan(path: Path | str) -> _LogContents:
                 contents.schemas.setdefault(record.id, record)
             elif isinstance(record, Metadata):
                 contents.metadata[record.name] = dict(record.metadata)
+            record_start = stream.tell()
         contents.complete = True
-    except (McapError, EOFError, ValueError, struct.error, zlib.error) as exc:
+    except _READ_ERRORS as exc:  # keep what was read before the cut or the damage
         if not _is_truncation(exc, data):
-            raise
+            count = sum(len(m) for m in contents.messages.values())
+            contents.damage = (f"damaged in the record at byte {record_start} of {len(data)} "
+                               f"({type(exc).__name__}: {exc})")
+            warnings.warn(f"run log {path} is {contents.damage}; read the {count} messages before it",
+                          LogDamageWarning, stacklevel=3)
     return contents
 
 
@@ -567,6 +590,8 @@ def read_metadata(path: Path | str) -> dict[str, str]:
         result["status"] = "incomplete"
     else:
         result.update(summary)
+    if contents.damage is not None:
+        result["damage"] = contents.damage
     return result
 
 
@@ -603,5 +628,6 @@ def describe(path: Path | str) -> dict[str, Any]:
     contents = _scan(path)
     return {
         "complete": contents.complete,
+        "damage": contents.damage,
         "channels": {c.topic: len(contents.messages.get(i, [])) for i, c in contents.channels.items()},
     }
