@@ -246,13 +246,15 @@ def test_nan_values_are_logged_not_hidden(tmp_path):
     assert np.isnan(read_log(path)["aero"]["CL"].iloc[0])
 
 
-def test_corrupt_complete_file_is_an_error(tmp_path):
+def test_corrupt_complete_file_is_never_silent(tmp_path):
+    from master.logging import LogDamageWarning
+
     path = tmp_path / "run.mcap"
     _write_run(path)
     data = bytearray(path.read_bytes())
     data[40:48] = b"\xff" * 8  # inside the header/first records, file still ends with the magic
     path.write_bytes(bytes(data))
-    with pytest.raises(Exception):  # noqa: B017 - any mcap read error, but never silent
+    with pytest.warns(LogDamageWarning, match="damaged in the record at byte"):
         read_log(path)
 
 
