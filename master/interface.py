@@ -87,6 +87,9 @@ def _read_interface_cached(path: Path, _mtime: int) -> FmuInterface:
         md = read_model_description(str(path), validate=False)
     except Exception as exc:  # fmpy raises assorted exceptions on bad archives
         raise InterfaceError(f"FMU {path}: cannot read modelDescription.xml: {exc}") from exc
+    if not str(md.fmiVersion).startswith("2."):
+        raise InterfaceError(f"FMU {path} is an FMI {md.fmiVersion} FMU; this master runs FMI 2.0 "
+                             "co-simulation FMUs only")
     if md.coSimulation is None:
         raise InterfaceError(f"FMU {path} does not support co-simulation")
     variables = {

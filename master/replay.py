@@ -61,7 +61,8 @@ def replay(log_path: Path | str, component: str, out_path: Path | str, *, system
     metadata, tables = read_metadata(log_path), read_log(log_path)
     if system is None:
         if not metadata.get("system_file"):
-            raise ReplayError(f"{log_path}: no 'system_file' in the metadata; give the system")
+            raise ReplayError(f"{log_path}: no 'system_file' in the metadata; give the system it ran on "
+                              "(the 'system' argument)")
         system = read_ssd(metadata["system_file"])
     if component not in system.components:
         raise ReplayError(f"{log_path}: component '{component}' not in system '{system.name}' "

@@ -121,9 +121,38 @@ def _prebuild(unit: UnitSource, data_dir: Path | None, build_dir: Path) -> list[
     try:
         spec.loader.exec_module(module)
         return [Path(p) for p in module.prebuild(data_dir, build_dir)]
+    except Exception as exc:  # the unit's importers raise whatever their parsers raise: name the file
+        source = _data_file_of(exc, data_dir)
+        where = f"source data file {source}" if source else f"its source data in {data_dir}"
+        raise BuildError(f"unit '{unit.name}': cannot import {where}: {type(exc).__name__}: {exc}") from None
     finally:
         sys.path.remove(str(unit.folder))
         sys.path.remove(str(COMMON_PACKAGE.parent))
+
+
+def _data_file_of(exc: BaseException, data_dir: Path | None) -> Path | None:
+    """The source data file an import failed on: the exception's own file name, else the innermost
+    frame's local variable naming a file (existing or missing) under ``data_dir``."""
+    filename = getattr(exc, "filename", None)
+    if filename:
+        return Path(filename)
+    if data_dir is None:
+        return None
+    root = Path(data_dir).resolve()
+    tb, frames = exc.__traceback__, []
+    while tb is not None:
+        frames.append(tb.tb_frame)
+        tb = tb.tb_next
+    for frame in reversed(frames):
+        for value in frame.f_locals.values():
+            if isinstance(value, str | Path) and len(str(value)) < 4096:
+                path = Path(value)
+                try:
+                    if path.is_absolute() and not path.is_dir() and path.resolve().is_relative_to(root):
+                        return path
+                except (OSError, ValueError):
+                    continue
+    return None
 
 
 def fmu_path(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR) -> Path:

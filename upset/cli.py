@@ -25,6 +25,7 @@ from pathlib import Path
 
 from master.checks import SystemCheckError, check_system
 from master.interface import InterfaceError, read_interface
+from master.logging import LogError
 from master.ordering import AlgebraicLoopError, schedule
 from master.replay import ReplayError, replay
 from master.runner import RunError, SetupError, Swap, apply_swaps, progress_printer, run_system
@@ -160,7 +161,16 @@ def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:
 def _cmd_replay(args) -> int:
     """Run one component alone over an earlier run's log (e.g. the MDA over a recorded flight)."""
     out = args.out or args.log.with_name(f"{args.log.stem}_replay_{args.component}.mcap")
-    result = replay(args.log, args.component, out, use=tuple(parse_swaps(args.use, args.map)))
+    system = None
+    if args.system is not None:
+        system = read_ssp(args.system) if args.system.suffix == ".ssp" else read_ssd(args.system)
+    try:
+        result = replay(args.log, args.component, out, system=system,
+                        use=tuple(parse_swaps(args.use, args.map)))
+    except ReplayError as exc:
+        if "'system' argument" in str(exc):
+            raise ReplayError(str(exc).replace("the 'system' argument", "--system FILE.ssd")) from None
+        raise
     print(f"log     {out}  ({result.steps} steps in {result.wall_time:.1f} s)")
     return 0
 
@@ -299,6 +309,8 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("log", type=Path, help="the run log (.mcap) whose recorded signals drive the unit")
     p.add_argument("--component", required=True, help="the component to replay (e.g. mda)")
     p.add_argument("--out", type=Path, help="output log (default <log>_replay_<component>.mcap)")
+    p.add_argument("--system", type=Path, metavar="FILE.ssd",
+                   help="the system the run flew (default: the log's 'system_file' metadata)")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_replay)
     p = sub.add_parser("sim", help="run any system (.ssd/.ssp) for a time, logging every output")
@@ -328,7 +340,8 @@ def main(argv: list[str] | None = None) -> int:
     expected: tuple[type[BaseException], ...] = (SystemCheckError, InterfaceError, AlgebraicLoopError,
                                                  RunError, SetupError, SspError, ScenarioError,
                                                  BuildError, TrimError, CampaignTrimError, ReplayError,
-                                                 RunFailedError, DiskFullError, ParameterUnitError)
+                                                 RunFailedError, DiskFullError, ParameterUnitError,
+                                                 LogError)
     try:
         return args.func(args)
     except expected as exc:

@@ -194,10 +194,18 @@ def trim(simulation: Simulation, request: TrimRequest, mapping: TrimMapping | No
     upper = np.array([ALPHA_BOUNDS[1], control_bounds[1], THROTTLE_BOUNDS[1]])
     guess = np.array(initial_guess if initial_guess is not None else (4 * DEG, -2 * DEG, 0.5))
     guess = np.clip(guess, lower + 1e-6, upper - 1e-6)
-    with _instances_kept(simulation):
-        solution = least_squares(problem.residual, guess, bounds=(lower, upper), x_scale=[0.05, 0.05, 0.3],
-                                 diff_step=1e-4, xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=60)
-        residual = problem.residual(solution.x)
+    try:
+        with _instances_kept(simulation):
+            solution = least_squares(problem.residual, guess, bounds=(lower, upper),
+                                     x_scale=[0.05, 0.05, 0.3], diff_step=1e-4, xtol=1e-12, ftol=1e-12,
+                                     gtol=1e-12, max_nfev=60)
+            residual = problem.residual(solution.x)
+    except Exception as exc:
+        key = _initial_key_refused(exc, mapping)
+        if key is None:
+            raise
+        raise TrimError(f"initial.{key} = {getattr(request, key)!r} (SI) cannot be trimmed for: a unit "
+                        f"refuses the value the trim sets from it ({exc})") from exc
     if np.max(np.abs(residual)) > TRIM_TOLERANCE:
         raise TrimError(_why_not(request, solution.x, residual, lower, upper))
     alpha, control, throttle = (float(v) for v in solution.x)
@@ -222,6 +230,22 @@ def _instances_kept(simulation: Simulation) -> Iterator[None]:
             yield
         finally:
             simulation.instance_pool = None
+
+
+def _initial_key_refused(exc: BaseException, mapping: TrimMapping) -> str | None:
+    """The ``[initial]`` key whose value a unit refused, when ``exc`` names a parameter the trim
+    sets from the request (the airspeed also sets the pilot's reference airspeed)."""
+    sources = {"altitude": "altitude", "airspeed": "airspeed", "reference_airspeed": "airspeed",
+               "heading": "heading", "north": "north", "east": "east", "mass": "mass", "cg": "cg_frac_mac",
+               "flaps": "flaps", "gear": "gear"}
+    text = str(exc)
+    for field_name, key in sources.items():
+        targets = getattr(mapping, field_name)
+        for target in (targets,) if isinstance(targets, str) else targets:
+            component, _, variable = target.partition(".")
+            if f"'{component}'" in text and f"'{variable}'" in text:
+                return key
+    return None
 
 
 def _why_not(request: TrimRequest, x: np.ndarray, residual: np.ndarray, lower, upper) -> str:
