@@ -188,9 +188,13 @@ def _cmd_campaign(args) -> int:
                 print(f"{plan.run_id}  seed={plan.seed}  {json.dumps(plan.values)}")
             print(f"{campaign.run_count} runs")
             return 0
+        from master.campaign.backends import tls_security
+
+        security = tls_security(args.tls_ca, args.tls_cert, args.tls_key)
         result = run_campaign(campaign, args.out, workers=args.workers, cluster=args.cluster,
                               scheduler=args.scheduler, retry_failed=args.retry_failed,
-                              restart=args.restart, reuse=args.reuse, progress=not args.quiet)
+                              restart=args.restart, reuse=args.reuse, progress=not args.quiet,
+                              security=security)
     except (CampaignError, CampaignStateError, ScenarioError, ValueError) as exc:
         print(f"upset campaign: {exc}", file=sys.stderr)
         return 1
@@ -253,6 +257,9 @@ def add_campaign_arguments(parser: argparse.ArgumentParser) -> None:
                        help="local process pool of N workers (default: one per core; 0 = in this process)")
     where.add_argument("--cluster", metavar="local:N", help="start a Dask LocalCluster of N worker processes")
     where.add_argument("--scheduler", metavar="ADDRESS", help="join a running Dask scheduler")
+    parser.add_argument("--tls-ca", metavar="FILE", help="TLS: the CA certificate of the Dask scheduler")
+    parser.add_argument("--tls-cert", metavar="FILE", help="TLS: this client's certificate")
+    parser.add_argument("--tls-key", metavar="FILE", help="TLS: this client's private key")
     parser.add_argument("--out", type=Path, help="output folder (default out/campaigns/<name>)")
     parser.add_argument("--retry-failed", action="store_true", help="run the failed runs again")
     parser.add_argument("--restart", action="store_true", help="discard earlier results in the folder")

@@ -201,12 +201,42 @@ class LocalPoolBackend:
             self.pool = None
 
 
+class BackendError(ValueError):
+    """A backend cannot be set up (scheduler unreachable, TLS configuration missing or unreadable)."""
+
+
+#: how long joining a running Dask scheduler may take before it is an error [s]
+SCHEDULER_TIMEOUT = 20.0
+
+
+def tls_security(ca_file: str | None, cert_file: str | None, key_file: str | None):
+    """A ``distributed.security.Security`` requiring TLS with this CA and client certificate and key
+    (None when none is given); every file must exist."""
+    given = {"--tls-ca": ca_file, "--tls-cert": cert_file, "--tls-key": key_file}
+    if not any(given.values()):
+        return None
+    missing = [option for option, value in given.items() if not value]
+    if missing:
+        raise BackendError(f"TLS needs --tls-ca, --tls-cert and --tls-key; missing {', '.join(missing)}")
+    for option, value in given.items():
+        if not os.path.isfile(str(value)):
+            raise BackendError(f"{option} {value}: no such file")
+    from distributed.security import Security
+
+    return Security(tls_ca_file=ca_file, tls_client_cert=cert_file, tls_client_key=key_file,
+                    require_encryption=True)
+
+
 class DaskBackend:
-    """A Dask distributed client: a new ``LocalCluster`` (``local_workers``) or a running scheduler."""
+    """A Dask distributed client: a new ``LocalCluster`` (``local_workers``) or a running scheduler
+    (``scheduler``, joined within ``timeout`` seconds; ``security``: a ``distributed`` Security, which
+    a ``tls://`` address needs). The scheduler authenticates nobody unless it requires TLS client
+    certificates: whoever reaches it can run code on its workers."""
 
     name = "dask"
 
-    def __init__(self, local_workers: int | None = None, scheduler: str | None = None) -> None:
+    def __init__(self, local_workers: int | None = None, scheduler: str | None = None, security=None,
+                 timeout: float = SCHEDULER_TIMEOUT) -> None:
         try:
             from distributed import Client, LocalCluster
         except ImportError as exc:  # pragma: no cover - dask is an optional dependency
@@ -214,7 +244,7 @@ class DaskBackend:
                                "'dask[distributed]')") from exc
         self.cluster = None
         if scheduler:
-            self.client = Client(scheduler)
+            self.client = _connect(Client, scheduler, security, timeout)
         else:
             self.cluster = LocalCluster(n_workers=local_workers or os.cpu_count() or 1, threads_per_worker=1,
                                         processes=True, dashboard_address=None, silence_logs=40)
@@ -254,6 +284,19 @@ class DaskBackend:
             self.cluster.close()
 
 
+def _connect(client_class, address: str, security, timeout: float):
+    """A Client of the scheduler at ``address``, or a BackendError saying why not."""
+    if address.startswith("tls://") and security is None:
+        raise BackendError(f"--scheduler {address}: a tls:// scheduler needs a TLS configuration: give "
+                           "--tls-ca (the CA certificate), --tls-cert and --tls-key (this client's "
+                           "certificate and key)")
+    try:
+        return client_class(address, security=security, timeout=timeout)
+    except (OSError, TimeoutError) as exc:
+        raise BackendError(f"cannot reach the Dask scheduler at {address} within {timeout:g} s "
+                           f"({type(exc).__name__}: {exc})") from None
+
+
 def parse_cluster(text: str) -> int:
     """``local:N`` -> N (>= 1)."""
     kind, _, count = text.partition(":")
@@ -263,12 +306,14 @@ def parse_cluster(text: str) -> int:
     return int(count)
 
 
-def make_backend(workers: int | None = None, cluster: str | None = None, scheduler: str | None = None):
-    """The backend for the command-line choices (default: a local pool of one worker per core)."""
+def make_backend(workers: int | None = None, cluster: str | None = None, scheduler: str | None = None,
+                 security=None, timeout: float = SCHEDULER_TIMEOUT):
+    """The backend for the command-line choices (default: a local pool of one worker per core);
+    ``security`` and ``timeout`` apply to joining a ``scheduler``."""
     if cluster and scheduler:
         raise ValueError("give --cluster or --scheduler, not both")
     if scheduler:
-        return DaskBackend(scheduler=scheduler)
+        return DaskBackend(scheduler=scheduler, security=security, timeout=timeout)
     if cluster:
         return DaskBackend(local_workers=parse_cluster(cluster))
     if workers == 0:

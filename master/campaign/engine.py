@@ -242,7 +242,7 @@ def run_campaign(campaign: Campaign, app: CampaignApp, out_dir: Path | str, *,
                  workers: int | None = None, cluster: str | None = None, scheduler: str | None = None,
                  backend=None, retry_failed: bool = False, restart: bool = False, reuse: str = "reset",
                  progress: bool = True, figures: bool = True,
-                 request_extra: dict | None = None) -> CampaignResult:
+                 request_extra: dict | None = None, security=None) -> CampaignResult:
     """Run (or resume) a campaign; returns the results table and where everything was written.
 
     * ``workers`` / ``cluster`` / ``scheduler``: the backend (see
@@ -251,6 +251,7 @@ def run_campaign(campaign: Campaign, app: CampaignApp, out_dir: Path | str, *,
       ``restart`` discards every earlier result.
     * ``reuse``: ``reset`` keeps each worker's FMU instances between runs, ``reinstantiate`` not.
     * ``request_extra``: set into every request's ``extra`` (for injected run functions).
+    * ``security``: the ``distributed`` Security used to join ``scheduler`` (TLS).
     """
     out_dir = Path(out_dir)
     plans = campaign.plan()
@@ -263,12 +264,13 @@ def run_campaign(campaign: Campaign, app: CampaignApp, out_dir: Path | str, *,
     with lock, interrupts_watched():
         return _run_locked(campaign, app, out_dir, plans, workers=workers, cluster=cluster,
                            scheduler=scheduler, backend=backend, retry_failed=retry_failed, restart=restart,
-                           reuse=reuse, progress=progress, figures=figures, request_extra=request_extra)
+                           reuse=reuse, progress=progress, figures=figures, request_extra=request_extra,
+                           security=security)
 
 
 def _run_locked(campaign: Campaign, app: CampaignApp, out_dir: Path, plans: list[RunPlan], *, workers,
                 cluster, scheduler, backend, retry_failed: bool, restart: bool, reuse: str, progress: bool,
-                figures: bool, request_extra: dict | None) -> CampaignResult:
+                figures: bool, request_extra: dict | None, security=None) -> CampaignResult:
     """:func:`run_campaign` once the output folder is locked."""
     instance = prepare_out_dir(campaign, plans, out_dir, restart)
     foreign: list[str] = []
@@ -286,7 +288,7 @@ def _run_locked(campaign: Campaign, app: CampaignApp, out_dir: Path, plans: list
     try:
         try:
             if requests:
-                backend = backend or make_backend(workers, cluster, scheduler)
+                backend = backend or make_backend(workers, cluster, scheduler, security)
                 bar = Progress(len(plans), len(kept), sum(r.get("status") == STATUS_FAILED for r in kept),
                                backend.workers, enabled=progress)
                 if progress:
