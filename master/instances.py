@@ -15,8 +15,9 @@ A unit that failed is neither parked nor, for pythonfmu FMUs, freed (see :func:`
 
 from __future__ import annotations
 
-import atexit
 import contextlib
+import hashlib
+import os
 import shutil
 import tempfile
 from collections import deque
@@ -28,7 +29,8 @@ from master.interface import FmuInterface
 LOG_SINKS: dict[str, dict[str, deque]] = {}
 _CALLBACKS: list = []
 _EXTRACTED: dict[tuple[Path, int, int], str] = {}
-_EXTRACT_ROOT: list[Path] = []
+#: environment variable naming the folder of extracted FMUs (default: the user's cache folder)
+FMU_CACHE_ENV = "FMI_MASTER_FMU_CACHE"
 
 
 def fmu_callbacks():
@@ -61,18 +63,48 @@ def fmu_callbacks():
     return callbacks
 
 
+def fmu_cache_root() -> Path:
+    """Where extracted FMUs are kept: ``$FMI_MASTER_FMU_CACHE``, else
+    ``$XDG_CACHE_HOME/fmi-master/fmus`` (default ``~/.cache/fmi-master/fmus``)."""
+    if os.environ.get(FMU_CACHE_ENV):
+        return Path(os.environ[FMU_CACHE_ENV])
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return base / "fmi-master" / "fmus"
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as stream:
+        for block in iter(lambda: stream.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
 def extract_once(fmu: Path) -> str:
-    """Extract an FMU once per process (per path, size and modification time); removed at exit."""
+    """The extracted folder of an FMU, shared by every process of the user: one folder per FMU
+    content (sha256) in :func:`fmu_cache_root`, extracted into a temporary folder beside it and
+    renamed into place when complete, so a crash leaves no half-extracted FMU and no temporary
+    folder behind to clean up; memoised per process (per path, size and modification time)."""
     from fmpy import extract
 
     stat = fmu.stat()
     key = (fmu, stat.st_size, stat.st_mtime_ns)
     if key not in _EXTRACTED:
-        if not _EXTRACT_ROOT:
-            _EXTRACT_ROOT.append(Path(tempfile.mkdtemp(prefix="upset_fmus_")))
-            atexit.register(shutil.rmtree, _EXTRACT_ROOT[0], True)
-        target = _EXTRACT_ROOT[0] / f"{len(_EXTRACTED)}_{fmu.stem}"
-        _EXTRACTED[key] = extract(str(fmu), unzipdir=str(target))
+        root = fmu_cache_root()
+        target = root / f"{_sha256(fmu)[:32]}_{fmu.stem}"
+        if not target.is_dir():
+            root.mkdir(parents=True, exist_ok=True)
+            scratch = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=root))
+            try:
+                extract(str(fmu), unzipdir=str(scratch / "fmu"))
+                try:
+                    os.rename(scratch / "fmu", target)
+                except OSError:  # another process renamed its copy first: use that one
+                    if not target.is_dir():
+                        raise
+            finally:
+                shutil.rmtree(scratch, ignore_errors=True)
+        _EXTRACTED[key] = str(target)
     return _EXTRACTED[key]
 
 

@@ -2,8 +2,8 @@
 
 Columns, in order: ``run_id``, ``index``, ``grid_index``, ``sample``, ``seed``, one column per varied
 target (named like the target), the application's metric columns, its extra columns, then
-``status`` (ok | failed | interrupted | pending), ``error``, ``log_path`` and ``wall_time`` (s, the only column
-that depends on the machine).
+``status`` (ok | failed | interrupted | pending), ``error``, ``log_path`` and ``wall_time`` (s, the
+only column that depends on the machine).
 """
 
 from __future__ import annotations

@@ -31,8 +31,7 @@ def exit_without_teardown() -> None:
 
     Nothing in a worker needs the teardown: each run closes its log and writes its result file
     before it returns. Registered when the worker starts, this handler runs after those
-    registered later (``atexit`` runs last-in, first-out), such as the runner's removal of the
-    extracted FMUs.
+    registered later (``atexit`` runs last-in, first-out).
     """
     def leave() -> None:
         logging.shutdown()
