@@ -223,3 +223,45 @@ def check_system(system: System, fmus: dict[str, FmuInterface],
     if problems:
         raise SystemCheckError(problems)
     return report
+
+
+def unconnected_inputs(system: System, fmus: dict[str, FmuInterface]) -> list[str]:
+    """Every input of a component that no connection drives and no binding sets: it keeps its start
+    value for the whole run (a time table or event of a run may still drive it)."""
+    driven = {(c.end_element, c.end_connector) for c in system.connections}
+    found = []
+    for name, component in system.components.items():
+        fmu = fmus.get(name)
+        if fmu is None:
+            continue
+        bound = set(component.parameter_values())
+        for variable in fmu.variables.values():
+            if variable.causality == "input" and (name, variable.name) not in driven \
+                    and variable.name not in bound:
+                start = f" (start {variable.start})" if variable.start is not None else ""
+                found.append(f"component '{name}': input '{variable.name}' is not connected; it keeps its "
+                             f"start value{start}")
+    return found
+
+
+def missing_binaries(fmus: dict[str, FmuInterface]) -> list[str]:
+    """Every FMU without a co-simulation binary for this platform (it cannot be instantiated here)."""
+    import zipfile
+
+    from fmpy import platform, sharedLibraryExtension
+
+    found = []
+    for name, fmu in fmus.items():
+        library = f"binaries/{platform}/{fmu.model_identifier}{sharedLibraryExtension}"
+        try:
+            with zipfile.ZipFile(fmu.path) as archive:
+                present = library in archive.namelist()
+                platforms = sorted({n.split("/")[1] for n in archive.namelist()
+                                    if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[1]})
+        except (OSError, zipfile.BadZipFile) as exc:
+            found.append(f"component '{name}': FMU {fmu.path} cannot be opened ({exc})")
+            continue
+        if not present:
+            found.append(f"component '{name}': FMU {fmu.path} has no binary for this platform ({library} "
+                         f"missing; it has: {', '.join(platforms) or 'no binaries'})")
+    return found

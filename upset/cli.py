@@ -23,7 +23,7 @@ import sys
 import tomllib
 from pathlib import Path
 
-from master.checks import SystemCheckError, check_system
+from master.checks import SystemCheckError, check_system, missing_binaries, unconnected_inputs
 from master.interface import InterfaceError, read_interface
 from master.logging import LogError
 from master.ordering import AlgebraicLoopError, schedule
@@ -100,6 +100,12 @@ def _cmd_check(args) -> int:
     system = apply_swaps(read_ssd(args.system), parse_swaps(args.use, args.map))
     fmus = {name: read_interface(system.source_path(name)) for name in system.components}
     report = check_system(system, fmus)
+    no_binary = missing_binaries(fmus)
+    if no_binary:
+        raise SystemCheckError(no_binary)
+    loose = unconnected_inputs(system, fmus)
+    if loose and args.strict_inputs:
+        raise SystemCheckError([f"{problem} (--strict-inputs)" for problem in loose])
     plan = schedule(fmus, system.connections)
     print(f"{system.name}: {len(system.components)} components, {len(system.connections)} connections OK")
     print(f"  state units (outputs first, inputs last): {' '.join(plan.state_units)}")
@@ -108,7 +114,7 @@ def _cmd_check(args) -> int:
         print(f"  one-step delay: {c}")
     for conn, conv in report.conversions.items():
         print(f"  unit conversion on {conn}: x {conv.scale:g} + {conv.offset:g}")
-    for warning in report.warnings:
+    for warning in [*report.warnings, *loose]:
         print(f"  warning: {warning}")
     return 0
 
@@ -296,6 +302,8 @@ def make_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_system)
     p = sub.add_parser("check", help="check a system against its FMUs")
     p.add_argument("system", type=Path)
+    p.add_argument("--strict-inputs", action="store_true",
+                   help="an input left unconnected is an error, not a warning")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_check)
     p = sub.add_parser("run", help="trim and fly a scenario: MCAP log, figures, report, summary")
