@@ -299,6 +299,8 @@ class Simulation:
                                     c.reason) for c in stops]
         #: why the last run ended before its duration (a stop condition), else None
         self.stopped: str | None = None
+        #: checked after every step: a reason text ends the run there as stopped ("<reason> at t = ...")
+        self.should_stop: Callable[[], str | None] | None = None
         self.fmus = {name: read_interface(self.system.source_path(name)) for name in self.system.components}
         self.report: CheckReport = check_system(self.system, self.fmus, self.parameters)
         self._check_run_inputs()
@@ -755,6 +757,9 @@ class Simulation:
             if stops and self._stop_reached(stops, t):
                 if progress is not None:
                     progress(t, t)  # the run ends here: the callback's last call has t == t_end
+                return k
+            if self.should_stop is not None and (reason := self.should_stop()):
+                self.stopped = f"{reason} at t = {t:.3f} s"
                 return k
             if k == steps:
                 break

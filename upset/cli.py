@@ -19,6 +19,7 @@ names to the new FMU's (``old = "new"`` for a single ``--use``, or ``[unit]`` ta
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import tomllib
 from pathlib import Path
@@ -38,6 +39,7 @@ from upset.scenario_run import (
     DiskFullError,
     ParameterUnitError,
     RunFailedError,
+    RunInterruptedError,
     apply_values,
     run_scenario,
 )
@@ -129,8 +131,15 @@ def _cmd_run(args) -> int:
     log_path = out / f"{scenario.name}.mcap"
     print(f"run {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, seed {scenario.seed}",
           file=sys.stderr)
-    info = run_scenario(scenario, log_path, reuse="reinstantiate", trim=not args.no_trim,
-                        use=tuple(parse_swaps(args.use, args.map)), progress=progress_printer())
+    interrupt = _InterruptFlag()
+    try:
+        with interrupt:
+            info = run_scenario(scenario, log_path, reuse="reinstantiate", trim=not args.no_trim,
+                                use=tuple(parse_swaps(args.use, args.map)), progress=progress_printer(),
+                                should_stop=interrupt.reason)
+    except RunInterruptedError as exc:
+        print(f"upset run: {exc}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     if info.get("trim"):
         print("trim    " + ", ".join(f"{k} {v}" for k, v in info["trim"].items()))
     print(f"log     {log_path}  ({info['steps']} steps in {info['wall_time']:.1f} s)")
@@ -139,6 +148,35 @@ def _cmd_run(args) -> int:
     from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
 
     return report_scenario_run(log_path, out, write_report=not args.no_report)
+
+
+#: exit code of a run stopped by SIGINT (128 + SIGINT, as a shell reports it)
+EXIT_INTERRUPTED = 130
+
+
+class _InterruptFlag:
+    """``with`` block in which the first SIGINT asks the run to stop at its next step (the log is
+    closed properly) and a second one aborts with KeyboardInterrupt."""
+
+    def __init__(self) -> None:
+        self.interrupted = False
+        self._previous = None
+
+    def _handle(self, _signum, _frame) -> None:
+        if self.interrupted:
+            raise KeyboardInterrupt
+        self.interrupted = True
+        print("\nupset run: interrupted; stopping at the next step (Ctrl-C again to abort)", file=sys.stderr)
+
+    def reason(self) -> str | None:
+        return "interrupted (SIGINT)" if self.interrupted else None
+
+    def __enter__(self) -> _InterruptFlag:
+        self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        signal.signal(signal.SIGINT, self._previous)
 
 
 def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:

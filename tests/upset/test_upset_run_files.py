@@ -5,8 +5,10 @@ clear error naming the file (``upset run`` on the synthetic system, in a subproc
 from __future__ import annotations
 
 import contextlib
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -63,3 +65,27 @@ def test_a_full_disk_is_one_clear_error_naming_the_file(scenario, tiny_disk):
     assert errors == [f"upset run: no space left on the device for the run log {log}.partial (kept as far "
                       f"as it got; the previous log {log}, if any, is unchanged)"]
     assert log.read_bytes() == complete
+
+
+def test_ctrl_c_stops_upset_run_at_the_next_step_and_keeps_the_closed_log(scenario, tmp_path):
+    from master.logging import read_metadata
+
+    partial = tmp_path / "synthetic_upset.mcap.partial"
+    command = [sys.executable, "-m", "upset.cli", "run", str(scenario), "--out", str(tmp_path), "--no-report",
+               "--duration", "400"]
+    process = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not (partial.exists() and partial.stat().st_size > 50_000):
+            assert time.monotonic() < deadline and process.poll() is None
+            time.sleep(0.1)
+        process.send_signal(signal.SIGINT)
+        _, errors = process.communicate(timeout=60)
+    finally:
+        process.kill()
+    assert process.returncode == 130, errors[-2000:]
+    assert "Traceback" not in errors
+    assert f"the log of the interrupted run is kept at {partial}" in errors
+    metadata = read_metadata(partial)
+    assert metadata["status"] == "stopped" and metadata["stopped"].startswith("interrupted (SIGINT) at t = ")
+    assert not (tmp_path / "synthetic_upset.mcap").exists()
