@@ -242,6 +242,10 @@ def _cmd_campaign(args) -> int:
     except (CampaignError, CampaignStateError, ScenarioError, ValueError) as exc:
         print(f"upset campaign: {exc}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print("upset campaign: interrupted; the runs in progress are recorded as interrupted. Run the "
+              "same command again to resume.", file=sys.stderr)
+        return EXIT_INTERRUPTED
     ok = int((result.table["status"] == "ok").sum())
     recovered = int(result.table["recovered"].fillna(False).astype(bool).sum())
     print(f"{result.campaign.name}: {ok} ok, {result.failed} failed, {recovered} recovered "
