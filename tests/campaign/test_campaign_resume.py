@@ -83,8 +83,10 @@ def test_resume_after_keyboard_interrupt(campaign_file, tmp_path, workers):
         run_campaign(campaign_file, out, workers=workers, run_function=fake_run, progress=False,
                      request_extra={"interrupt_at": 3, "sleep": 0.05})
     done_before = _done(out)
-    assert "r0003" not in done_before and {"r0000", "r0001"} <= done_before
-    assert _statuses(out)["r0003"] == "interrupted"
+    assert "r0003" not in done_before and _statuses(out)["r0003"] == "interrupted"
+    if workers == 0:
+        assert done_before == {"r0000", "r0001", "r0002"}
+    # on the pool, a run in progress on the other worker is interrupted too (it runs again below)
     partial = pd.read_parquet(out / "results.parquet")  # the table is written on the way out
     assert set(partial.loc[partial["status"].isin(["pending", "interrupted"]), "run_id"]) == \
         ALL_RUNS - done_before
