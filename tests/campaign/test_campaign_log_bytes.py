@@ -1,4 +1,5 @@
-"""A campaign run's log is byte-identical whichever worker or backend ran it, trim memo or trim cache.
+"""A campaign run's log is byte-identical whichever worker or backend ran it, trim memo or trim cache,
+and names the campaign instance that wrote it.
 
 The B-747 deep-stall scenario, shortened, on the real FMUs (in worker processes only): the first
 pass trims in the worker that then flies the run (the trim comes from the worker's memo); the second
@@ -7,12 +8,14 @@ pass, on another backend, finds the trim in the campaign's cache file.
 
 from __future__ import annotations
 
+import json
 import shutil
 import textwrap
 from pathlib import Path
 
 import pytest
 
+from master.logging import read_metadata
 from upset.campaign import run_campaign
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -55,3 +58,6 @@ def test_the_same_run_on_two_backends_writes_identical_log_bytes(built_system, t
     assert (second.table["status"] == "ok").all(), second.table["error"].tolist()
     assert second.executed == first.executed
     assert _logs(out) == memo_logs
+    instance = json.loads((out / "campaign.json").read_text())["instance"]
+    for log in (out / "logs").glob("*.mcap"):  # every log names the campaign instance that wrote it
+        assert read_metadata(log)["campaign_instance"] == instance

@@ -8,6 +8,7 @@ FMUs are only ever loaded in worker processes (never in the pytest process).
 
 from __future__ import annotations
 
+import json
 import textwrap
 
 import pandas as pd
@@ -51,7 +52,11 @@ def _comparable(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def _logs(result) -> dict[str, bytes]:
-    return {p.name: p.read_bytes() for p in sorted((result.out_dir / "logs").glob("*.mcap"))}
+    """The log bytes, the campaign instance id (random per campaign folder, in each log's metadata)
+    replaced by a placeholder of its length: every other byte must match between campaigns."""
+    instance = json.loads((result.out_dir / "campaign.json").read_text())["instance"].encode()
+    return {p.name: p.read_bytes().replace(instance, b"-" * len(instance))
+            for p in sorted((result.out_dir / "logs").glob("*.mcap"))}
 
 
 @pytest.fixture(scope="module")
@@ -81,8 +86,6 @@ def test_real_campaign_identical_on_dask(case, pool_result, tmp_path):
 
 
 def test_reset_reuse_matches_fresh_instances(case, pool_result, tmp_path):
-    import json
-
     _folder, _scenario, good, _bad = case
     fresh = run_campaign(good, tmp_path / "fresh", workers=1, reuse="reinstantiate", progress=False)
     reused = run_campaign(good, tmp_path / "reused", workers=1, reuse="reset", progress=False)
