@@ -7,9 +7,10 @@ disk, extracted FMUs, damaged logs, wrong-dimension values, seeds, unconnected i
 step, names, misleading errors, Dask TLS. A case is *clean* when its test passes; a skipped case
 (no root for the small tmpfs, no built FMUs, no openssl) is not.
 
-Prints one line per case, then ``fault_cases_clean: K/N`` (N = K when every case is clean).
-Records ``fault_cases_clean`` and ``fault_cases`` in ``bench/results/faults.json`` with
-``--record`` (counts, not timings). Run: ``.venv/bin/python bench/faults.py [-k WORD] [--record]``.
+Prints one line per case, the figures ``fault_cases_clean_count`` and ``fault_cases_total``
+(counts, not timings; recorded in ``bench/results/faults.json`` unless ``--no-record``), then last
+``fault_cases_clean: K/N`` (N = K when every case is clean).
+Run: ``.venv/bin/python bench/faults.py [-k WORD] [--no-record]``.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT / "bench")]
 
 from machine import describe  # noqa: E402
-from recording import Figures  # noqa: E402
+from recording import Figures, add_record_option  # noqa: E402
 
 #: (what the case is, the test file, the test: every item of a parametrised test must pass)
 CASES: tuple[tuple[str, str, str], ...] = (
@@ -170,7 +171,7 @@ def _state(file: str, name: str, outcomes: dict[str, list[str]]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-k", dest="keyword", help="only the cases whose description contains this")
-    parser.add_argument("--record", action="store_true", help="write bench/results/faults.json")
+    add_record_option(parser)
     args = parser.parse_args(argv)
     cases = [c for c in CASES if not args.keyword or args.keyword.lower() in c[0].lower()]
     with tempfile.TemporaryDirectory(prefix="faults_") as scratch:
@@ -186,10 +187,9 @@ def main(argv: list[str] | None = None) -> int:
         clean += state == "clean"
         print(f"  {state:8s} {description}")
     figures = Figures("faults")
-    figures.add("fault_cases_clean", clean, 0)
-    figures.add("fault_cases", len(cases), 0)
-    if args.record:
-        figures.write()
+    figures.add("fault_cases_clean_count", clean, 0)
+    figures.add("fault_cases_total", len(cases), 0)
+    figures.finish(record=not args.no_record and not args.keyword)
     print(f"fault_cases_clean: {clean}/{len(cases)}")
     return 0 if clean == len(cases) else 1
 
