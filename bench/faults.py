@@ -173,6 +173,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("-k", dest="keyword", help="only the cases whose description contains this")
     add_record_option(parser)
     args = parser.parse_args(argv)
+    args.no_record = args.no_record or bool(args.keyword)  # a subset is not the figure
     cases = [c for c in CASES if not args.keyword or args.keyword.lower() in c[0].lower()]
     with tempfile.TemporaryDirectory(prefix="faults_") as scratch:
         report = Path(scratch) / "junit.xml"
@@ -189,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
     figures = Figures("faults")
     figures.add("fault_cases_clean_count", clean, 0)
     figures.add("fault_cases_total", len(cases), 0)
-    figures.finish(record=not args.no_record and not args.keyword)
+    figures.finish(record=not args.no_record)
     print(f"fault_cases_clean: {clean}/{len(cases)}")
     return 0 if clean == len(cases) else 1
 
