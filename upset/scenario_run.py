@@ -17,7 +17,7 @@ import os
 from dataclasses import replace
 from pathlib import Path
 
-from master.campaign.records import error_text, write_json_atomic
+from master.campaign.records import error_text, interrupted, write_json_atomic
 from master.interface import read_interface
 from master.reuse import simulation_class
 from master.ssp import read_ssd
@@ -196,6 +196,8 @@ def trim_simulation(simulation, scenario, ignores: tuple[str, ...] = (),
         try:
             result = trim(simulation, request)
         except Exception as exc:
+            if interrupted():  # an interrupt that a unit turned into an error: not the trim's fault
+                raise KeyboardInterrupt(f"interrupted during the trim ({error_text(exc)})") from None
             _TRIMS[key] = f"trim failed: {error_text(exc)}"
             if cached is not None:
                 write_json_atomic(cached, {"key": key, "error": _TRIMS[key]})

@@ -83,3 +83,17 @@ def test_a_failed_trim_is_recorded_once(scenario, trims, tmp_path):
 def test_no_trim_without_altitude_and_airspeed(scenario, trims):
     simulation = FakeSimulation({"pilot": {}})
     assert execute.trim_simulation(simulation, scenario) is None and trims == []
+
+
+def test_an_interrupt_during_the_trim_is_not_stored_as_a_failed_trim(scenario, trims, tmp_path, monkeypatch):
+    """A unit turns a Ctrl-C into an FMU error: the trim fails, but the process was interrupted, so
+    nothing is cached and the campaign stops (the resume trims the point again)."""
+    import master.campaign.records as records
+
+    simulation, trimmed = _with(scenario)
+    simulation.parameters["aero"] = {"variant": "broken"}
+    monkeypatch.setattr(records, "_INTERRUPTED", type(records._INTERRUPTED)())
+    records._INTERRUPTED.set()
+    with pytest.raises(KeyboardInterrupt, match="interrupted during the trim"):
+        execute.trim_simulation(simulation, trimmed, (), tmp_path)
+    assert list(tmp_path.glob("*.json")) == [] and execute._TRIMS == {}
