@@ -447,6 +447,8 @@ class Simulation:
                                     c.reason) for c in stops]
         #: why the last run ended before its duration (a stop condition), else None
         self.stopped: str | None = None
+        #: checked after every step: a reason text ends the run there as stopped ("<reason> at t = ...")
+        self.should_stop: Callable[[], str | None] | None = None
         self.fmus = {name: read_interface(self.system.source_path(name)) for name in self.system.components}
         self.system = convert_parameter_units(self.system, self.fmus)
         self.report: CheckReport = check_system(self.system, self.fmus, self.parameters)
@@ -1044,7 +1046,10 @@ class Simulation:
                 if progress is not None:
                     progress(t, t)  # the run ends here: the callback's last call has t == t_end
                 return k
-            if step_hook is not None and (reason := step_hook(t)):
+            reason = step_hook(t) if step_hook is not None else None
+            if reason is None and self.should_stop is not None:
+                reason = self.should_stop()
+            if reason:
                 self.stopped = f"{reason} at t = {t:.3f} s"
                 return k
             if k == steps:

@@ -26,8 +26,9 @@ import sys
 import tomllib
 from pathlib import Path
 
-from master.checks import SystemCheckError, check_system
+from master.checks import SystemCheckError, check_system, missing_binaries, unconnected_inputs
 from master.interface import InterfaceError, read_interface
+from master.logging import LogError
 from master.ordering import AlgebraicLoopError, schedule
 from master.replay import ReplayError, replay
 from master.runner import RunError, SetupError, Swap, apply_swaps, progress_printer, run_system
@@ -35,7 +36,15 @@ from master.ssp import SspError, read_ssd, read_ssp
 from upset.build import BuildError, build_all
 from upset.paths import DEFAULT_BUILD_DIR, OUT_ROOT
 from upset.scenario import ScenarioError, load_scenario
-from upset.scenario_run import CampaignTrimError, apply_values, run_scenario
+from upset.scenario_run import (
+    CampaignTrimError,
+    DiskFullError,
+    ParameterUnitError,
+    RunFailedError,
+    RunInterruptedError,
+    apply_values,
+    run_scenario,
+)
 from upset.system_file import DEFAULT_SSD, DEFAULT_TOML, write_default_ssd, write_system_ssp
 from upset.targets import value_in_si
 from upset.trim import TrimError
@@ -95,6 +104,12 @@ def _cmd_check(args) -> int:
     system = apply_swaps(read_ssd(args.system), parse_swaps(args.use, args.map))
     fmus = {name: read_interface(system.source_path(name)) for name in system.components}
     report = check_system(system, fmus)
+    no_binary = missing_binaries(fmus)
+    if no_binary:
+        raise SystemCheckError(no_binary)
+    loose = unconnected_inputs(system, fmus)
+    if loose and args.strict_inputs:
+        raise SystemCheckError([f"{problem} (--strict-inputs)" for problem in loose])
     plan = schedule(fmus, system.connections)
     print(f"{system.name}: {len(system.components)} components, {len(system.connections)} connections OK")
     print(f"  state units (outputs first, inputs last): {' '.join(plan.state_units)}")
@@ -103,7 +118,7 @@ def _cmd_check(args) -> int:
         print(f"  one-step delay: {c}")
     for conn, conv in report.conversions.items():
         print(f"  unit conversion on {conn}: x {conv.scale:g} + {conv.offset:g}")
-    for warning in report.warnings:
+    for warning in [*report.warnings, *loose]:
         print(f"  warning: {warning}")
     return 0
 
@@ -118,8 +133,15 @@ def _cmd_run(args) -> int:
     log_path = out / f"{scenario.name}.mcap"
     print(f"run {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, seed {scenario.seed}",
           file=sys.stderr)
-    info = run_scenario(scenario, log_path, reuse="reinstantiate", trim=not args.no_trim,
-                        use=tuple(parse_swaps(args.use, args.map)), progress=progress_printer())
+    interrupt = _InterruptFlag()
+    try:
+        with interrupt:
+            info = run_scenario(scenario, log_path, reuse="reinstantiate", trim=not args.no_trim,
+                                use=tuple(parse_swaps(args.use, args.map)), progress=progress_printer(),
+                                should_stop=interrupt.reason)
+    except RunInterruptedError as exc:
+        print(f"upset run: {exc}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     if info.get("trim"):
         print("trim    " + ", ".join(f"{k} {v}" for k, v in info["trim"].items()))
     print(f"log     {log_path}  ({info['steps']} steps in {info['wall_time']:.1f} s)")
@@ -191,6 +213,35 @@ def _end_flight_on_interrupt(session):
     return handler
 
 
+#: exit code of a run stopped by SIGINT (128 + SIGINT, as a shell reports it)
+EXIT_INTERRUPTED = 130
+
+
+class _InterruptFlag:
+    """``with`` block in which the first SIGINT asks the run to stop at its next step (the log is
+    closed properly) and a second one aborts with KeyboardInterrupt."""
+
+    def __init__(self) -> None:
+        self.interrupted = False
+        self._previous = None
+
+    def _handle(self, _signum, _frame) -> None:
+        if self.interrupted:
+            raise KeyboardInterrupt
+        self.interrupted = True
+        print("\nupset run: interrupted; stopping at the next step (Ctrl-C again to abort)", file=sys.stderr)
+
+    def reason(self) -> str | None:
+        return "interrupted (SIGINT)" if self.interrupted else None
+
+    def __enter__(self) -> _InterruptFlag:
+        self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        signal.signal(signal.SIGINT, self._previous)
+
+
 def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:
     """``--set TARGET=VALUE`` items as campaign-style values (``{"aero.aero_asym": 1}``).
 
@@ -217,7 +268,16 @@ def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:
 def _cmd_replay(args) -> int:
     """Run one component alone over an earlier run's log (e.g. the MDA over a recorded flight)."""
     out = args.out or args.log.with_name(f"{args.log.stem}_replay_{args.component}.mcap")
-    result = replay(args.log, args.component, out, use=tuple(parse_swaps(args.use, args.map)))
+    system = None
+    if args.system is not None:
+        system = read_ssp(args.system) if args.system.suffix == ".ssp" else read_ssd(args.system)
+    try:
+        result = replay(args.log, args.component, out, system=system,
+                        use=tuple(parse_swaps(args.use, args.map)))
+    except ReplayError as exc:
+        if "'system' argument" in str(exc):
+            raise ReplayError(str(exc).replace("the 'system' argument", "--system FILE.ssd")) from None
+        raise
     print(f"log     {out}  ({result.steps} steps in {result.wall_time:.1f} s)")
     return 0
 
@@ -235,12 +295,20 @@ def _cmd_campaign(args) -> int:
                 print(f"{plan.run_id}  seed={plan.seed}  {json.dumps(plan.values)}")
             print(f"{campaign.run_count} runs")
             return 0
+        from master.campaign.backends import tls_security
+
+        security = tls_security(args.tls_ca, args.tls_cert, args.tls_key)
         result = run_campaign(campaign, args.out, workers=args.workers, cluster=args.cluster,
                               scheduler=args.scheduler, retry_failed=args.retry_failed,
-                              restart=args.restart, reuse=args.reuse, progress=not args.quiet)
+                              restart=args.restart, reuse=args.reuse, progress=not args.quiet,
+                              security=security)
     except (CampaignError, CampaignStateError, ScenarioError, ValueError) as exc:
         print(f"upset campaign: {exc}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print("upset campaign: interrupted; the runs in progress are recorded as interrupted. Run the "
+              "same command again to resume.", file=sys.stderr)
+        return EXIT_INTERRUPTED
     ok = int((result.table["status"] == "ok").sum())
     recovered = int(result.table["recovered"].fillna(False).astype(bool).sum())
     print(f"{result.campaign.name}: {ok} ok, {result.failed} failed, {recovered} recovered "
@@ -295,6 +363,9 @@ def add_campaign_arguments(parser: argparse.ArgumentParser) -> None:
                        help="local process pool of N workers (default: one per core; 0 = in this process)")
     where.add_argument("--cluster", metavar="local:N", help="start a Dask LocalCluster of N worker processes")
     where.add_argument("--scheduler", metavar="ADDRESS", help="join a running Dask scheduler")
+    parser.add_argument("--tls-ca", metavar="FILE", help="TLS: the CA certificate of the Dask scheduler")
+    parser.add_argument("--tls-cert", metavar="FILE", help="TLS: this client's certificate")
+    parser.add_argument("--tls-key", metavar="FILE", help="TLS: this client's private key")
     parser.add_argument("--out", type=Path, help="output folder (default out/campaigns/<name>)")
     parser.add_argument("--retry-failed", action="store_true", help="run the failed runs again")
     parser.add_argument("--restart", action="store_true", help="discard earlier results in the folder")
@@ -331,6 +402,8 @@ def make_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_system)
     p = sub.add_parser("check", help="check a system against its FMUs")
     p.add_argument("system", type=Path)
+    p.add_argument("--strict-inputs", action="store_true",
+                   help="an input left unconnected is an error, not a warning")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_check)
     p = sub.add_parser("run", help="trim and fly a scenario: MCAP log, figures, report, summary")
@@ -378,6 +451,8 @@ def make_parser() -> argparse.ArgumentParser:
     p.add_argument("log", type=Path, help="the run log (.mcap) whose recorded signals drive the unit")
     p.add_argument("--component", required=True, help="the component to replay (e.g. mda)")
     p.add_argument("--out", type=Path, help="output log (default <log>_replay_<component>.mcap)")
+    p.add_argument("--system", type=Path, metavar="FILE.ssd",
+                   help="the system the run flew (default: the log's 'system_file' metadata)")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_replay)
     p = sub.add_parser("sim", help="run any system (.ssd/.ssp) for a time, logging every output")
@@ -407,7 +482,9 @@ def main(argv: list[str] | None = None) -> int:
     args = make_parser().parse_args(argv)
     expected: tuple[type[BaseException], ...] = (SystemCheckError, InterfaceError, AlgebraicLoopError,
                                                  RunError, SetupError, SspError, ScenarioError,
-                                                 BuildError, TrimError, CampaignTrimError, ReplayError)
+                                                 BuildError, TrimError, CampaignTrimError, ReplayError,
+                                                 RunFailedError, DiskFullError, ParameterUnitError,
+                                                 LogError)
     try:
         return args.func(args)
     except expected as exc:

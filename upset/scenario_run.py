@@ -10,16 +10,19 @@ with the scenario's time tables, events, stops and logged inputs.
 from __future__ import annotations
 
 import copy
+import errno
 import hashlib
 import json
+import os
 from dataclasses import replace
 from pathlib import Path
 
-from master.campaign.records import error_text, write_json_atomic
+from master.campaign.records import error_text, interrupted, write_json_atomic
 from master.interface import read_interface
 from master.reuse import simulation_class
 from master.ssp import read_ssd
-from upset.targets import Target
+from upset.scenario import Quantity, run_time_problem, seed_problem
+from upset.targets import Target, unit_dimension
 from upset.trim import TrimMapping, TrimRequest, trim, trim_parameters
 
 #: scenario ``[initial]`` key -> (component, variable) set as a start value (until trim is solved).
@@ -54,7 +57,7 @@ def apply_values(scenario, values: dict[str, object], seed: int | None, duration
     for name, value in values.items():
         target = Target.parse(name)
         if target.section == "scenario":
-            head[target.variable] = int(value) if target.variable == "seed" else float(value)
+            head[target.variable] = _seed(value) if target.variable == "seed" else float(value)
         elif target.section == "initial":
             initial[target.variable] = float(value)
         elif target.section == "recovery":
@@ -62,8 +65,45 @@ def apply_values(scenario, values: dict[str, object], seed: int | None, duration
         else:
             parameters.setdefault(target.component, {})[target.variable] = value
     if seed is not None and "scenario.seed" not in values:
-        head["seed"] = int(seed)
+        head["seed"] = seed
+    problem = seed_problem(head["seed"]) or run_time_problem(head["duration"], head["step"])
+    if problem:
+        field_path = "scenario.seed" if problem.startswith("seed") else \
+            "scenario.step" if problem.startswith("step") else "scenario.duration"
+        raise scenario.error(field_path, problem)
     return replace(scenario, parameters=parameters, initial=initial, recovery=recovery, **head)
+
+
+class ParameterUnitError(ValueError):
+    """A unit parameter set with a quantity of another dimension than the unit its FMU declares."""
+
+
+def check_parameter_units(system, parameters: dict[str, dict[str, object]]) -> None:
+    """Every quantity given with a unit (:class:`upset.scenario.Quantity`) has the dimension of the
+    unit the FMU's modelDescription declares for that parameter; raises ParameterUnitError."""
+    for component, values in parameters.items():
+        if component not in system.components:
+            continue
+        variables = None
+        for name, value in values.items():
+            if not isinstance(value, Quantity):
+                continue
+            if variables is None:
+                variables = read_interface(system.source_path(component)).variables
+            declared = variables[name].unit if name in variables else None
+            wanted = unit_dimension(declared)
+            if wanted is not None and wanted != value.dimension:
+                raise ParameterUnitError(
+                    f"{component}.{name} = '{value.text}': that is a {value.dimension}, but the FMU of "
+                    f"'{component}' declares {name} in '{declared}' (a {wanted})")
+
+
+def _seed(value: object) -> object:
+    """An integral seed value as int (a float such as 3.0 from a table); anything else as it is,
+    for :func:`upset.scenario.seed_problem` to name."""
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
 
 
 def run_parameters(scenario, system) -> tuple[dict[str, dict[str, object]], int | None]:
@@ -156,6 +196,8 @@ def trim_simulation(simulation, scenario, ignores: tuple[str, ...] = (),
         try:
             result = trim(simulation, request)
         except Exception as exc:
+            if interrupted():  # an interrupt that a unit turned into an error: not the trim's fault
+                raise KeyboardInterrupt(f"interrupted during the trim ({error_text(exc)})") from None
             _TRIMS[key] = f"trim failed: {error_text(exc)}"
             if cached is not None:
                 write_json_atomic(cached, {"key": key, "error": _TRIMS[key]})
@@ -182,6 +224,7 @@ def prepared_simulation(scenario, reuse: str = "reset", use: tuple = ()):
     ``use``: :class:`master.runner.Swap` s replacing components' FMUs (``upset run --use``)."""
     system = _system(Path(scenario.system_path))
     parameters, seed = run_parameters(scenario, system)
+    check_parameter_units(system, parameters)
     return simulation_class(reuse)(system, scenario.step, parameters, scenario.timetables,
                                    scenario.events, scenario.log_inputs, seed, use, scenario.stops)
 
@@ -192,25 +235,72 @@ def scenario_metadata(scenario, trimmed: dict | None) -> dict[str, str]:
             "system_file": str(scenario.system_path), "recovery": json.dumps(dict(scenario.recovery)),
             "initial": json.dumps(dict(scenario.initial)), "seed": str(scenario.seed)}
     if trimmed is not None:
-        meta["trim"] = json.dumps(trimmed)
+        meta["trim"] = json.dumps(trimmed, sort_keys=True)  # the same bytes from the memo or the cache
     return meta
+
+
+class RunFailedError(RuntimeError):
+    """A run failed; its partial log is kept beside the previous complete one (named in the message)."""
+
+
+class RunInterruptedError(RuntimeError):
+    """A run was interrupted (SIGINT): its log is closed at the last step, kept as ``.partial``."""
+
+
+class DiskFullError(RuntimeError):
+    """No space was left for the run log (the message names the file)."""
+
+
+def partial_path(log_path: Path) -> Path:
+    """``<name>.mcap.partial``: where a run logs until it completes."""
+    return log_path.with_name(log_path.name + ".partial")
+
+
+def run_logged(simulation, duration: float, log_path: Path, meta: dict[str, str], progress):
+    """Run into ``<log>.partial`` and rename it to ``log_path`` once complete, so that a failed run
+    never replaces an earlier complete log; a failed run's partial log stays for diagnosis."""
+    partial = partial_path(log_path)
+    log_path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        result = simulation.run(duration, partial, meta, record=False, progress=progress)
+    except KeyboardInterrupt:
+        raise
+    except OSError as exc:
+        if exc.errno != errno.ENOSPC:
+            raise
+        raise DiskFullError(f"no space left on the device for the run log {partial} (kept as far as it "
+                            f"got; the previous log {log_path}, if any, is unchanged)") from None
+    except Exception as exc:
+        if not partial.exists():
+            raise
+        raise RunFailedError(f"{type(exc).__name__}: {exc} (the partial log of the failed run is kept at "
+                             f"{partial}; the previous log {log_path}, if any, is unchanged)") from exc
+    should_stop = getattr(simulation, "should_stop", None)
+    if result.stopped and should_stop is not None and should_stop():
+        raise RunInterruptedError(f"{result.stopped}: the log of the interrupted run is kept at {partial}; "
+                                  f"the previous log {log_path}, if any, is unchanged")
+    os.replace(partial, log_path)
+    return result
 
 
 def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = None,
                  reuse: str = "reset", trim: bool = True, trim_ignores: tuple[str, ...] = (),
-                 trim_dir: str | Path | None = None, use: tuple = (), progress=None) -> dict:
+                 trim_dir: str | Path | None = None, use: tuple = (), progress=None,
+                 should_stop=None) -> dict:
     """Fly a (modified) scenario on its system once, logging to ``log_path``; returns run facts.
 
     ``reuse="reset"`` keeps this worker's instantiated FMUs between runs (fmi2Reset);
     ``"reinstantiate"`` instantiates and frees them for every run, as ``upset run`` does.
     ``trim``: trim first (:func:`trim_simulation`) when the scenario asks for it; ``use``: FMU
-    swaps; ``progress``: the runner's progress callback.
+    swaps; ``progress``: the runner's progress callback; ``should_stop()``: a reason text ends the
+    run at that step (:class:`RunInterruptedError`, the log kept as ``.partial``).
     """
     simulation = prepared_simulation(scenario, reuse, use)
+    simulation.should_stop = should_stop
     trimmed = trim_simulation(simulation, scenario, trim_ignores, trim_dir) if trim else None
     meta = scenario_metadata(scenario, trimmed)
     meta.update(metadata or {})
-    result = simulation.run(scenario.duration, Path(log_path), meta, record=False, progress=progress)
+    result = run_logged(simulation, scenario.duration, Path(log_path), meta, progress)
     return {"wall_time": result.wall_time, "steps": result.steps, "stopped": result.stopped,
             "terminated": result.terminated,
             "reused_fmus": len(simulation.reused), "fresh_fmus": simulation.fresh,
