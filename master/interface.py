@@ -117,14 +117,12 @@ def _read_interface_cached(path: Path, _mtime: int) -> FmuInterface:
         md = read_model_description(str(path), validate=False)
     except Exception as exc:  # fmpy raises assorted exceptions on bad archives
         raise InterfaceError(f"FMU {path}: cannot read modelDescription.xml: {exc}") from exc
-    if not str(md.fmiVersion).startswith("2."):
-        raise InterfaceError(f"FMU {path} is an FMI {md.fmiVersion} FMU; this master runs FMI 2.0 "
-                             "co-simulation FMUs only")
     if md.coSimulation is None:
         raise InterfaceError(f"FMU {path} does not support co-simulation")
     version = "3.0" if str(md.fmiVersion).startswith("3") else "2.0"
     if version == "2.0" and not str(md.fmiVersion).startswith("2"):
-        raise InterfaceError(f"FMU {path}: FMI version {md.fmiVersion} is not supported (2.0, 3.0)")
+        raise InterfaceError(f"FMU {path} is an FMI {md.fmiVersion} FMU; this master runs FMI 2.0 and "
+                             "3.0 co-simulation FMUs")
     variables = {v.name: _variable(v, version) for v in md.modelVariables}
     inputs = tuple(n for n, v in variables.items() if v.causality == "input")
     feedthrough = {}

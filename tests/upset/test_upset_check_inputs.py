@@ -34,7 +34,9 @@ def test_an_unconnected_input_is_a_warning_or_with_strict_inputs_an_error(tmp_pa
     assert main(["check", str(path), "--strict-inputs"]) == 1
     assert "input 'pos_east' is not connected" in capsys.readouterr().err
     assert main(["check", str(_system_copy(tmp_path, text))]) == 0
-    assert "not connected" not in capsys.readouterr().out
+    # the only open inputs of the default system are the pilot's manual ones: `upset fly` sets them
+    loose = [line for line in capsys.readouterr().out.splitlines() if "not connected" in line]
+    assert loose and all("component 'pilot': input 'manual_" in line for line in loose)
 
 
 def test_an_fmu_without_a_binary_for_this_platform_is_reported(tmp_path, capsys):

@@ -47,9 +47,11 @@ def _fmu_with_version(path: Path, version: str) -> Path:
 
 
 def test_an_fmi3_fmu_is_named_as_fmi3(tmp_path):
-    fmu = _fmu_with_version(tmp_path / "three.fmu", "3.0")
-    with pytest.raises(InterfaceError, match=r"three\.fmu is an FMI 3\.0 FMU; this master runs FMI 2\.0"):
-        read_interface(fmu)
+    """FMI 3.0 runs (tests/master/test_master_fmi3.py); its version is read as 3.0, and a version
+    the master does not run is named as what it is."""
+    assert read_interface(_fmu_with_version(tmp_path / "three.fmu", "3.0")).fmi_version == "3.0"
+    with pytest.raises(InterfaceError, match=r"four\.fmu.*FMI version: 4\.0"):
+        read_interface(_fmu_with_version(tmp_path / "four.fmu", "4.0"))
 
 
 def test_replay_without_a_system_names_the_option_that_gives_it(tmp_path, capsys):
