@@ -4,11 +4,9 @@ The runner (:mod:`master.runner`) instantiates every FMU at the start of a run a
 end. Given an :class:`InstancePool`, it parks each healthy instance at the end of a run instead
 (after ``fmi2Terminate``) and the next run of the same FMU takes it back with ``fmi2Reset``, which
 returns it to the *instantiated* state. That skips fmpy's library binding and the FMU's own
-instantiation: about 30 ms per run for the default system of seven units (a trim of about 25
-one-step runs: 1.5 -> 0.7 s, ``bench/trim_time.py``). A trim and a campaign worker use one.
-pythonfmu's reset builds a fresh Python slave object, so no state leaks from one run to the next
-(``tests/campaign/test_campaign_real.py`` checks byte-identical logs,
-``tests/system/test_trim_b747.py`` identical trims).
+instantiation, which counts where an application makes many short runs of one system (a search
+for a steady state, a campaign worker). pythonfmu's reset builds a fresh Python slave object, so
+no state leaks from one run to the next (the tests check byte-identical logs).
 
 A unit that failed is neither parked nor, for pythonfmu FMUs, freed (see :func:`free_instance`).
 

@@ -105,7 +105,7 @@ def read_interface(path: Path | str) -> FmuInterface:
     """Read an FMU's modelDescription (cached per path and modification time)."""
     path = Path(path).resolve()
     if not path.exists():
-        raise InterfaceError(f"FMU {path} does not exist (build it with 'upset build')")
+        raise InterfaceError(f"FMU {path} does not exist (is it built?)")
     return _read_interface_cached(path, path.stat().st_mtime_ns)
 
 

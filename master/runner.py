@@ -462,8 +462,9 @@ class Simulation:
 
     @parameters.setter
     def parameters(self, values: dict[str, dict[str, object]]) -> None:
-        # set later too (trim, campaigns): a swapped unit's variable map applies to every assignment,
-        # and every value is checked against the modelDescriptions as at construction
+        # set later too (by an application, between runs): a swapped unit's variable map applies to
+        # every assignment, and every value is checked against the modelDescriptions as at
+        # construction
         renamed = {c: {self.rename(c, k): v for k, v in vals.items()} for c, vals in values.items()}
         if hasattr(self, "fmus"):
             problems: list[str] = []
@@ -869,10 +870,10 @@ class Simulation:
                 self._set_value(unit, variable, value, t0)
         self._for_each(units, "enterInitializationMode", t0)
         # Initialization mode: propagate the start outputs along every connection until they settle
-        # (a value passes through state units' initial outputs and feedthrough units several times:
-        # eom -> aero -> eom forces -> eom's specific force -> mda), so each unit leaves
-        # initialization from the inputs it sees at t0: trimmed engines, surfaces and motion
-        # platform start without a transient.
+        # (a value passes through state units' initial outputs and feedthrough units several times,
+        # a state unit's output -> a feedthrough unit -> a state unit's input -> its next output),
+        # so each unit leaves initialization from the inputs it sees at t0 and starts without a
+        # transient.
         least, most = INITIALIZATION_SWEEPS
         self.initialization_sweeps = 0
         for sweep in range(1, most + 1):
@@ -1214,7 +1215,7 @@ def progress_printer(stream=None) -> Callable[[float, float], None]:
 
     On a terminal one line is rewritten in place; elsewhere (a log file, CI) a full line is printed
     at every tenth of the run and at its end. The clock starts at the first call (the start of
-    stepping), so set-up and trim do not count."""
+    stepping), so the set-up does not count."""
     origin: list[tuple[float, float]] = []          # (wall clock, simulated time) of the first call
     next_tenth = [0]
 
