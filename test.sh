@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
-# Test suite: set up .venv, then run ruff and pytest. Exit code 5 (no tests collected)
-# is reported as a failure: a suite that runs nothing must not pass silently.
+# Test suite: set up .venv with the test, third-party and cluster extras, then run ruff and pytest.
+# Exit code 5 (no tests collected) is reported as a failure: a suite that runs nothing must not
+# pass silently.
 set -uo pipefail
 cd "$(dirname "$0")"
-source scripts/venv.sh || exit 1
+source scripts/venv.sh test,thirdparty,cluster || exit 1
+# The browser tests of the HTML reports drive Debian's chromium through chromedriver; install them
+# when missing and we may (root). Without them those tests skip and say why.
+if ! command -v chromium >/dev/null 2>&1 && [ "$(id -u)" -eq 0 ] && command -v apt-get >/dev/null 2>&1; then
+  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver; } \
+    || echo "test.sh: chromium could not be installed; the browser tests will skip" >&2
+fi
 .venv/bin/ruff check . || exit 1
 .venv/bin/python -m pytest -q "$@"
 rc=$?

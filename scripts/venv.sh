@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
-# Create .venv (Python 3.11) and install the project with every extra it needs.
-# Sourced by run.sh and test.sh; idempotent and quick when nothing changed.
+# Create .venv (Python 3.11) and install the project with the extras given as the first argument,
+# a comma-separated list ("" for the main dependencies only, "test,thirdparty,cluster" for the suite).
+# Sourced by run.sh and test.sh with that argument; idempotent and quick when nothing changed.
 set -euo pipefail
+extras=${1-}
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 PY=${PYTHON:-python3.11}
 command -v "$PY" >/dev/null 2>&1 || PY=python3
 if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
-stamp=.venv/.installed-$(sha256sum pyproject.toml | cut -c1-16)
+stamp=.venv/.installed-$( (cat pyproject.toml; echo "extras=$extras") | sha256sum | cut -c1-16)
 if [ ! -f "$stamp" ]; then
   .venv/bin/python -m pip install -q --upgrade pip
-  .venv/bin/python -m pip install -q -e ".[test,thirdparty,cluster]"
+  .venv/bin/python -m pip install -q -e ".${extras:+[$extras]}"
   touch "$stamp"
 fi
