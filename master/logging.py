@@ -86,6 +86,7 @@ SUMMARY_METADATA_NAME = "summary"
 TIME_FIELD = "time"
 ENCODING_ROS1 = "ros1"
 ENCODING_JSON = "json"
+ENCODING_PROTOBUF = "protobuf"
 DEFAULT_CHUNK_SIZE = 256 * 1024  # bytes of messages per chunk: about 1 s of the 7-unit system at 100 Hz
 _NS_PER_S = 1_000_000_000
 _MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -339,6 +340,15 @@ class _Channel:
         self.sequence = 0
 
 
+class _RawChannel:
+    """Writer-side state of a channel of pre-encoded messages (``add_protobuf_channel``)."""
+
+    def __init__(self, mcap_id: int, topic: str) -> None:
+        self.mcap_id = mcap_id
+        self.topic = topic
+        self.sequence = 0
+
+
 class RunLogger:
     """Writes one MCAP file for one run (also a context manager; see the module docstring).
 
@@ -362,6 +372,7 @@ class RunLogger:
         self.encoding = encoding
         self._chunk_size = int(chunk_size)
         self._channels: list[_Channel] = []
+        self._raw_channels: list[_RawChannel] = []
         self._topics: set[str] = set()
         self._message_count = 0
         self._last_time: float | None = None
@@ -435,6 +446,48 @@ class RunLogger:
         self._last_time = time
         if size >= self._chunk_size:
             self.flush()
+
+    # -- channels of other message encodings ------------------------------------------------
+    def add_protobuf_channel(self, topic: str, descriptor_set: bytes, schema_name: str,
+                             metadata: dict[str, str] | None = None) -> int:
+        """Register a channel of protobuf messages; returns the id for ``write_message``.
+
+        ``descriptor_set``: the serialized ``FileDescriptorSet`` of the message type and its
+        dependencies (MCAP schema encoding ``protobuf``); ``schema_name``: the full message name.
+        ``read_log`` leaves these channels out (they are not tables of unit variables)."""
+        self._check_open()
+        if topic in self._topics:
+            raise LogError(f"log channel {topic!r} already exists")
+        if not schema_name:
+            raise LogError(f"protobuf channel {topic!r}: empty schema name")
+        schema_id = self._writer.register_schema(schema_name, ENCODING_PROTOBUF, bytes(descriptor_set))
+        mcap_id = self._writer.register_channel(topic, ENCODING_PROTOBUF, schema_id, dict(metadata or {}))
+        self._file.flush()
+        self._topics.add(topic)
+        self._raw_channels.append(_RawChannel(mcap_id, topic))
+        return len(self._raw_channels) - 1
+
+    def write_message(self, channel: int, time: float, data: bytes) -> None:
+        """Log one encoded message on a channel of ``add_protobuf_channel`` at simulation time [s]."""
+        self._check_open()
+        if not isinstance(channel, int) or not 0 <= channel < len(self._raw_channels):
+            raise LogError(f"unknown protobuf log channel {channel!r}")
+        state = self._raw_channels[channel]
+        if not time >= 0.0:
+            raise LogError(f"channel {state.topic!r}: log time must be >= 0, got {time!r}")
+        size = self._writer.add_message(state.mcap_id, round(time * _NS_PER_S), bytes(data), state.sequence)
+        state.sequence += 1
+        self._message_count += 1
+        if size >= self._chunk_size:
+            self.flush()
+
+    def add_metadata(self, name: str, values: dict[str, object]) -> None:
+        """Write a further metadata record (``run`` and ``summary`` are the logger's own)."""
+        self._check_open()
+        if name in (RUN_METADATA_NAME, SUMMARY_METADATA_NAME):
+            raise LogError(f"metadata record name {name!r} is reserved")
+        self._writer.add_metadata(name, {str(k): _metadata_text(v) for k, v in values.items()})
+        self._file.flush()
 
     def flush(self) -> None:
         """Write the chunk in progress and flush the file to the OS."""
@@ -549,6 +602,8 @@ def read_log(path: Path | str) -> dict[str, pd.DataFrame]:
     contents = _scan(path)
     frames = {}
     for channel_id, channel in sorted(contents.channels.items()):
+        if channel.message_encoding == ENCODING_PROTOBUF:  # add_protobuf_channel: not a unit table
+            continue
         frames[channel.topic] = _channel_frame(channel, contents.messages.get(channel_id, []))
     return frames
 

@@ -19,6 +19,7 @@ from master.campaign.records import error_text, write_json_atomic
 from master.interface import read_interface
 from master.reuse import simulation_class
 from master.ssp import read_ssd
+from upset.scene import SceneRunLogger
 from upset.targets import Target
 from upset.trim import TrimMapping, TrimRequest, trim, trim_parameters
 
@@ -204,7 +205,8 @@ def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = Non
     if trimmed is not None:
         meta["trim"] = json.dumps(trimmed)
     meta.update(metadata or {})
-    result = simulation.run(scenario.duration, Path(log_path), meta, record=False, progress=progress)
+    result = simulation.run(scenario.duration, Path(log_path), meta, record=False, progress=progress,
+                            logger_factory=SceneRunLogger)  # the log also carries the 3D scene
     return {"wall_time": result.wall_time, "steps": result.steps, "stopped": result.stopped,
             "reused_fmus": len(simulation.reused), "fresh_fmus": simulation.fresh,
             "simulation": type(simulation).__name__, "trim": trimmed}
