@@ -1,7 +1,7 @@
 """Figures in the style of the thesis: time histories (figs 4.1-4.6) and QLC envelopes (fig 4.7).
 
-Angles are shown in degrees, rates in deg/s, airspeed in knots, altitude in feet,
-as the thesis plots them; the data stay SI everywhere else.
+Shown in the display units of :mod:`analysis.display_units` (deg, deg/s, kt, m, g); the data stay
+SI everywhere else.
 """
 
 from __future__ import annotations
@@ -16,45 +16,48 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from analysis.display_units import display_unit, unit_label  # noqa: E402
 from analysis.flight import Flight  # noqa: E402
 from analysis.qlc import QlcLimits, QlcResult  # noqa: E402
 from analysis.unit_packages import import_unit_module  # noqa: E402
 
-RAD_TO_DEG = 180.0 / math.pi
-M_TO_FT = 1.0 / 0.3048
-MS_TO_KT = 1.0 / 0.514444
+
+def _panel(signal: str, name: str, si_unit: str) -> tuple[str, str, float]:
+    """(signal, axis label, display factor) of a panel in the display units of analysis.display_units."""
+    return signal, unit_label(name, si_unit), display_unit(si_unit).factor
+
 
 #: (signal, axis label, display factor) per panel, in the order of thesis figs 4.1-4.6, then the
 #: wind the atmosphere applied (turbulence, microburst: what the pilot flew through).
 TIME_HISTORY_PANELS: tuple[tuple[str, str, float], ...] = (
-    ("altitude", "altitude [ft]", M_TO_FT),
-    ("V_tas", "V [kt TAS]", MS_TO_KT),
-    ("alpha", "alpha [deg]", RAD_TO_DEG),
-    ("beta", "beta [deg]", RAD_TO_DEG),
-    ("p", "p [deg/s]", RAD_TO_DEG),
-    ("q", "q [deg/s]", RAD_TO_DEG),
-    ("r", "r [deg/s]", RAD_TO_DEG),
-    ("phi", "roll phi [deg]", RAD_TO_DEG),
-    ("theta", "pitch theta [deg]", RAD_TO_DEG),
-    ("nx", "nx [g]", 1.0),
-    ("ny", "ny [g]", 1.0),
-    ("nz", "nz [g]", 1.0),
-    ("controls.elevator", "elevator [deg]", RAD_TO_DEG),
-    ("controls.stabilizer", "stabilizer [deg]", RAD_TO_DEG),
-    ("controls.aileron_left_inboard", "left inboard aileron [deg]", RAD_TO_DEG),
-    ("controls.rudder", "rudder [deg]", RAD_TO_DEG),
-    ("pilot.throttle_1", "throttle 1 / 4 [0-1]", 1.0),
+    _panel("altitude", "altitude", "m"),
+    _panel("V_tas", "V TAS", "m/s"),
+    _panel("alpha", "alpha", "rad"),
+    _panel("beta", "beta", "rad"),
+    _panel("p", "p", "rad/s"),
+    _panel("q", "q", "rad/s"),
+    _panel("r", "r", "rad/s"),
+    _panel("phi", "roll phi", "rad"),
+    _panel("theta", "pitch theta", "rad"),
+    _panel("nx", "nx", "g"),
+    _panel("ny", "ny", "g"),
+    _panel("nz", "nz", "g"),
+    _panel("controls.elevator", "elevator", "rad"),
+    _panel("controls.stabilizer", "stabilizer", "rad"),
+    _panel("controls.aileron_left_inboard", "left inboard aileron", "rad"),
+    _panel("controls.rudder", "rudder", "rad"),
+    _panel("pilot.throttle_1", "throttle 1 / 4", "0-1"),
     ("pilot.phase", "pilot phase", 1.0),
-    ("atmosphere.wind_u", "body-x wind, - = headwind [kt]", MS_TO_KT),
-    ("atmosphere.wind_v", "body-y wind [kt]", MS_TO_KT),
-    ("atmosphere.wind_down", "wind down, + = downdraft [kt]", MS_TO_KT),
+    _panel("atmosphere.wind_u", "body-x wind, - = headwind", "m/s"),
+    _panel("atmosphere.wind_v", "body-y wind", "m/s"),
+    _panel("atmosphere.wind_down", "wind down, + = downdraft", "m/s"),
 )
 
 
 #: Smallest y-axis span per display unit: a signal that stays within round-off of a constant
 #: (1e-17 deg of sideslip in a wings-level run) is drawn flat instead of filling the panel.
-MIN_SPAN: dict[str, float] = {"[deg]": 1.0, "[deg/s]": 1.0, "[g]": 0.05, "[kt TAS]": 5.0, "[kt]": 5.0,
-                              "[ft]": 50.0, "[0-1]": 0.1, "[m/s²]": 0.5, "[m]": 0.05, "phase": 1.0}
+MIN_SPAN: dict[str, float] = {"[deg]": 1.0, "[deg/s]": 1.0, "[g]": 0.05, "[kt]": 5.0,
+                              "[0-1]": 0.1, "[m/s²]": 0.5, "[m]": 0.05, "phase": 1.0}
 
 
 def enforce_min_span(ax, label: str) -> None:

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from analysis.display_units import to_display
+
 DEG = math.pi / 180.0
 
 
@@ -103,12 +105,15 @@ class RunSummary:
     recovery_time: float
 
     def as_display(self) -> dict[str, str]:
-        """Human-readable values (degrees, g, metres, seconds)."""
+        """Human-readable values in the display units of analysis.display_units (deg, g, m, s)."""
+        alpha, angle = to_display(self.peak_alpha, "rad")
+        bank, _ = to_display(self.max_bank, "rad")
+        lost, length = to_display(self.altitude_lost, "m")
         return {
-            "peak alpha": f"{self.peak_alpha / DEG:.1f} deg",
+            "peak alpha": f"{alpha:.1f} {angle}",
             "nz range": f"{self.nz_min:.2f} .. {self.nz_max:.2f} g",
-            "max bank": f"{self.max_bank / DEG:.1f} deg",
-            "altitude lost": f"{self.altitude_lost:.0f} m",
+            "max bank": f"{bank:.1f} {angle}",
+            "altitude lost": f"{lost:.0f} {length}",
             "upset onset": "none" if math.isnan(self.upset_onset) else f"{self.upset_onset:.1f} s",
             "recovered": (f"yes, at {self.recovery_time:.1f} s" if self.recovered
                           else "no upset to recover from" if math.isnan(self.upset_onset) else "no"),

@@ -1,19 +1,25 @@
 """Self-contained HTML reports of a run and of a campaign, and the ``upset report`` command.
 
-Run report (:func:`write_run_report`): one HTML file with every image embedded as base64 PNG:
+Run report (:func:`write_run_report`): one HTML file, plotly.js and every image embedded:
 
 1. summary (``Flight.summary().as_display()``, run status);
-2. scenario, trim and parameters from the log metadata (``master.runner`` writes them);
-3. provenance (system, components with FMU file and GUID, package versions, log file digest);
-4. time histories (thesis figs 4.1-4.6 style, ``analysis.figures.time_history_figure``);
-5. QLC envelopes (thesis fig 4.7, ``analysis.figures.qlc_figure``) and the per-envelope table;
-6. motion cueing (thesis figs 4.8/4.9, ``analysis.mda_figures``) and the cueing metrics of
+2. time histories: interactive (plotly, ``analysis.interactive``: zoom, hover, one linked time
+   axis, upset onset and recovery marked), and the thesis-style PNG (figs 4.1-4.6,
+   ``analysis.figures.time_history_figure``) below it;
+3. QLC envelopes (thesis fig 4.7, ``analysis.figures.qlc_figure``) and the per-envelope table;
+4. motion cueing (thesis figs 4.8/4.9, ``analysis.mda_figures``) and the cueing metrics of
    ``analysis.cueing`` (per channel false and missing cues, RMS and peak error, correlation, lag,
-   jerkiness; limiting fraction).
+   jerkiness; limiting fraction);
+5. scenario, trim and unit parameters from the log metadata, in display units with a unit column;
+6. provenance (system, components with FMU file and GUID, package versions, log file digest).
+
+Every value a person reads is in the display units of :mod:`analysis.display_units`.
 
 A section that cannot be built (a signal missing from the log) is shown with the reason instead of
-failing the whole page, unless ``strict=True``. Campaign report (:func:`write_campaign_report`): the
-results table (one row per run) and every figure found beside it.
+failing the whole page, unless ``strict=True``. Campaign report (:func:`write_campaign_report`): a
+summary, the runs' time histories overlaid and coloured by the swept parameter, histograms of the
+metrics, the results table (one row per run, units in the column names) and every figure found
+beside it.
 
 Command line (``upset report``, :func:`report_main`)::
 
@@ -34,14 +40,18 @@ import math
 import sys
 import tempfile
 import traceback
+import xml.etree.ElementTree as ElementTree
+import zipfile
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cache
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from analysis import cueing
+from analysis import cueing, interactive
+from analysis.display_units import display_unit, to_display, unit_label
 from analysis.figures import qlc_figure, time_history_figure
 from analysis.flight import DEFAULT_QLC_LIMITS, Flight
 from analysis.mda_figures import (
@@ -56,8 +66,11 @@ from analysis.recovery import RecoveryCriteria
 from master.logging import export_csv, export_parquet, read_log, read_metadata
 
 #: Section ids of the run report, in page order (tests check every one is present).
-RUN_SECTIONS = ("summary", "scenario", "provenance", "time-histories", "qlc", "motion-cueing")
-CAMPAIGN_SECTIONS = ("campaign-summary", "runs", "campaign-figures")
+RUN_SECTIONS = ("summary", "time-histories", "qlc", "motion-cueing", "scenario", "provenance")
+CAMPAIGN_SECTIONS = ("campaign-summary", "campaign-time-histories", "campaign-histograms", "runs",
+                     "campaign-figures")
+#: Runs of a campaign whose logs are overlaid in its time histories, at most.
+MAX_OVERLAID_RUNS = 60
 #: Metadata keys shown under "scenario and parameters" (the rest goes to provenance).
 SCENARIO_KEYS = ("scenario", "scenario_file", "seed", "step", "duration", "initial", "recovery",
                  "timetables", "events")
@@ -141,14 +154,14 @@ def embedded_image(path: Path, alt: str) -> str:
     return f'<img src="data:{mime};base64,{data}" alt="{_esc(alt)}">'
 
 
-def _page(title: str, sections: Iterable[tuple[str, str, str]], subtitle: str = "") -> str:
+def _page(title: str, sections: Iterable[tuple[str, str, str]], subtitle: str = "", head: str = "") -> str:
     sections = list(sections)
     nav = "".join(f'<a href="#{sid}">{_esc(heading)}</a>' for sid, heading, _ in sections)
     parts = [f'<section id="{sid}"><h2>{_esc(heading)}</h2>\n{body}\n</section>'
              for sid, heading, body in sections]
     generated = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-            f"<title>{_esc(title)}</title><style>{_STYLE}</style></head><body>"
+            f"<title>{_esc(title)}</title><style>{_STYLE}</style>{head}</head><body>"
             f"<h1>{_esc(title)}</h1><p class=\"note\">{_esc(subtitle)} Report written {generated} "
             f"by analysis.report.</p><nav>{nav}</nav>\n" + "\n".join(parts) + "\n</body></html>\n")
 
@@ -183,14 +196,53 @@ def _json_or_text(text: str) -> object:
         return text
 
 
+@cache
+def fmu_variable_units(fmu_path: str) -> dict[str, str]:
+    """Variable name -> unit of the Real variables of an FMU's modelDescription ({} if unreadable)."""
+    try:
+        with zipfile.ZipFile(fmu_path) as archive:
+            root = ElementTree.fromstring(archive.read("modelDescription.xml"))
+    except (OSError, KeyError, zipfile.BadZipFile, ElementTree.ParseError):
+        return {}
+    units = {}
+    for variable in root.iter("ScalarVariable"):
+        real = variable.find("Real")
+        if real is not None and real.get("unit"):
+            units[variable.get("name", "")] = real.get("unit", "")
+    return units
+
+
+def _component_units(metadata: Mapping[str, str]) -> dict[str, dict[str, str]]:
+    """Units of every component's variables, from the FMU files named in the ``components`` metadata."""
+    components = _json_or_text(metadata.get("components", "{}"))
+    if not isinstance(components, dict):
+        return {}
+    return {name: fmu_variable_units(str(info.get("fmu", ""))) for name, info in components.items()
+            if isinstance(info, dict)}
+
+
+def _displayed(value: object, si_unit: str) -> tuple[object, str]:
+    """A parameter value and its unit for the table: numbers converted to the display unit."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not si_unit:
+        return value, si_unit
+    return to_display(float(value), si_unit)
+
+
 def _parameter_rows(metadata: Mapping[str, str]) -> list[dict[str, object]]:
-    """``parameters`` metadata (JSON ``{component: {variable: value}}``) as table rows."""
+    """``parameters`` metadata (JSON ``{component: {variable: value}}``) as table rows in display
+    units, with the unit each FMU declares (blank when the FMU is not at hand or declares none)."""
     parsed = _json_or_text(metadata.get("parameters", "{}"))
     if not isinstance(parsed, dict):
-        return [dict(component="?", variable="parameters", value=str(parsed))]
-    return [dict(component=c, variable=v, value=value)
-            for c, values in sorted(parsed.items()) if isinstance(values, dict)
-            for v, value in sorted(values.items())]
+        return [dict(component="?", variable="parameters", value=str(parsed), unit="")]
+    units = _component_units(metadata)
+    rows = []
+    for component, values in sorted(parsed.items()):
+        if not isinstance(values, dict):
+            continue
+        for variable, value in sorted(values.items()):
+            shown, unit = _displayed(value, units.get(component, {}).get(variable, ""))
+            rows.append(dict(component=component, variable=variable, value=shown, unit=unit))
+    return rows
 
 
 def run_criteria(metadata: Mapping[str, str]) -> tuple[RecoveryCriteria, str]:
@@ -251,7 +303,8 @@ def _scenario_section(metadata: Mapping[str, str]) -> str:
     shown = {k: _readable(metadata[k]) for k in SCENARIO_KEYS if k in metadata}
     trim = {k: v for k, v in metadata.items() if k.lower().startswith("trim")}
     parts = ["<h3>Scenario</h3>", key_value_table(shown),
-             '<p class="note">Values in SI units (m, m/s, rad, kg, s) as the runner logs them.</p>',
+             '<p class="note">Scenario values in SI units (m, m/s, rad, kg, s) as the runner logs them; '
+             "the unit parameters below in display units.</p>",
              "<h3>Trim</h3>"]
     if trim:
         parts.append(key_value_table({k: _readable(v) for k, v in trim.items()}))
@@ -259,7 +312,7 @@ def _scenario_section(metadata: Mapping[str, str]) -> str:
         parts.append('<p class="note">No trim record in the log metadata (keys starting with '
                      "'trim'); the initial state above is what the run started from.</p>")
     parts += ["<h3>Unit parameters</h3>", html_table(_parameter_rows(metadata),
-                                                     ["component", "variable", "value"])]
+                                                     ["component", "variable", "value", "unit"])]
     return "\n".join(parts)
 
 
@@ -302,11 +355,21 @@ def _provenance_section(metadata: Mapping[str, str], log_path: Path,
     return "\n".join(parts)
 
 
-def _time_history_section(flight: Flight, title: str, figure_dir: Path) -> str:
+def _time_history_section(flight: Flight, metadata: Mapping[str, str], title: str, figure_dir: Path) -> str:
+    """The interactive time histories (onset and recovery marked) and the thesis-style PNG."""
+    summary = flight.summary(run_criteria(metadata)[0])
+    recovery = summary.recovery_time if summary.recovered else math.nan
+    figure = interactive.time_history_figure([(title, flight)], title, onset=summary.upset_onset,
+                                             recovery=recovery)
     path = time_history_figure([(title, flight)], figure_dir / "time_history.png", title)
-    return embedded_image(path, "time histories") + (
-        '<p class="note">Angles in deg, rates in deg/s, airspeed in kt TAS, altitude in ft (as the '
-        "thesis plots them). Panels whose signal is not in the log are left empty.</p>")
+    return (interactive.figure_html(figure, "time-history-plot")
+            + '<p class="note">Drag to zoom (every panel follows the time axis), double-click to reset; '
+              "hover for values. Display units: deg, deg/s, kt, m, g; dashed lines: upset onset and "
+              "recovery. Traces are decimated for display to at most 2,000 points keeping each "
+              "interval's minimum and maximum; the log keeps every sample. Panels whose signal is not "
+              "in the log are left empty.</p>"
+            + "<details><summary>Thesis-style figure (PNG, figs 4.1-4.6)</summary>"
+            + embedded_image(path, "time histories") + "</details>")
 
 
 def _qlc_section(flight: Flight, title: str, figure_dir: Path) -> str:
@@ -422,18 +485,20 @@ def write_run_report(log_path: Path | str, out_path: Path | str, *, figure_dir: 
         figures.mkdir(parents=True, exist_ok=True)
         builders: dict[str, tuple[str, Callable[[], str]]] = {
             "summary": ("Summary", lambda: _summary_section(flight, metadata, log_path)),
-            "scenario": ("Scenario, trim and parameters", lambda: _scenario_section(metadata)),
-            "provenance": ("Provenance", lambda: _provenance_section(metadata, log_path, tables)),
-            "time-histories": ("Time histories", lambda: _time_history_section(flight, title, figures)),
+            "time-histories": ("Time histories",
+                               lambda: _time_history_section(flight, metadata, title, figures)),
             "qlc": ("Quantitative loss-of-control criteria",
                     lambda: _qlc_section(flight, title, figures)),
             "motion-cueing": ("Motion cueing", lambda: _motion_section(
                 flight, metadata, title, figures, _OFFLINE_MODES[mda])),
+            "scenario": ("Scenario, trim and parameters", lambda: _scenario_section(metadata)),
+            "provenance": ("Provenance", lambda: _provenance_section(metadata, log_path, tables)),
         }
         sections = [_guarded(_Section(sid, heading), strict, build)
                     for sid, (heading, build) in builders.items()]
         page = _page(f"Run report: {title}", [(s.sid, s.heading, s.body) for s in sections],
-                     subtitle=f"Log {log_path.name}, status {metadata.get('status', '?')}.")
+                     subtitle=f"Log {log_path.name}, status {metadata.get('status', '?')}.",
+                     head=interactive.plotly_script())
     out_path.parent.mkdir(parents=True, exist_ok=True)
     out_path.write_text(page, encoding="utf-8")
     return out_path
@@ -449,13 +514,15 @@ def _campaign_figures(folder: Path, out_path: Path) -> list[Path]:
     return found
 
 
-#: Results-table columns (master.campaign.results) shown in display units: name -> (factor, header).
-CAMPAIGN_DISPLAY = {"peak_alpha": (180.0 / math.pi, "peak_alpha [deg]"),
-                    "max_bank": (180.0 / math.pi, "max_bank [deg]"),
-                    "altitude_lost": (1.0, "altitude_lost [m]"), "nz_min": (1.0, "nz_min [g]"),
-                    "nz_max": (1.0, "nz_max [g]"), "upset_onset": (1.0, "upset_onset [s]"),
-                    "recovery_time": (1.0, "recovery_time [s]"), "sim_end_time": (1.0, "sim_end_time [s]"),
-                    "wall_time": (1.0, "wall_time [s]")}
+#: SI units of the results-table columns (master.campaign.results, upset.metrics) that have one.
+CAMPAIGN_UNITS = {"peak_alpha": "rad", "max_bank": "rad", "altitude_lost": "m", "nz_min": "g",
+                  "nz_max": "g", "upset_onset": "s", "recovery_time": "s", "sim_end_time": "s",
+                  "wall_time": "s"}
+#: Those columns shown in display units: name -> (factor, header with the unit).
+CAMPAIGN_DISPLAY = {name: (display_unit(unit).factor, unit_label(name, unit))
+                    for name, unit in CAMPAIGN_UNITS.items()}
+#: Metric columns shown as histograms in the campaign report.
+HISTOGRAM_COLUMNS = ("peak_alpha", "max_bank", "altitude_lost", "nz_max", "nz_min", "qlc_count")
 _SPREAD_COLUMNS = ("peak_alpha", "max_bank", "altitude_lost", "nz_max", "qlc_count", "mda_limiting_fraction")
 
 
@@ -530,6 +597,72 @@ def _write_run_reports(frame: pd.DataFrame, rows: list[dict[str, object]], heade
     return [*headers, "report"]
 
 
+CAMPAIGN_PLAN_FILE = "campaign.json"  # written beside the table by master.campaign (name, targets)
+
+
+def campaign_plan(folder: Path) -> dict:
+    """The campaign's plan beside its results table (``campaign``: name, ``targets``), {} if absent."""
+    try:
+        plan = json.loads((folder / CAMPAIGN_PLAN_FILE).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return plan if isinstance(plan, dict) else {}
+
+
+def _swept_column(frame: pd.DataFrame, plan: Mapping[str, object]) -> str | None:
+    """The first varied target with numbers in the table (the runs are coloured by it)."""
+    targets = [str(t) for t in plan.get("targets", []) or []]
+    known = set(CAMPAIGN_UNITS) | {"run_id", "index", "grid_index", "sample", "status", "error", "log_path"}
+    candidates = targets or [str(c) for c in frame.columns if str(c) not in known]
+    for column in candidates:
+        if column in frame and pd.api.types.is_numeric_dtype(frame[column]) and frame[column].notna().any():
+            return column
+    return None
+
+
+def _campaign_time_histories(frame: pd.DataFrame, swept: str | None, title: str) -> str:
+    """The logged runs' time histories overlaid, coloured by the swept parameter."""
+    if "log_path" not in frame:
+        return '<p class="note">The results table has no log_path column.</p>'
+    runs = [(record, Path(str(record["log_path"]))) for record in frame.to_dict(orient="records")
+            if record.get("log_path") and Path(str(record["log_path"])).is_file()]
+    if not runs:
+        return '<p class="note">No run logs found (log_path) for the time histories.</p>'
+    shown = runs[:MAX_OVERLAID_RUNS]
+    flights, values = [], []
+    for record, log in shown:
+        tables = read_log(log)
+        if "eom" in tables and not tables["eom"].empty:
+            value = record.get(swept) if swept else record.get("index")
+            flights.append((f"{record.get('run_id', log.stem)} ({swept} = {value})" if swept
+                            else str(record.get("run_id", log.stem)), Flight.from_log(tables)))
+            values.append(float(value) if isinstance(value, int | float | np.number) else math.nan)
+    if not flights:
+        return '<p class="note">No run log with an eom channel.</p>'
+    colours = interactive.parameter_colours(values) if swept and np.isfinite(values).any() else None
+    figure = interactive.time_history_figure(flights, f"{title}: time histories", colours=colours)
+    if colours is not None:
+        interactive.colour_bar(figure, values, swept)
+    note = (f"{len(flights)} runs, coloured by <code>{_esc(swept)}</code>." if swept
+            else f"{len(flights)} runs.")
+    if len(runs) > len(shown):
+        note += f" The first {len(shown)} of {len(runs)} logged runs are shown."
+    return interactive.figure_html(figure, "campaign-time-history-plot") + f'<p class="note">{note}</p>'
+
+
+def _campaign_histograms(frame: pd.DataFrame, title: str) -> str:
+    """Histograms of the metric columns in display units; the counts are whole runs."""
+    columns = []
+    for name in HISTOGRAM_COLUMNS:
+        if name in frame and pd.api.types.is_numeric_dtype(frame[name]):
+            factor, header = CAMPAIGN_DISPLAY.get(name, (1.0, name))
+            columns.append((header, pd.to_numeric(frame[name], errors="coerce").to_numpy(float) * factor))
+    if not columns:
+        return '<p class="note">No numeric metric columns in the results table.</p>'
+    figure = interactive.histogram_figure(columns, f"{title}: distributions over the runs")
+    return interactive.figure_html(figure, "campaign-histogram-plot")
+
+
 def write_campaign_report(results_parquet: Path | str, out_path: Path | str,
                           run_reports: bool = False) -> Path:
     """Write the HTML report of a campaign: its results table (a row per run) and the figures
@@ -550,13 +683,18 @@ def write_campaign_report(results_parquet: Path | str, out_path: Path | str,
     rows, headers = _run_rows(frame)
     if run_reports:
         headers = _write_run_reports(frame, rows, headers, out_path)
+    plan = campaign_plan(results.parent)
+    name = str(plan.get("campaign") or results.parent.name)
+    swept = _swept_column(frame, plan)
     sections = [
         ("campaign-summary", "Campaign summary", key_value_table(_campaign_summary(frame, results))),
+        ("campaign-time-histories", "Time histories", _campaign_time_histories(frame, swept, name)),
+        ("campaign-histograms", "Distributions", _campaign_histograms(frame, name)),
         ("runs", "Runs", html_table(rows, headers)),
         ("campaign-figures", "Campaign figures", figure_html),
     ]
-    page = _page(f"Campaign report: {results.parent.name}", sections,
-                 subtitle=f"{len(frame)} runs from {results.name}.")
+    page = _page(f"Campaign report: {name}", sections, subtitle=f"{len(frame)} runs from {results.name}.",
+                 head=interactive.plotly_script())
     out_path.parent.mkdir(parents=True, exist_ok=True)
     out_path.write_text(page, encoding="utf-8")
     return out_path
