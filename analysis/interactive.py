@@ -26,6 +26,8 @@ PANEL_COLUMNS = 3
 PANEL_HEIGHT = 190  # px per row of panels
 ONSET_COLOUR, RECOVERY_COLOUR = "#c0392b", "#27ae60"
 COLOUR_SCALE = "Viridis"
+#: One colour per flight in every panel (plotly's default sequence).
+FLIGHT_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f")
 _CONFIG = {"responsive": True, "displaylogo": False, "scrollZoom": False}
 
 
@@ -53,7 +55,8 @@ def _grid(title: str) -> go.Figure:
     figure = make_subplots(rows=rows, cols=PANEL_COLUMNS, shared_xaxes="all", vertical_spacing=0.035,
                            horizontal_spacing=0.07, subplot_titles=[p[1] for p in TIME_HISTORY_PANELS])
     figure.update_layout(title=title, height=PANEL_HEIGHT * rows + 120, hovermode="x unified",
-                         margin=dict(l=50, r=20, t=80, b=40), legend=dict(orientation="h", y=1.02, x=0))
+                         margin=dict(l=50, r=20, t=80, b=40),
+                         legend=dict(orientation="h", y=1.0, yanchor="bottom", x=1.0, xanchor="right"))
     figure.update_annotations(font_size=11)
     figure.update_xaxes(showspikes=True, spikemode="across", spikethickness=1)
     for column in range(1, PANEL_COLUMNS + 1):
@@ -72,12 +75,12 @@ def _label_phases(figure: go.Figure, row: int, col: int) -> None:
                             tickfont_size=8, row=row, col=col)
 
 
-def _mark(figure: go.Figure, time: float, text: str, colour: str) -> None:
+def _mark(figure: go.Figure, time: float, text: str, colour: str, height: float = 1.0) -> None:
     """A dashed vertical line at ``time`` in every panel, named once in the first."""
     if not math.isfinite(time):
         return
     figure.add_vline(x=time, line_dash="dash", line_color=colour, line_width=1.2, row="all", col="all")
-    figure.add_annotation(x=time, y=1.0, xref="x", yref="y domain", text=text, showarrow=False,
+    figure.add_annotation(x=time, y=height, xref="x", yref="y domain", text=text, showarrow=False,
                           font=dict(color=colour, size=10), xanchor="left", yanchor="top")
 
 
@@ -94,7 +97,8 @@ def time_history_figure(flights: Sequence[tuple[str, Flight]], title: str,
             if np.all(np.isnan(values)):
                 continue
             time, shown = decimate(flight.time, values * factor)
-            line = dict(width=1.2) if colours is None else dict(width=1.0, color=colours[number])
+            colour = colours[number] if colours is not None else FLIGHT_COLOURS[number % len(FLIGHT_COLOURS)]
+            line = dict(width=1.2 if colours is None else 1.0, color=colour)
             figure.add_trace(go.Scatter(x=time, y=shown, mode="lines", name=name, legendgroup=name,
                                           showlegend=index == 0, line=line,
                                           hovertemplate=f"{name}: %{{y:.4g}}<extra>{label}</extra>"),
@@ -102,7 +106,7 @@ def time_history_figure(flights: Sequence[tuple[str, Flight]], title: str,
         if signal == "pilot.phase":
             _label_phases(figure, row, col)
     _mark(figure, onset, "upset onset", ONSET_COLOUR)
-    _mark(figure, recovery, "recovered", RECOVERY_COLOUR)
+    _mark(figure, recovery, "recovered", RECOVERY_COLOUR, height=0.85)
     return figure
 
 
