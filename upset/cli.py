@@ -12,6 +12,9 @@
     upset campaign CAMPAIGN.toml [--workers N | --cluster local:N | --scheduler ADDR] [--out DIR]
     upset report LOG.mcap|CAMPAIGN_DIR [-o PAGE] [--csv DIR] [--parquet DIR]
 
+Global options: ``--version``; ``-q`` (no progress line, no summary: only what was written and the
+errors) and ``-v`` (also the traceback of an error).
+
 ``--use unit=path.fmu`` replaces a component's FMU; ``--map file.toml`` maps the system's variable
 names to the new FMU's (``old = "new"`` for a single ``--use``, or ``[unit]`` tables).
 """
@@ -19,8 +22,12 @@ names to the new FMU's (``old = "new"`` for a single ``--use``, or ``[unit]`` ta
 from __future__ import annotations
 
 import argparse
+import ast
 import sys
 import tomllib
+import traceback
+from functools import cache
+from importlib import metadata as importlib_metadata
 from pathlib import Path
 
 from master.checks import SystemCheckError, check_system
@@ -30,12 +37,37 @@ from master.replay import ReplayError, replay
 from master.runner import RunError, SetupError, Swap, apply_swaps, progress_printer, run_system
 from master.ssp import SspError, read_ssd, read_ssp
 from upset.build import BuildError, build_all
-from upset.paths import DEFAULT_BUILD_DIR, OUT_ROOT
+from upset.paths import DEFAULT_BUILD_DIR, FMUS_ROOT, OUT_ROOT
 from upset.scenario import ScenarioError, load_scenario
 from upset.scenario_run import CampaignTrimError, apply_values, run_scenario
 from upset.system_file import DEFAULT_SSD, DEFAULT_TOML, write_default_ssd, write_system_ssp
 from upset.targets import value_in_si
 from upset.trim import TrimError
+
+#: Where the aero unit lists its model variants (``VARIANTS = (...)``), the one source of their names.
+AERO_VARIANTS_FILE = FMUS_ROOT / "aero" / "upset_aero" / "model.py"
+QUIET, NORMAL, VERBOSE = 0, 1, 2
+
+
+@cache
+def aero_variants(path: Path = AERO_VARIANTS_FILE) -> tuple[str, ...]:
+    """The aero unit's variant names, read from its ``VARIANTS`` tuple without importing the unit."""
+    try:
+        tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    except (OSError, SyntaxError) as exc:
+        raise SystemExit(f"upset: cannot read the aero variants from {path}: {exc}") from exc
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "VARIANTS" for t in node.targets):
+            return tuple(ast.literal_eval(node.value))
+    raise SystemExit(f"upset: {path} defines no VARIANTS tuple")
+
+
+def package_version() -> str:
+    """The installed version of the project (``upset-sim``)."""
+    try:
+        return importlib_metadata.version("upset-sim")
+    except importlib_metadata.PackageNotFoundError:
+        return "unknown (not installed)"
 
 
 def parse_swaps(uses: list[str], maps: list[str]) -> list[Swap]:
@@ -113,18 +145,21 @@ def _cmd_run(args) -> int:
     scenario = apply_values(scenario, values, args.seed, args.duration)
     out = Path(args.out) if args.out else OUT_ROOT / scenario.name
     log_path = out / f"{scenario.name}.mcap"
-    print(f"run {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, seed {scenario.seed}",
-          file=sys.stderr)
+    quiet = args.verbosity == QUIET
+    if not quiet:
+        print(f"run {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, seed {scenario.seed}",
+              file=sys.stderr)
     info = run_scenario(scenario, log_path, reuse="reinstantiate", trim=not args.no_trim,
-                        use=tuple(parse_swaps(args.use, args.map)), progress=progress_printer())
-    if info.get("trim"):
+                        use=tuple(parse_swaps(args.use, args.map)),
+                        progress=None if quiet else progress_printer())
+    if info.get("trim") and not quiet:
         print("trim    " + ", ".join(f"{k} {v}" for k, v in info["trim"].items()))
     print(f"log     {log_path}  ({info['steps']} steps in {info['wall_time']:.1f} s)")
     if info.get("stopped"):
         print(f"stopped {info['stopped']}")
     from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
 
-    return report_scenario_run(log_path, out, write_report=not args.no_report)
+    return report_scenario_run(log_path, out, write_report=not args.no_report, summary=not quiet)
 
 
 def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:
@@ -173,7 +208,8 @@ def _cmd_campaign(args) -> int:
             return 0
         result = run_campaign(campaign, args.out, workers=args.workers, cluster=args.cluster,
                               scheduler=args.scheduler, retry_failed=args.retry_failed,
-                              restart=args.restart, reuse=args.reuse, progress=not args.quiet)
+                              restart=args.restart, reuse=args.reuse,
+                              progress=not args.quiet and args.verbosity != QUIET)
     except (CampaignError, CampaignStateError, ScenarioError, ValueError) as exc:
         print(f"upset campaign: {exc}", file=sys.stderr)
         return 1
@@ -260,6 +296,13 @@ def _swap_arguments(p: argparse.ArgumentParser) -> None:
 
 def make_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="upset", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--version", action="version", version=f"upset {package_version()}")
+    loudness = parser.add_mutually_exclusive_group()
+    loudness.add_argument("-q", "--quiet", dest="verbosity", action="store_const", const=QUIET,
+                          help="no progress line and no summary: only the files written and errors")
+    loudness.add_argument("-v", "--verbose", dest="verbosity", action="store_const", const=VERBOSE,
+                          help="also print the traceback of an error")
+    parser.set_defaults(verbosity=NORMAL)
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("build", help="build every unit FMU (only what changed) and the default .ssp")
     p.add_argument("--force", action="store_true", help="rebuild even when sources are unchanged")
@@ -276,8 +319,8 @@ def make_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_check)
     p = sub.add_parser("run", help="trim and fly a scenario: MCAP log, figures, report, summary")
     p.add_argument("scenario", type=Path)
-    p.add_argument("--variant", help="aerodynamic model variant (aero.variant: t2, original_hold, "
-                   "original_extrapolate, enhanced, roll)")
+    p.add_argument("--variant", choices=aero_variants(),
+                   help="aerodynamic model variant (aero.variant; the aero unit's VARIANTS)")
     p.add_argument("--seed", type=int, help="override the scenario's seed")
     p.add_argument("--duration", type=float, metavar="SECONDS", help="override the scenario's duration")
     p.add_argument("--out", type=Path, help="output folder (default out/<scenario>)")
@@ -324,6 +367,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except expected as exc:
+        if args.verbosity == VERBOSE:
+            traceback.print_exc()
         print(f"upset {args.command}: {exc}", file=sys.stderr)
         return 1
 

@@ -13,18 +13,22 @@ from upset.metrics import criteria_from_log
 AIRCRAFT_CHANNEL = "eom"
 
 
-def report_scenario_run(log_path: Path, out: Path, write_report: bool = True) -> int:
-    """Print the summary of a scenario run's log and write its report into ``out``; exit code 0."""
+def report_scenario_run(log_path: Path, out: Path, write_report: bool = True, summary: bool = True) -> int:
+    """Write the report of a scenario run's log into ``out``, list every file written (the report
+    and each figure) and print the flight summary (unless ``summary`` is False); exit code 0."""
     tables = read_log(log_path)
     if AIRCRAFT_CHANNEL not in tables:
         print(f"  no '{AIRCRAFT_CHANNEL}' channel in the log (channels: {', '.join(sorted(tables))}): the "
               "flight summary and report need the aircraft's state and are skipped")
         return 0
-    summary = Flight.from_log(tables).summary(criteria_from_log(read_metadata(log_path)))
+    flight_summary = Flight.from_log(tables).summary(criteria_from_log(read_metadata(log_path)))
     if write_report:
-        page = write_run_report(log_path, out / "report.html", figure_dir=out / "figures")
-        print(f"figure  {out / 'figures' / 'time_history.png'}")
+        figures = out / "figures"
+        page = write_run_report(log_path, out / "report.html", figure_dir=figures)
+        for figure in sorted(figures.glob("*.png")):
+            print(f"figure  {figure}")
         print(f"report  {page}")
-    for name, value in summary.as_display().items():
-        print(f"  {name:<14} {value}")
+    if summary:
+        for name, value in flight_summary.as_display().items():
+            print(f"  {name:<14} {value}")
     return 0
