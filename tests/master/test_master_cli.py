@@ -159,9 +159,11 @@ def test_run_command_trims_flies_and_writes_figures_report_and_summary(build_fmu
     assert "x real time" in printed.err
 
 
-def test_run_command_names_the_unit_and_parameter_of_a_bad_variant(build_fmu, tmp_path, capsys):
-    _all_unit_fmus(build_fmu)
-    code = main(["run", str(S1), "--duration", "1", "--variant", "enhancd", "--out", str(tmp_path)])
+def test_run_command_names_the_parameter_and_the_valid_names_of_a_bad_variant(tmp_path, capsys):
+    # --variant has the aero unit's VARIANTS as choices: a typo stops before any FMU starts
+    with pytest.raises(SystemExit) as exit_info:
+        main(["run", str(S1), "--duration", "1", "--variant", "enhancd", "--out", str(tmp_path)])
     err = capsys.readouterr().err
-    assert code == 1
-    assert "aero" in err and "variant" in err and "enhanced" in err     # unit, parameter, valid names
+    assert exit_info.value.code == 2
+    assert "--variant" in err and "'enhancd'" in err and "'enhanced'" in err   # option, typo, valid names
+    assert not (tmp_path / "s1_nagoya_deep_stall.mcap").exists()
