@@ -224,3 +224,39 @@ def test_missing_position_leaves_the_aircraft_out_and_says_so(tmp_path):
     assert record["status"] == "written"
     assert "eom.pos_north" in record["notes"]
     assert sorted(_decoded(path)) == sorted([TF_TOPIC, HEXAPOD_TOPIC])
+
+
+LAYOUT = Path(__file__).resolve().parents[2] / "docs" / "foxglove" / "upset_layout.json"
+
+
+def _paths(config: dict) -> list[str]:
+    return [p["value"] for p in config.get("paths", [])]
+
+
+def test_the_foxglove_layout_shows_the_logged_topics_frames_and_signals(build_fmu):
+    """Every plotted signal is an output of the unit FMU (the facades are the source of truth)."""
+    from master.interface import read_interface
+
+    layout = json.loads(LAYOUT.read_text(encoding="utf-8"))
+    panels = layout["configById"]
+    kinds = sorted(panel_id.split("!")[0] for panel_id in panels)
+    assert kinds.count("3D") == 2 and "StateTransitions" in kinds and kinds.count("Plot") >= 4
+    follows = {panels[p]["followTf"] for p in panels if p.startswith("3D!")}
+    assert follows == {"aircraft", "mda_base"}
+    topics = {t for p in panels if p.startswith("3D!") for t in panels[p]["topics"]}
+    assert topics == {TF_TOPIC, AIRCRAFT_TOPIC, PATH_TOPIC, HEXAPOD_TOPIC}
+    signals = {path.removesuffix(".@degrees") for config in panels.values() for path in _paths(config)}
+    assert {"eom.alpha", "eom.nz", "eom.phi", "pilot.phase", "mda.limiting_active"} <= signals
+    for signal in signals:
+        unit, variable = signal.split(".", 1)
+        assert read_interface(build_fmu(unit)).variables[variable].causality == "output", signal
+    referenced = set()
+
+    def walk(node):
+        if isinstance(node, str):
+            referenced.add(node)
+        else:
+            walk(node["first"])
+            walk(node["second"])
+    walk(layout["layout"])
+    assert referenced == set(panels)
