@@ -133,3 +133,93 @@ def test_a_hover_shows_the_value(browser):
     text = browser.execute_script(
         "return document.querySelector('#time-history-plot .hoverlayer').textContent")
     assert f"{ALPHA_DEG:.4g}" in text
+
+
+# -- the campaign page ---------------------------------------------------------------------------
+DELAYS = (0.5, 1.0, 1.5, 2.0, 2.5)
+
+
+def _synthetic_run(path: Path, delay: float) -> float:
+    """A 20 s log whose alpha peak grows with the pilot's delay; returns the peak [rad]."""
+    t = np.arange(2001) * 0.01
+    peak = math.radians(10.0 + 4.0 * delay)
+    alpha = 0.05 + (peak - 0.05) * np.exp(-(((t - 8.0) / (1.0 + delay)) ** 2))
+    signals = {"alpha": alpha, "beta": 0 * t, "phi": 0 * t, "theta": alpha, "psi": 0 * t, "gamma": 0 * t,
+               "p": 0 * t, "q": np.gradient(alpha, t), "r": 0 * t, "nz": 1 + 0 * t, "nx": 0 * t, "ny": 0 * t,
+               "altitude": 2000 - 3 * delay * t, "V_tas": 130 + 0 * t}
+    with RunLogger(path, {"scenario": "campaign test"}) as logger:
+        channel = logger.add_channel("eom", list(signals), ["rad"] * len(signals))
+        table = np.column_stack(list(signals.values()))
+        for k, time in enumerate(t):
+            logger.write(channel, time, table[k])
+    return peak
+
+
+@pytest.fixture(scope="module")
+def campaign_page(tmp_path_factory) -> Path:
+    """A campaign folder as master.campaign leaves it: campaign.json, results.parquet, logs/."""
+    import json
+
+    import pandas as pd
+
+    from analysis.report import write_campaign_report
+
+    folder = tmp_path_factory.mktemp("campaign_report")
+    rows = []
+    for index, delay in enumerate(DELAYS):
+        log = folder / "logs" / f"run{index}.mcap"
+        peak = _synthetic_run(log, delay)
+        rows.append({"run_id": f"run{index}", "index": index, "seed": 1, "pilot.reaction_delay": delay,
+                     "peak_alpha": peak, "nz_max": 1.0, "max_bank": 0.0, "altitude_lost": 60.0 * delay,
+                     "qlc_count": index % 2, "status": "ok", "error": None, "log_path": str(log),
+                     "wall_time": 1.0})
+    pd.DataFrame(rows).to_parquet(folder / "results.parquet")
+    (folder / "campaign.json").write_text(json.dumps({"campaign": "delay sweep",
+                                                      "targets": ["pilot.reaction_delay"]}))
+    return write_campaign_report(folder / "results.parquet", folder / "report.html")
+
+
+def test_the_campaign_page_is_titled_by_the_campaign_and_its_columns_carry_units(campaign_page):
+    from analysis.report import CAMPAIGN_SECTIONS
+
+    text = campaign_page.read_text(encoding="utf-8")
+    assert "<h1>Campaign report: delay sweep</h1>" in text
+    for header in ("peak_alpha [deg]", "altitude_lost [m]", "nz_max [g]", "wall_time [s]"):
+        assert f"<th>{header}</th>" in text
+    sections = [s.split('"')[0] for s in text.split('<section id="')[1:]]
+    assert sections == list(CAMPAIGN_SECTIONS)
+
+
+@pytest.fixture(scope="module")
+def campaign_browser(campaign_page, browser):
+    browser.get(campaign_page.as_uri())
+    return browser
+
+
+def test_the_campaign_runs_are_overlaid_coloured_by_the_swept_parameter(campaign_browser):
+    errors = [entry for entry in campaign_browser.get_log("browser") if entry["level"] == "SEVERE"]
+    assert errors == []
+    traces = campaign_browser.execute_script("""
+        const gd = document.getElementById('campaign-time-history-plot');
+        return gd._fullData.filter(t => t.hovertemplate && t.hovertemplate.includes('alpha [deg]'))
+                 .map(t => ({name: t.name, colour: t.line.color, peak: Math.max(...Array.from(t.y))}));""")
+    names = [f"run{i} (pilot.reaction_delay = {d})" for i, d in enumerate(DELAYS)]
+    assert [t["name"] for t in traces] == names
+    assert len({t["colour"] for t in traces}) == len(DELAYS)        # one colour per parameter value
+    peaks = [t["peak"] for t in traces]
+    assert peaks == sorted(peaks) and peaks[-1] == pytest.approx(20.0, abs=0.05)   # deg, display units
+
+
+def test_the_campaign_histograms_count_whole_runs(campaign_browser):
+    histograms = campaign_browser.execute_script("""
+        const gd = document.getElementById('campaign-histogram-plot');
+        const axes = Object.keys(gd._fullLayout).filter(k => /^yaxis\\d*$/.test(k))
+                           .map(k => gd._fullLayout[k]);
+        return {titles: gd._fullData.map(t => t.name), counts: gd.calcdata.map(c => c.map(b => b.s)),
+                formats: axes.map(a => a.tickformat), ticks: axes.map(a => a._vals.map(v => v.x))};""")
+    assert "peak_alpha [deg]" in histograms["titles"] and "altitude_lost [m]" in histograms["titles"]
+    for counts in histograms["counts"]:
+        assert sum(counts) == len(DELAYS) and all(float(c).is_integer() for c in counts)
+    assert set(histograms["formats"]) == {"d"}
+    for ticks in histograms["ticks"]:
+        assert all(float(v).is_integer() for v in ticks)            # no half runs on the count axis
