@@ -100,7 +100,7 @@ def time_history_figure(flights: Sequence[tuple[str, Flight]], title: str,
             colour = colours[number] if colours is not None else FLIGHT_COLOURS[number % len(FLIGHT_COLOURS)]
             line = dict(width=1.2 if colours is None else 1.0, color=colour)
             figure.add_trace(go.Scatter(x=time, y=shown, mode="lines", name=name, legendgroup=name,
-                                          showlegend=index == 0, line=line,
+                                          showlegend=index == 0 and colours is None, line=line,
                                           hovertemplate=f"{name}: %{{y:.4g}}<extra>{label}</extra>"),
                              row=row, col=col)
         if signal == "pilot.phase":
