@@ -23,6 +23,11 @@ run.mcap`` prints the messages as JSON; in Python ``read_log`` (pandas) or ``mca
 the ``mcap`` package, own fast message path); a test checks them against the package's reader and
 its ``Writer``.
 
+Other channels: ``add_protobuf_channel`` registers a channel of protobuf messages (schema: a
+serialized ``FileDescriptorSet``) that the application encodes itself and writes with
+``write_message``, e.g. a 3D scene in Foxglove's schemas; ``read_log`` leaves those out.
+``add_metadata`` writes a further metadata record.
+
 Times: ``log_time`` = ``publish_time`` = simulation time in ns; the float ``time`` field keeps the
 exact value. No wall-clock time is written, so the same writes give byte-identical files.
 

@@ -260,3 +260,23 @@ def test_the_foxglove_layout_shows_the_logged_topics_frames_and_signals(build_fm
             walk(node["second"])
     walk(layout["layout"])
     assert referenced == set(panels)
+
+
+def test_the_log_refuses_a_second_channel_of_a_topic_and_an_unknown_channel(tmp_path):
+    from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
+
+    from master.logging import LogError, RunLogger
+    from upset.scene import descriptor_set
+
+    with RunLogger(tmp_path / "raw.mcap", {}) as logger:
+        channel = logger.add_protobuf_channel(TF_TOPIC, descriptor_set(FrameTransforms),
+                                              "foxglove.FrameTransforms")
+        with pytest.raises(LogError, match="'/tf' already exists"):
+            logger.add_protobuf_channel(TF_TOPIC, b"", "foxglove.FrameTransforms")
+        with pytest.raises(LogError, match="unknown protobuf log channel 5"):
+            logger.write_message(5, 0.0, b"")
+        with pytest.raises(LogError, match="'/tf': log time must be >= 0"):
+            logger.write_message(channel, -1.0, b"")
+        logger.write_message(channel, 0.5, FrameTransforms().SerializeToString())
+    assert read_log(tmp_path / "raw.mcap") == {}
+    assert read_metadata(tmp_path / "raw.mcap")["status"] == "completed"
