@@ -770,8 +770,13 @@ def report_main(argv: Sequence[str] | None = None) -> int:
                 written += _export_results(results, args.csv, args.parquet)
         else:
             out = args.out or target.with_suffix(".html")
-            written = [write_run_report(target, out, figure_dir=args.figures, mda=args.mda)]
-            written += export_run(target, args.csv, args.parquet)
+            written = export_run(target, args.csv, args.parquet)
+            try:
+                written.insert(0, write_run_report(target, out, figure_dir=args.figures, mda=args.mda))
+            except ReportError as exc:
+                if not written:  # nothing asked for but the page, and the page cannot be written
+                    raise
+                print(f"upset report: exported, but no run page: {exc}", file=sys.stderr)
     except (ReportError, OSError, ValueError) as exc:
         print(f"upset report: {exc}", file=sys.stderr)
         return 1
