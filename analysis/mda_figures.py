@@ -18,7 +18,6 @@ Display units: m/s2, deg, deg/s, m.
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 import textwrap
@@ -35,6 +34,7 @@ from matplotlib.patches import Patch  # noqa: E402
 
 from analysis.figures import enforce_min_span  # noqa: E402
 from analysis.flight import Flight  # noqa: E402
+from analysis.mda_settings import DEFAULT_PARAMETER_SET, mda_settings  # noqa: E402, F401 - part of this API
 from analysis.unit_packages import import_unit_module  # noqa: E402
 
 RAD_TO_DEG = 180.0 / math.pi
@@ -43,7 +43,6 @@ G = 9.80665  # m/s2, the MDA's gravity (upset_mda.constants.G)
 ACTUATOR_TRAVEL = 0.457
 #: The thesis' scale factor (section 4.4), used when the parameter set cannot be read.
 THESIS_SCALE = 0.5
-DEFAULT_PARAMETER_SET = "cw2_like"
 FORCE_CHANNELS = ("fx", "fy", "fz")
 RATE_CHANNELS = ("p", "q", "r")
 LEG_NAMES = tuple(f"leg_{i}" for i in range(1, 7))
@@ -123,20 +122,6 @@ def _import_upset_mda():
     """The MDA core package (its ``offline`` module loaded)."""
     import_unit_module("mda", "offline")
     return sys.modules["upset_mda"]
-
-
-def mda_settings(metadata: Mapping[str, str] | None) -> tuple[str, float | None]:
-    """(parameter set, scale override or None) of the ``mda`` component from the run metadata."""
-    parameters: dict = {}
-    if metadata and metadata.get("parameters"):
-        try:
-            parameters = json.loads(metadata["parameters"]).get("mda", {}) or {}
-        except (ValueError, AttributeError):
-            parameters = {}
-    name = str(parameters.get("parameter_file") or parameters.get("parameter_set") or DEFAULT_PARAMETER_SET)
-    scale = parameters.get("scale")
-    scale = float(scale) if scale not in (None, "") and float(scale) > 0.0 else None
-    return name, scale
 
 
 def _gains(parameter_set: str, scale: float | None, notes: list[str]):

@@ -57,7 +57,7 @@ from google.protobuf.descriptor import FileDescriptor
 from google.protobuf.descriptor_pb2 import FileDescriptorSet
 from google.protobuf.message import Message
 
-from analysis.mda_figures import mda_settings
+from analysis.mda_settings import mda_settings
 from analysis.unit_packages import import_unit_module
 from master.logging import RunLogger
 
