@@ -4,10 +4,10 @@ Encoding (chosen with ``bench/log_encoding.py``, see ``bench/README.md``): every
 well-known MCAP message encoding ``ros1`` with a ``ros1msg`` schema made only of ``float64`` fields,
 ``time`` first and then one field per logged variable, each commented with its unit::
 
-    # upset-sim unit 'eom' ...
+    # unit 'plant': simulation time and every logged variable, SI units.
     float64 time  # [s] simulation time
-    float64 alpha  # [rad]
-    float64 V_tas  # [m/s]
+    float64 angle  # [rad]
+    float64 speed  # [m/s]
 
 A ROS 1 message of fixed-size fields is those fields packed little-endian with no header and no
 padding, so a message is exactly ``numpy.float64[time, *values].tobytes()``: no per-field Python
@@ -22,11 +22,16 @@ String outputs have a channel of their own, ``<unit>/strings`` (encoding ``json`
 unit's frame.
 
 Opening a log: Foxglove -> open local file, then e.g. a Plot panel with the message path
-``eom.alpha``; ``mcap info run.mcap`` lists channels and counts, ``mcap cat --json --topics eom
+``plant.angle``; ``mcap info run.mcap`` lists channels and counts, ``mcap cat --json --topics plant
 run.mcap`` prints the messages as JSON; in Python ``read_log`` (pandas) or ``mcap.reader`` with
 ``mcap_ros1.decoder.DecoderFactory``. The files are written by ``_McapFileWriter`` below (records of
 the ``mcap`` package, own fast message path); a test checks them against the package's reader and
 its ``Writer``.
+
+Other channels: ``add_protobuf_channel`` registers a channel of protobuf messages (schema: a
+serialized ``FileDescriptorSet``) that the application encodes itself and writes with
+``write_message``, e.g. a 3D scene in Foxglove's schemas; ``read_log`` leaves those out.
+``add_metadata`` writes a further metadata record.
 
 Times: ``log_time`` = ``publish_time`` = simulation time in ns; the float ``time`` field keeps the
 exact value. No wall-clock time is written, so the same writes give byte-identical files.
@@ -100,6 +105,7 @@ STRINGS_SUFFIX = "/strings"
 STRINGS_OF = "strings_of"
 #: read_log dtype per logged FMI type (Integer stays float64, as logs have always decoded it)
 _DTYPES = {"Enumeration": "int64", "Boolean": "bool"}
+ENCODING_PROTOBUF = "protobuf"
 DEFAULT_CHUNK_SIZE = 256 * 1024  # bytes of messages per chunk: about 1 s of the 7-unit system at 100 Hz
 _NS_PER_S = 1_000_000_000
 _MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -152,7 +158,7 @@ def _field_names(names: list[str]) -> list[str]:
 def ros1_schema(unit: str, names: list[str], units: list[str]) -> str:
     """The ros1msg definition of one unit's message: float64 time then float64 per variable."""
     lines = [
-        f"# upset-sim unit '{unit}': simulation time and every logged variable, SI units.",
+        f"# unit '{unit}': simulation time and every logged variable, SI units.",
         "# Exact variable names are in the channel metadata 'names' (JSON list).",
         f"float64 {TIME_FIELD}  # [s] simulation time",
     ]
@@ -358,6 +364,15 @@ class _Channel:
         self.sequence = 0
 
 
+class _RawChannel:
+    """Writer-side state of a channel of pre-encoded messages (``add_protobuf_channel``)."""
+
+    def __init__(self, mcap_id: int, topic: str) -> None:
+        self.mcap_id = mcap_id
+        self.topic = topic
+        self.sequence = 0
+
+
 class RunLogger:
     """Writes one MCAP file for one run (also a context manager; see the module docstring).
 
@@ -381,6 +396,7 @@ class RunLogger:
         self.encoding = encoding
         self._chunk_size = int(chunk_size)
         self._channels: list[_Channel] = []
+        self._raw_channels: list[_RawChannel] = []
         self._topics: set[str] = set()
         self._message_count = 0
         self._last_time: float | None = None
@@ -389,7 +405,7 @@ class RunLogger:
             raise LogError(f"unknown compression {compression!r} (use 'zstd', 'lz4' or 'none')")
         self._file = open(self.path, "wb")  # noqa: SIM115 - closed in close()
         self._writer = _McapFileWriter(self._file, "" if compression == "none" else compression,
-                                       library="upset-sim master.logging")
+                                       library="master.logging (FMI co-simulation master)")
         run = {key: _metadata_text(value) for key, value in metadata.items()}
         for key, value in _package_versions().items():
             run.setdefault(key, value)
@@ -497,6 +513,48 @@ class RunLogger:
         self._last_time = time
         if size >= self._chunk_size:
             self.flush()
+
+    # -- channels of other message encodings ------------------------------------------------
+    def add_protobuf_channel(self, topic: str, descriptor_set: bytes, schema_name: str,
+                             metadata: dict[str, str] | None = None) -> int:
+        """Register a channel of protobuf messages; returns the id for ``write_message``.
+
+        ``descriptor_set``: the serialized ``FileDescriptorSet`` of the message type and its
+        dependencies (MCAP schema encoding ``protobuf``); ``schema_name``: the full message name.
+        ``read_log`` leaves these channels out (they are not tables of unit variables)."""
+        self._check_open()
+        if topic in self._topics:
+            raise LogError(f"log channel {topic!r} already exists")
+        if not schema_name:
+            raise LogError(f"protobuf channel {topic!r}: empty schema name")
+        schema_id = self._writer.register_schema(schema_name, ENCODING_PROTOBUF, bytes(descriptor_set))
+        mcap_id = self._writer.register_channel(topic, ENCODING_PROTOBUF, schema_id, dict(metadata or {}))
+        self._file.flush()
+        self._topics.add(topic)
+        self._raw_channels.append(_RawChannel(mcap_id, topic))
+        return len(self._raw_channels) - 1
+
+    def write_message(self, channel: int, time: float, data: bytes) -> None:
+        """Log one encoded message on a channel of ``add_protobuf_channel`` at simulation time [s]."""
+        self._check_open()
+        if not isinstance(channel, int) or not 0 <= channel < len(self._raw_channels):
+            raise LogError(f"unknown protobuf log channel {channel!r}")
+        state = self._raw_channels[channel]
+        if not time >= 0.0:
+            raise LogError(f"channel {state.topic!r}: log time must be >= 0, got {time!r}")
+        size = self._writer.add_message(state.mcap_id, round(time * _NS_PER_S), bytes(data), state.sequence)
+        state.sequence += 1
+        self._message_count += 1
+        if size >= self._chunk_size:
+            self.flush()
+
+    def add_metadata(self, name: str, values: dict[str, object]) -> None:
+        """Write a further metadata record (``run`` and ``summary`` are the logger's own)."""
+        self._check_open()
+        if name in (RUN_METADATA_NAME, SUMMARY_METADATA_NAME):
+            raise LogError(f"metadata record name {name!r} is reserved")
+        self._writer.add_metadata(name, {str(k): _metadata_text(v) for k, v in values.items()})
+        self._file.flush()
 
     def flush(self) -> None:
         """Write the chunk in progress and flush the file to the OS."""
@@ -635,6 +693,8 @@ def read_log(path: Path | str) -> dict[str, pd.DataFrame]:
     frames = {}
     strings = []
     for channel_id, channel in sorted(contents.channels.items()):
+        if channel.message_encoding == ENCODING_PROTOBUF:  # add_protobuf_channel: not a unit table
+            continue
         if STRINGS_OF in channel.metadata:
             strings.append((channel, contents.messages.get(channel_id, [])))
             continue

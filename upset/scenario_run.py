@@ -22,6 +22,7 @@ from master.interface import read_interface
 from master.reuse import simulation_class
 from master.ssp import read_ssd
 from upset.scenario import Quantity, run_time_problem, seed_problem
+from upset.scene import SceneRunLogger
 from upset.targets import Target, unit_dimension
 from upset.trim import TrimMapping, TrimRequest, trim, trim_parameters
 
@@ -262,7 +263,8 @@ def run_logged(simulation, duration: float, log_path: Path, meta: dict[str, str]
     partial = partial_path(log_path)
     log_path.parent.mkdir(parents=True, exist_ok=True)
     try:
-        result = simulation.run(duration, partial, meta, record=False, progress=progress)
+        result = simulation.run(duration, partial, meta, record=False, progress=progress,
+                                logger_factory=SceneRunLogger)  # the log also carries the 3D scene
     except KeyboardInterrupt:
         raise
     except OSError as exc:
