@@ -57,7 +57,7 @@ from upset.targets import value_in_si
 from upset.trim import TrimError
 
 #: Where the aero unit lists its model variants (``VARIANTS = (...)``), the one source of their names.
-AERO_VARIANTS_FILE = FMUS_ROOT / "aero" / "upset_aero" / "model.py"
+AERO_VARIANTS_FILE = FMUS_ROOT / "aero" / "upset_aero" / "variants.py"
 QUIET, NORMAL, VERBOSE = 0, 1, 2
 
 

@@ -481,8 +481,9 @@ class SceneRunLogger(RunLogger):
         self._parameter_set = mda_settings(metadata)[0]
         self._captures: dict[int, tuple[str, _Capture]] = {}
 
-    def add_channel(self, unit: str, names: list[str], units: list[str]) -> int:
-        channel = super().add_channel(unit, names, units)
+    def add_channel(self, unit: str, names: list[str], units: list[str],
+                    types: list[str] | None = None) -> int:
+        channel = super().add_channel(unit, names, units, types)
         if unit in SCENE_SIGNALS:
             self._captures[channel] = (unit, _Capture([str(n) for n in names], SCENE_SIGNALS[unit]))
         return channel
@@ -493,10 +494,11 @@ class SceneRunLogger(RunLogger):
         if capture is not None:
             capture[1].append(time, values)
 
-    def close(self, error: str | None = None, stopped: str | None = None) -> None:
+    def close(self, error: str | None = None, stopped: str | None = None,
+              terminated: str | None = None) -> None:
         if not self.closed:
             self._write_scene_safely()
-        super().close(error, stopped)
+        super().close(error, stopped, terminated)
 
     def signals(self) -> SceneSignals:
         """The captured signals so far."""
