@@ -165,8 +165,9 @@ class FlyLogger(RunLogger):
         self.rows: dict[str, object] = {}
         self._units: list[str] = []
 
-    def add_channel(self, unit: str, names: list[str], units: list[str]) -> int:
-        channel = super().add_channel(unit, names, units)
+    def add_channel(self, unit: str, names: list[str], units: list[str],
+                    types: list[str] | None = None) -> int:
+        channel = super().add_channel(unit, names, units, types)
         self.columns[unit] = list(names)
         self._units.append(unit)
         return channel
@@ -175,11 +176,12 @@ class FlyLogger(RunLogger):
         super().write(channel, time, values)
         self.rows[self._units[channel]] = values   # the runner's row buffer: always the latest row
 
-    def close(self, error: str | None = None, stopped: str | None = None) -> None:
+    def close(self, error: str | None = None, stopped: str | None = None,
+              terminated: str | None = None) -> None:
         if not self.closed:
             self._finish()
             self._writer.add_metadata(FLY_RECORD, self.record.as_metadata())
-        super().close(error, stopped)
+        super().close(error, stopped, terminated)
 
 
 class FlightHook:

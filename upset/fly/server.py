@@ -126,7 +126,7 @@ def _control_value(ranges: ControlRanges, name: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         raise CockpitRequestError(f"control '{name}' = {value!r} is not a finite number")
     if not low <= value <= high:
-        shown = f"{value:g} {unit}" if unit else f"{value:g}"
+        shown = f"{value:g} {unit}" if unit and unit != "1" else f"{value:g}"  # "1": dimensionless
         raise CockpitRequestError(f"control '{name}' = {shown} outside [{low:g}, {high:g}]")
     return float(value)
 
