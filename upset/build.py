@@ -8,7 +8,13 @@ A unit folder ``fmus/<unit>/`` holds
 * optionally a ``prebuild(data_dir, build_dir) -> list[Path]`` function in
   ``upset_<unit>_build/bundle.py`` (offline code beside the core, not bundled;
   or ``upset_<unit>/bundle.py``) that writes derived data (e.g. aero tables) and
-  returns files or folders to bundle as resources.
+  returns files or folders to bundle as resources;
+* optionally ``upset_<unit>_build/compile_core.py`` with ``compile_unavailable() -> str | None``
+  and ``compile_staged(package_dir, build_temp) -> list[Path]``: the compile step. After staging
+  (imports already renamed) it compiles the staged core's hot modules into extension modules
+  beside their ``.py`` files, which stay in the FMU as the fallback. Where it cannot run (no
+  compiler, no Cython; or ``UPSET_COMPILE=0``) the FMU carries the pure-Python core.
+  ``build/fmus/cores.json`` records per unit which core the build made.
 
 The shared package ``fmus/common/upset_common`` is staged into each FMU as
 ``upset_<unit>_common`` and every import of it is rewritten, so two FMUs of
@@ -21,17 +27,24 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import json
+import os
 import re
 import shutil
 import sys
+import sysconfig
 from dataclasses import dataclass
 from pathlib import Path
 
 from upset.paths import DATA_DIR_ENV, DEFAULT_BUILD_DIR, FMUS_ROOT, PROJECT_ROOT, default_data_dir
 
 COMMON_PACKAGE = FMUS_ROOT / "common" / "upset_common"
-__all__ = ["DATA_DIR_ENV", "DEFAULT_BUILD_DIR", "FMUS_ROOT", "PROJECT_ROOT", "BuildError", "UnitSource",
-           "build_all", "build_unit", "default_data_dir", "fmu_path"]
+#: Environment variable: "0" builds pure-Python cores even where the core could be compiled.
+COMPILE_ENV = "UPSET_COMPILE"
+#: The core a build made, per unit (``build/fmus/cores.json``).
+COMPILED, PURE_PYTHON = "compiled", "pure-Python"
+__all__ = ["COMPILED", "COMPILE_ENV", "DATA_DIR_ENV", "DEFAULT_BUILD_DIR", "FMUS_ROOT", "PROJECT_ROOT",
+           "PURE_PYTHON", "BuildError", "UnitSource", "build_all", "build_unit", "built_core",
+           "default_data_dir", "fmu_path"]
 
 
 class BuildError(RuntimeError):
@@ -111,22 +124,63 @@ def _stage(unit: UnitSource, stage_dir: Path) -> tuple[Path, list[Path]]:
     return script, staged
 
 
-def _prebuild(unit: UnitSource, data_dir: Path | None, build_dir: Path) -> list[Path]:
-    hook = unit.folder / f"upset_{unit.name}_build" / "bundle.py"
-    if not hook.exists():
-        hook = unit.core / "bundle.py"
-    if not hook.exists():
-        return []
-    spec = importlib.util.spec_from_file_location(f"_prebuild_{unit.name}", hook)
+def _build_hook(unit: UnitSource, name: str) -> Path | None:
+    """The unit's offline module ``name``: in ``upset_<unit>_build/``, else in the core package."""
+    for hook in (unit.folder / f"upset_{unit.name}_build" / f"{name}.py", unit.core / f"{name}.py"):
+        if hook.exists():
+            return hook
+    return None
+
+
+def _run_hook(unit: UnitSource, hook: Path, function: str, *args):
+    """Call ``function(*args)`` of the hook module with the unit's sources importable."""
+    spec = importlib.util.spec_from_file_location(f"_{hook.stem}_{unit.name}", hook)
     module = importlib.util.module_from_spec(spec)
     sys.path.insert(0, str(unit.folder))
     sys.path.insert(0, str(COMMON_PACKAGE.parent))
     try:
         spec.loader.exec_module(module)
-        return [Path(p) for p in module.prebuild(data_dir, build_dir)]
+        return getattr(module, function)(*args)
     finally:
         sys.path.remove(str(unit.folder))
         sys.path.remove(str(COMMON_PACKAGE.parent))
+
+
+def _prebuild(unit: UnitSource, data_dir: Path | None, build_dir: Path) -> list[Path]:
+    hook = _build_hook(unit, "bundle")
+    return [] if hook is None else [Path(p) for p in _run_hook(unit, hook, "prebuild", data_dir, build_dir)]
+
+
+def _compile_blocker(unit: UnitSource, hook: Path | None) -> str | None:
+    """Why this build gives the unit a pure-Python core, or None when it compiles the core."""
+    if hook is None:
+        return "no compile step for this unit"
+    if os.environ.get(COMPILE_ENV, "1") == "0":
+        return f"{COMPILE_ENV}=0"
+    return _run_hook(unit, hook, "compile_unavailable")
+
+
+def _compile(unit: UnitSource, hook: Path, staged_core: Path, build_temp: Path) -> list[Path]:
+    try:
+        return [Path(p) for p in _run_hook(unit, hook, "compile_staged", staged_core, build_temp)]
+    except Exception as exc:  # the compiler's and Cython's errors come in many types; name the unit
+        raise BuildError(f"unit '{unit.name}': compiling {staged_core.name} failed "
+                         f"(set {COMPILE_ENV}=0 for a pure-Python core): {exc}") from exc
+
+
+def _record_core(build_dir: Path, unit: UnitSource, core: str, detail: str) -> None:
+    """Write which core the unit's FMU carries into ``build/fmus/cores.json``."""
+    path = build_dir / "fmus" / "cores.json"
+    cores = json.loads(path.read_text()) if path.exists() else {}
+    cores[unit.name] = {"core": core, "detail": detail}
+    path.write_text(json.dumps(cores, indent=2, sort_keys=True))
+
+
+def built_core(unit_name: str, build_dir: Path = DEFAULT_BUILD_DIR) -> dict[str, str]:
+    """``{"core": "compiled" | "pure-Python", "detail": ...}`` of the unit's last build."""
+    path = build_dir / "fmus" / "cores.json"
+    cores = json.loads(path.read_text()) if path.exists() else {}
+    return cores.get(unit_name, {"core": PURE_PYTHON, "detail": "not recorded"})
 
 
 def fmu_path(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR) -> Path:
@@ -140,13 +194,22 @@ def build_unit(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR,
     from pythonfmu.builder import FmuBuilder
 
     extra = _prebuild(unit, data_dir or default_data_dir(), build_dir)
-    digest = source_digest(unit, extra)
+    compile_hook = _build_hook(unit, "compile_core")
+    blocker = _compile_blocker(unit, compile_hook)
+    digest = source_digest(unit, extra + ([compile_hook] if compile_hook else []))
+    digest += f":{PURE_PYTHON if blocker else COMPILED}"
     target = fmu_path(unit, build_dir)
     stamp = build_dir / "fmus" / f".{unit.name}.sha256"
     if not force and target.exists() and stamp.exists() and stamp.read_text() == digest:
         return target
     script, staged = _stage(unit, build_dir / "stage" / unit.name)
     target.parent.mkdir(parents=True, exist_ok=True)
+    if blocker is None:
+        modules = _compile(unit, compile_hook, staged[0], build_dir / "stage" / f"{unit.name}.compile")
+        core = (COMPILED, f"{len(modules)} extension modules, {sysconfig.get_config_var('SOABI')} only, "
+                ".py fallback beside them")
+    else:
+        core = (PURE_PYTHON, blocker)
     documentation = unit.documentation if unit.documentation.exists() else None
     try:
         built = FmuBuilder.build_FMU(script, dest=target, project_files=staged + extra,
@@ -159,6 +222,7 @@ def build_unit(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR,
     if problems:
         raise BuildError(f"unit '{unit.name}': {Path(built).name} fails fmpy validation: "
                          + "; ".join(problems))
+    _record_core(build_dir, unit, *core)
     stamp.write_text(digest)
     return Path(built)
 

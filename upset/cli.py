@@ -29,7 +29,7 @@ from master.ordering import AlgebraicLoopError, schedule
 from master.replay import ReplayError, replay
 from master.runner import RunError, SetupError, Swap, apply_swaps, progress_printer, run_system
 from master.ssp import SspError, read_ssd, read_ssp
-from upset.build import BuildError, build_all
+from upset.build import BuildError, build_all, built_core
 from upset.paths import DEFAULT_BUILD_DIR, OUT_ROOT
 from upset.scenario import ScenarioError, load_scenario
 from upset.scenario_run import CampaignTrimError, apply_values, run_scenario
@@ -68,7 +68,8 @@ def parse_swaps(uses: list[str], maps: list[str]) -> list[Swap]:
 def _cmd_build(args) -> int:
     built = build_all(DEFAULT_BUILD_DIR, force=args.force, only=args.only or None)
     for unit, path in built.items():
-        print(f"{unit:12s} {path}")
+        core = built_core(unit, DEFAULT_BUILD_DIR)
+        print(f"{unit:12s} {path}  ({core['core']} core: {core['detail']})")
     write_default_ssd()
     system = read_ssd(DEFAULT_SSD)
     missing = [n for n in system.components if not system.source_path(n).exists()]

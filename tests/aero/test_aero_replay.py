@@ -13,16 +13,19 @@ three orders: they agree to the last digits, ``ENHANCED_RTOL`` of each output's 
 
 from __future__ import annotations
 
+import json
 import os
+import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 from replay_fixture import CASES, OUTPUTS, evaluate_case
 
-from upset.build import default_data_dir
+from upset.build import COMPILE_ENV, COMPILED, built_core, default_data_dir
 
 FIXTURE = Path(__file__).with_name("aero_replay.npz")
 DATA_DIR = default_data_dir()
@@ -33,9 +36,11 @@ pytestmark = pytest.mark.skipif(not have_data, reason=f"B-747 or T2 source data 
 EXACT_CASES = ("t2", "original_hold", "original_extrapolate")
 #: Largest difference of an enhanced / roll output, relative to that output's largest magnitude.
 ENHANCED_RTOL = 1e-14
-#: Environment variable naming a folder with a compiled copy of upset_aero and upset_common
-#: (upset_aero_build.compile_core); the compiled-core test runs only when it is set.
+#: Environment variable naming a folder with a compiled copy of upset_aero and upset_aero_common
+#: to test instead of the one in the Aero.fmu of this build.
 COMPILED_ENV = "UPSET_AERO_COMPILED"
+#: Replays in a fresh interpreter (its doc says why).
+PROBE = Path(__file__).with_name("core_probe.py")
 
 
 @pytest.fixture(scope="module")
@@ -142,23 +147,86 @@ def test_fmu_outputs_equal_the_recorded_ones(build_fmu, recorded, case):
     assert_same_outputs(case, got, recorded)
 
 
-@pytest.mark.skipif(not os.environ.get(COMPILED_ENV), reason=f"{COMPILED_ENV} names no compiled aero core")
-def test_compiled_core_outputs_equal_the_recorded_ones(folder):
-    """The aero core compiled by Cython (pure-Python mode) gives the recorded outputs too (same
-    tolerances), in a fresh interpreter with the compiled copy first on the path."""
-    here = Path(__file__).resolve().parent
-    script = f"""
-import sys
-sys.path[:0] = [{os.environ[COMPILED_ENV]!r}, {str(here)!r}, {str(here.parents[1])!r}]
-import numpy as np
-import upset_aero.tables
-import test_aero_replay as t
-assert upset_aero.tables.__file__.endswith(".so"), upset_aero.tables.__file__
-data = np.load(t.FIXTURE)
-recorded = {{k: data[k] for k in data.files}}
-for case in t.CASES:
-    t.assert_same_outputs(case, t.evaluate_case({str(folder)!r}, case, recorded["inputs"],
-                                                tuple(recorded["input_names"])), recorded)
-"""
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600)
+def probe(*args: str) -> dict:
+    """core_probe.py in a fresh interpreter (see there): its JSON report."""
+    done = subprocess.run([sys.executable, str(PROBE), *args], capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stderr[-3000:]
+    return json.loads(done.stdout.splitlines()[-1])
+
+
+@pytest.fixture(scope="module")
+def compiled_core(build_fmu, tmp_path_factory) -> Path:
+    """A folder holding the compiled upset_aero (and upset_aero_common): ``UPSET_AERO_COMPILED`` if
+    set, else the resources of the Aero.fmu that ``upset build`` compiled (skipped where it cannot)."""
+    if os.environ.get(COMPILED_ENV):
+        return Path(os.environ[COMPILED_ENV])
+    from upset_aero_build.compile_core import compile_unavailable
+
+    blocker = compile_unavailable() or ("UPSET_COMPILE=0" if os.environ.get(COMPILE_ENV) == "0" else None)
+    if blocker:
+        pytest.skip(f"no compiled aero core here: {blocker}")
+    fmu = build_fmu("aero")
+    assert built_core("aero", fmu.parents[1])["core"] == COMPILED
+    folder = tmp_path_factory.mktemp("compiled_fmu")
+    with zipfile.ZipFile(fmu) as archive:
+        archive.extractall(folder)
+    return folder / "resources"
+
+
+def test_compiled_core_outputs_equal_the_recorded_ones(compiled_core, folder):
+    """The aero core compiled by Cython (pure-Python mode) gives the recorded outputs with the same
+    tolerances as the source (bit-identical where the order of operations is kept; compiled code
+    keeps it), every hot module loaded from its extension module."""
+    from upset_aero_build.compile_core import HOT_MODULES
+
+    assert all((compiled_core / "upset_aero" / f"{m}.py").is_file() for m in HOT_MODULES)  # the fallback
+    result = probe("core", str(compiled_core), str(folder))
+    assert result["failures"] == []
+    assert all(result["compiled"][m] for m in HOT_MODULES), result["compiled"]
+    assert "upset_aero: compiled core" in result["report"]
+
+
+def test_core_with_broken_extension_modules_falls_back_to_its_python_source(compiled_core, folder,
+                                                                            tmp_path):
+    """Extension modules that do not load (here: overwritten with junk) leave the .py beside them to
+    run: the same recorded outputs, and the core report says pure-Python and why."""
+    copy = tmp_path / "broken"
+    shutil.copytree(compiled_core, copy)
+    extensions = list((copy / "upset_aero").glob("*.so"))
+    assert extensions
+    for path in extensions:
+        path.write_bytes(b"not a shared library")
+    result = probe("core", str(copy), str(folder))
+    assert result["failures"] == []
+    assert not any(result["compiled"].values()), result["compiled"]
+    assert result["report"].startswith("upset_aero: pure-Python core")
+    assert "did not load" in result["report"] and "tables" in result["report"]
+
+
+def test_built_fmu_logs_its_core_and_gives_the_recorded_outputs(build_fmu):
+    """The Aero.fmu of this build says in its FMI log which core it runs, as build/fmus/cores.json
+    records it, and replays the recorded inputs (its own core, in a fresh interpreter)."""
+    fmu = build_fmu("aero")
+    core = built_core("aero", fmu.parents[1])["core"]
+    result = probe("fmu", str(fmu))
+    assert result["failures"] == []
+    assert f"upset_aero: {core} core" in result["report"]
+    assert any(result["compiled"].values()) == (core == COMPILED)
+
+
+def test_pure_python_build_says_so(tmp_path, monkeypatch):
+    """``UPSET_COMPILE=0`` (as where no compiler is present) builds an Aero.fmu with the pure-Python
+    core: build/fmus/cores.json records why, the FMU has no extension module and logs
+    "pure-Python core"."""
+    from upset.build import PURE_PYTHON, UnitSource, build_unit
+
+    monkeypatch.setenv(COMPILE_ENV, "0")
+    fmu = build_unit(UnitSource("aero", Path(__file__).resolve().parents[2] / "fmus" / "aero"), tmp_path)
+    assert built_core("aero", tmp_path) == {"core": PURE_PYTHON, "detail": f"{COMPILE_ENV}=0"}
+    with zipfile.ZipFile(fmu) as archive:
+        core_files = [n for n in archive.namelist() if n.startswith("resources/upset_aero/")]
+    assert "resources/upset_aero/tables.py" in core_files
+    assert not [n for n in core_files if n.endswith(".so")]
+    result = probe("fmu", str(fmu))
+    assert result["failures"] == []
+    assert "upset_aero: pure-Python core" in result["report"]

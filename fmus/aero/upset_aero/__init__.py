@@ -8,3 +8,7 @@ Pseudo Codes #1-#3 (:mod:`.pseudo_codes`), the dynamic terms (:mod:`.dynamic`), 
 the importers, the offline build of the enhanced tables and the figures are in
 ``upset_aero_build`` (not bundled).
 """
+
+from .compiled import install_fallback
+
+install_fallback(__name__)

@@ -16,12 +16,36 @@ to the platform and Python version they are built for.
 
 from __future__ import annotations
 
+import importlib.util
+import os
+import shlex
+import shutil
+import sysconfig
 from collections.abc import Sequence
 from pathlib import Path
 
 #: The modules of the aero core's hot path (bench/aero_eval.py, stall path), in order of their share.
 HOT_MODULES = ("tables", "b747_build_up", "variants", "t2_build_up", "pseudo_codes", "dynamic", "state",
                "model")
+
+
+def compile_unavailable() -> str | None:
+    """Why the core cannot be compiled here (no Cython, no C compiler, no Python headers), or None."""
+    for module, extra in (("Cython", "cython"), ("setuptools", "setuptools")):
+        if importlib.util.find_spec(module) is None:
+            return f"{extra} is not installed (the 'compile' extra)"
+    compiler = shlex.split(sysconfig.get_config_var("CC") or "cc")[0]
+    if shutil.which(compiler) is None:
+        return f"no C compiler '{compiler}' on PATH"
+    headers = Path(sysconfig.get_paths()["include"]) / "Python.h"
+    if not headers.is_file():
+        return f"no Python headers ({headers})"
+    return None
+
+
+def compile_staged(package_dir: Path, build_temp: Path) -> list[Path]:
+    """The build's compile step: :data:`HOT_MODULES` of a staged copy of the core, in place."""
+    return compile_modules(package_dir, HOT_MODULES, build_temp)
 
 
 def compile_modules(package_dir: Path, modules: Sequence[str], build_temp: Path) -> list[Path]:
@@ -46,6 +70,7 @@ def compile_modules(package_dir: Path, modules: Sequence[str], build_temp: Path)
     command = build_ext(Distribution({"ext_modules": compiled}))
     command.build_lib = str(package_dir.parent)
     command.build_temp = str(build_temp / "obj")
+    command.parallel = os.cpu_count() or 1
     command.ensure_finalized()
     command.run()
     return [Path(command.get_ext_fullpath(ext.name)) for ext in compiled]
