@@ -103,7 +103,8 @@ class PreLookup:
         """Find the interval of ``x`` (a finite float; NaN is rejected).
 
         Locating the value already located is free (the result is kept), which makes
-        repeated pre-lookups of an unchanged input cheap.
+        repeated pre-lookups of an unchanged input cheap. Compiled, this class is an extension
+        type with C fields (``tables.pxd``).
         """
         if x == self.value:
             return
@@ -293,11 +294,14 @@ class Table:
         memo: list = [None, []]               # [located values of the last lookup, outputs]
         dot = np.dot
         mul = operator.mul
+        p0: PreLookup   # typed locals (the compiled core reads the fields directly; tables.pxd)
+        p1: PreLookup
         if self.ndim == 1:
             p0, = pls
             e0 = ext[0]
 
             def lookup1() -> list[float]:
+                a: float
                 x0 = p0.value
                 if x0 == memo[0]:
                     return memo[1]
@@ -317,6 +321,8 @@ class Table:
             s0 = strides[0]
 
             def lookup2() -> list[float]:
+                a: float
+                b: float
                 now = (p0.value, p1.value)
                 if now == memo[0]:
                     return memo[1]
