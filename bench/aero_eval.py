@@ -12,6 +12,8 @@ Two more core figures per variant: a scenario-1-like path (alpha 5..60 deg, smal
 rates, flaps 20-30 deg, gear down, 100 m) and a cruise path (alpha 1..4 deg, Mach 0.8, flaps and
 gear up, 10 km), in which flaps, gear and spoilers stay fixed as in a closed-loop run.
 
+``--compiled`` times the core that ``upset build`` stages and bundles (compiled with Cython where a
+compiler is present, ``build/stage/aero``) and its FMU; the line ``package:`` says which core ran.
 ``--package DIR`` times the cores of another copy of ``upset_aero`` (DIR holds the package
 folder and, from the layout with the offline code beside it, ``upset_aero_build``: e.g. the
 ``fmus/aero`` folder of an older commit exported with ``git archive``) for before/after figures; the FMU
@@ -23,7 +25,8 @@ fastest passes.
 Figures (``key: value``, recorded in ``bench/results/aero_eval.json`` unless ``--no-record``):
 ``aero_fmu_us`` (FMU set+step+get median of the slowest variant on the stall path, when the FMU is
 timed), then, last, ``aero_eval_us: <core median of the slowest variant on the stall path>``.
-Run: ``.venv/bin/python bench/aero_eval.py [--calls N] [--package DIR [--fmu FILE]] [--no-record]``.
+Run: ``.venv/bin/python bench/aero_eval.py [--calls N] [--compiled | --package DIR [--fmu FILE]]
+[--no-record]``.
 """
 
 from __future__ import annotations
@@ -37,8 +40,19 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+#: Where ``upset build`` stages (and, with a compiler, compiles) the aero core it bundles.
+STAGED_CORE = ROOT / "build" / "stage" / "aero"
 _PACKAGE = sys.argv[sys.argv.index("--package") + 1] if "--package" in sys.argv[:-1] else None
-sys.path[:0] = [str(ROOT), _PACKAGE or str(ROOT / "fmus" / "aero"), str(ROOT / "fmus" / "common")]
+if "--compiled" in sys.argv:   # the core of the Aero.fmu this build makes, offline code from the source
+    _PACKAGE = str(STAGED_CORE)
+    sys.path[:0] = [str(ROOT)]
+    from upset.build import UnitSource, build_unit
+
+    build_unit(UnitSource("aero", ROOT / "fmus" / "aero"))
+    for _name in [n for n in sys.modules if n.startswith(("upset_aero", "upset_common"))]:
+        del sys.modules[_name]   # the build imported the source core; time the staged one
+sys.path[:0] = [str(ROOT), _PACKAGE or str(ROOT / "fmus" / "aero"), str(ROOT / "fmus" / "aero"),
+                str(ROOT / "fmus" / "common")]
 
 from machine import describe  # noqa: E402
 from recording import Figures, add_record_option  # noqa: E402
@@ -111,6 +125,15 @@ def to_state(x: dict[str, float]) -> AeroState:
                      aileron_right_outboard=x["aileron_right_outboard"],
                      spoilers=tuple(x[f"spoiler_{i}"] for i in range(1, 13)), rudder=x["rudder"],
                      flaps=x["flaps"], gear=x["gear"])
+
+
+def which_core() -> str:
+    """upset_aero.compiled's report of the core imported (an older --package has none: pure Python)."""
+    try:
+        from upset_aero.compiled import core_report
+    except ImportError:
+        return "upset_aero: pure-Python core"
+    return core_report("upset_aero")
 
 
 BEST: dict[str, float] = {}  # fastest pass per measurement (machine-load indicator)
@@ -192,13 +215,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=15, help="passes (median)")
     parser.add_argument("--package", help="folder holding another upset_aero to time (cores only)")
     parser.add_argument("--fmu", help="FMU file to time instead of building the current aero unit")
+    parser.add_argument("--compiled", action="store_true",
+                        help="time the core upset build bundles (compiled where it can) and its FMU")
     add_record_option(parser)
     args = parser.parse_args(argv)
     points = trajectory(args.calls)
     others = {"scenario1": scenario_path(args.calls), "cruise": cruise_path(args.calls)}
     import upset_aero
 
-    print(f"package: {Path(upset_aero.__file__).parent}")
+    print(f"package: {Path(upset_aero.__file__).parent}  ({which_core()})")
     with tempfile.TemporaryDirectory() as tmp:
         data_dir = prebuild(default_data_dir(), Path(tmp))[0]
         core = {v: bench_core(v, data_dir, points, args.repeats) for v in VARIANTS}
@@ -208,7 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.fmu:
         fmu_path = Path(args.fmu)
     else:
-        fmu_path = None if args.package else build_unit(UnitSource("aero", ROOT / "fmus" / "aero"))
+        fmu_path = (None if args.package and not args.compiled
+                    else build_unit(UnitSource("aero", ROOT / "fmus" / "aero")))
     fmu_times: dict[str, float] = {}
     for variant, t_core in available.items():
         extra = "   ".join(f"{k}: {more[(variant, k)]:6.1f} ({BEST[f'core {variant} {k}']:.1f})"
