@@ -2,11 +2,12 @@
 
 The modules stay plain Python files: uncompiled they run as they are; compiled, an extension
 module ``<module>.<platform tag>.so`` lies beside each ``.py`` and Python imports it first, with
-the same outputs (check: tests/aero/test_aero_replay.py with the compiled copy first on
-``sys.path``). Cython reads the type hints of the sources (``x: float`` arguments become C
-doubles, so a hint must say what the code really receives); no other annotation is needed.
+the same outputs (tests/aero/test_aero_replay.py replays both). Cython reads the type hints of the
+sources (``x: float`` arguments and locals become C doubles, so a hint must say what the code really
+receives) and an augmenting ``<module>.pxd`` beside a module (``tables.pxd``: C fields of PreLookup).
 
-Use on a copy of the package (e.g. the build's staged ``upset_aero`` after the import rewrite)::
+``upset build`` calls :func:`compile_staged` on its staged copy of the package (after the import
+rewrite), so the extension modules carry the bundled names; by hand::
 
     compile_modules(stage / "upset_aero", HOT_MODULES, build_temp)
 
