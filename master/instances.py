@@ -4,11 +4,9 @@ The runner (:mod:`master.runner`) instantiates every FMU at the start of a run a
 end. Given an :class:`InstancePool`, it parks each healthy instance at the end of a run instead
 (after ``fmi2Terminate``) and the next run of the same FMU takes it back with ``fmi2Reset``, which
 returns it to the *instantiated* state. That skips fmpy's library binding and the FMU's own
-instantiation: about 30 ms per run for the default system of seven units (a trim of about 25
-one-step runs: 1.5 -> 0.7 s, ``bench/trim_time.py``). A trim and a campaign worker use one.
-pythonfmu's reset builds a fresh Python slave object, so no state leaks from one run to the next
-(``tests/campaign/test_campaign_real.py`` checks byte-identical logs,
-``tests/system/test_trim_b747.py`` identical trims).
+instantiation, which counts where an application makes many short runs of one system (a search
+for a steady state, a campaign worker). pythonfmu's reset builds a fresh Python slave object, so
+no state leaks from one run to the next (the tests check byte-identical logs).
 
 A unit that failed is neither parked nor, for pythonfmu FMUs, freed (see :func:`free_instance`).
 
@@ -30,6 +28,7 @@ from __future__ import annotations
 import atexit
 import contextlib
 import ctypes
+import hashlib
 import os
 import shutil
 import sys
@@ -44,11 +43,14 @@ LOG_SINKS: dict[str, dict[str, deque]] = {}
 #: expand_arguments -> (fmi2CallbackFunctions, ctypes logger, Python logger, proxy) of fmu_callbacks
 _CALLBACKS: dict[bool, tuple] = {}
 _EXTRACTED: dict[tuple[Path, int, int], str] = {}
-_EXTRACT_ROOT: list[Path] = []
 #: shared-library files of the FMUs this process instantiated (for the exit-time release)
 _LIBRARIES: set[str] = set()
 #: pythonfmu 0.7's exported function that drops its library's process-wide interpreter state
 PYTHONFMU_STATE_RELEASE = "finalizePythonInterpreter"
+
+
+#: environment variable naming the folder of extracted FMUs (default: the user's cache folder)
+FMU_CACHE_ENV = "FMI_MASTER_FMU_CACHE"
 
 
 def _store(name: str, status: int, text: str) -> None:
@@ -105,8 +107,12 @@ def _private_logger_proxy():
     source = Path(fmpy.__file__).parent / "logging" / fmpy.platform / f"logging{fmpy.sharedLibraryExtension}"
     if not source.is_file():
         return None
-    target = _extract_root() / f"upset_logger_proxy{fmpy.sharedLibraryExtension}"
-    shutil.copyfile(source, target)
+    target = fmu_cache_root() / f"logger_proxy_{_sha256(source)[:32]}{fmpy.sharedLibraryExtension}"
+    if not target.is_file():
+        target.parent.mkdir(parents=True, exist_ok=True)
+        scratch = target.with_name(f".{target.name}.{os.getpid()}")
+        shutil.copyfile(source, scratch)
+        os.replace(scratch, target)
     add_proxy = ctypes.CDLL(str(target)).addLoggerProxy
     add_proxy.argtypes = [ctypes.c_void_p]
     add_proxy.restype = None
@@ -124,22 +130,48 @@ def _fmi3_logger(name: str):
     return on_log
 
 
-def _extract_root() -> Path:
-    if not _EXTRACT_ROOT:
-        _EXTRACT_ROOT.append(Path(tempfile.mkdtemp(prefix="upset_fmus_")))
-        atexit.register(shutil.rmtree, _EXTRACT_ROOT[0], True)
-    return _EXTRACT_ROOT[0]
+def fmu_cache_root() -> Path:
+    """Where extracted FMUs are kept: ``$FMI_MASTER_FMU_CACHE``, else
+    ``$XDG_CACHE_HOME/fmi-master/fmus`` (default ``~/.cache/fmi-master/fmus``)."""
+    if os.environ.get(FMU_CACHE_ENV):
+        return Path(os.environ[FMU_CACHE_ENV])
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return base / "fmi-master" / "fmus"
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as stream:
+        for block in iter(lambda: stream.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def extract_once(fmu: Path) -> str:
-    """Extract an FMU once per process (per path, size and modification time); removed at exit."""
+    """The extracted folder of an FMU, shared by every process of the user: one folder per FMU
+    content (sha256) in :func:`fmu_cache_root`, extracted into a temporary folder beside it and
+    renamed into place when complete, so a crash leaves no half-extracted FMU and no temporary
+    folder behind to clean up; memoised per process (per path, size and modification time)."""
     from fmpy import extract
 
     stat = fmu.stat()
     key = (fmu, stat.st_size, stat.st_mtime_ns)
     if key not in _EXTRACTED:
-        target = _extract_root() / f"{len(_EXTRACTED)}_{fmu.stem}"
-        _EXTRACTED[key] = extract(str(fmu), unzipdir=str(target))
+        root = fmu_cache_root()
+        target = root / f"{_sha256(fmu)[:32]}_{fmu.stem}"
+        if not target.is_dir():
+            root.mkdir(parents=True, exist_ok=True)
+            scratch = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=root))
+            try:
+                extract(str(fmu), unzipdir=str(scratch / "fmu"))
+                try:
+                    os.rename(scratch / "fmu", target)
+                except OSError:  # another process renamed its copy first: use that one
+                    if not target.is_dir():
+                        raise
+            finally:
+                shutil.rmtree(scratch, ignore_errors=True)
+        _EXTRACTED[key] = str(target)
     return _EXTRACTED[key]
 
 

@@ -105,7 +105,7 @@ def read_interface(path: Path | str) -> FmuInterface:
     """Read an FMU's modelDescription (cached per path and modification time)."""
     path = Path(path).resolve()
     if not path.exists():
-        raise InterfaceError(f"FMU {path} does not exist (build it with 'upset build')")
+        raise InterfaceError(f"FMU {path} does not exist (is it built?)")
     return _read_interface_cached(path, path.stat().st_mtime_ns)
 
 
@@ -121,7 +121,8 @@ def _read_interface_cached(path: Path, _mtime: int) -> FmuInterface:
         raise InterfaceError(f"FMU {path} does not support co-simulation")
     version = "3.0" if str(md.fmiVersion).startswith("3") else "2.0"
     if version == "2.0" and not str(md.fmiVersion).startswith("2"):
-        raise InterfaceError(f"FMU {path}: FMI version {md.fmiVersion} is not supported (2.0, 3.0)")
+        raise InterfaceError(f"FMU {path} is an FMI {md.fmiVersion} FMU; this master runs FMI 2.0 and "
+                             "3.0 co-simulation FMUs")
     variables = {v.name: _variable(v, version) for v in md.modelVariables}
     inputs = tuple(n for n, v in variables.items() if v.causality == "input")
     feedthrough = {}

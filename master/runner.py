@@ -53,11 +53,20 @@ from pathlib import Path
 
 import numpy as np
 
-from master.checks import CheckReport, SystemCheckError, _a, check_system, check_value, closest
+from master.checks import (
+    CheckReport,
+    SystemCheckError,
+    _a,
+    check_system,
+    check_value,
+    closest,
+    convert_parameter_units,
+)
 from master.instances import LOG_SINKS, InstancePool, free_instance, new_instance
 from master.interface import FmuInterface, read_interface
+from master.logging import RunLogger
 from master.ordering import Schedule, schedule
-from master.ssp import Component, Connection, ParameterBinding, System, convert_parameter_units
+from master.ssp import Component, Connection, ParameterBinding, System, read_ssd
 
 _STATUS = ["ok", "warning", "discard", "error", "fatal", "pending"]
 #: Connection sweeps in initialization mode before fmi2ExitInitializationMode: at least the first,
@@ -438,6 +447,8 @@ class Simulation:
                                     c.reason) for c in stops]
         #: why the last run ended before its duration (a stop condition), else None
         self.stopped: str | None = None
+        #: checked after every step: a reason text ends the run there as stopped ("<reason> at t = ...")
+        self.should_stop: Callable[[], str | None] | None = None
         self.fmus = {name: read_interface(self.system.source_path(name)) for name in self.system.components}
         self.system = convert_parameter_units(self.system, self.fmus)
         self.report: CheckReport = check_system(self.system, self.fmus, self.parameters)
@@ -451,8 +462,9 @@ class Simulation:
 
     @parameters.setter
     def parameters(self, values: dict[str, dict[str, object]]) -> None:
-        # set later too (trim, campaigns): a swapped unit's variable map applies to every assignment,
-        # and every value is checked against the modelDescriptions as at construction
+        # set later too (by an application, between runs): a swapped unit's variable map applies to
+        # every assignment, and every value is checked against the modelDescriptions as at
+        # construction
         renamed = {c: {self.rename(c, k): v for k, v in vals.items()} for c, vals in values.items()}
         if hasattr(self, "fmus"):
             problems: list[str] = []
@@ -749,9 +761,14 @@ class Simulation:
     def run(self, duration: float | None = None, log_path: Path | None = None,
             metadata: dict[str, str] | None = None, record: bool = True,
             progress: Callable[[float, float], None] | None = None,
-            logger_factory: Callable | None = None) -> RunResult:
+            logger_factory: Callable | None = None,
+            step_hook: Callable[[float], str | None] | None = None) -> RunResult:
         """Step the system for ``duration`` seconds (None: to the system's ``DefaultExperiment``
         stop time); log to ``log_path`` (MCAP) when given.
+
+        ``step_hook(t)`` is called at every communication point after logging, before stepping
+        (wall-clock pacing, live inputs, :meth:`apply_event_now`); a returned text ends the run
+        there as a stop with that reason.
 
         Raises :class:`RunError` on an FMU failure, after closing the log with the error recorded.
         The returned :class:`RunResult` holds the trajectories when ``record``.
@@ -784,7 +801,7 @@ class Simulation:
                                          for name, u in units.items() if u.n_str_out}
             self._initialize(units)
             loop_start = _time.perf_counter()
-            done = self._loop(units, steps, logger, progress)
+            done = self._loop(units, steps, logger, progress, step_hook)
             loop_time = _time.perf_counter() - loop_start
         except BaseException as exc:
             error = str(exc) or type(exc).__name__
@@ -813,8 +830,6 @@ class Simulation:
 
     def _open_logger(self, log_path, metadata, logger_factory, duration):
         if logger_factory is None:
-            from master.logging import RunLogger
-
             logger_factory = RunLogger
         import fmpy
 
@@ -855,10 +870,10 @@ class Simulation:
                 self._set_value(unit, variable, value, t0)
         self._for_each(units, "enterInitializationMode", t0)
         # Initialization mode: propagate the start outputs along every connection until they settle
-        # (a value passes through state units' initial outputs and feedthrough units several times:
-        # eom -> aero -> eom forces -> eom's specific force -> mda), so each unit leaves
-        # initialization from the inputs it sees at t0: trimmed engines, surfaces and motion
-        # platform start without a transient.
+        # (a value passes through state units' initial outputs and feedthrough units several times,
+        # a state unit's output -> a feedthrough unit -> a state unit's input -> its next output),
+        # so each unit leaves initialization from the inputs it sees at t0 and starts without a
+        # transient.
         least, most = INITIALIZATION_SWEEPS
         self.initialization_sweeps = 0
         for sweep in range(1, most + 1):
@@ -975,7 +990,7 @@ class Simulation:
         for u in state:
             gather_and_set(u, t)
 
-    def _loop(self, units: dict[str, _Unit], steps: int, logger, progress) -> int:
+    def _loop(self, units: dict[str, _Unit], steps: int, logger, progress, step_hook=None) -> int:
         """The per-step loop (allocation-free apart from ctypes call frames)."""
         state = [units[n] for n in self.schedule.state_units]
         feed = [units[n] for n in self.schedule.feedthrough_units]
@@ -1031,6 +1046,12 @@ class Simulation:
             if stops and self._stop_reached(stops, t):
                 if progress is not None:
                     progress(t, t)  # the run ends here: the callback's last call has t == t_end
+                return k
+            reason = step_hook(t) if step_hook is not None else None
+            if reason is None and self.should_stop is not None:
+                reason = self.should_stop()
+            if reason:
+                self.stopped = f"{reason} at t = {t:.3f} s"
                 return k
             if k == steps:
                 break
@@ -1105,6 +1126,11 @@ class Simulation:
                 return True
         return False
 
+    def apply_event_now(self, index: int, t: float) -> None:
+        """Apply the run's event ``index`` (of :attr:`events`, in time order) at ``t``, from a
+        ``step_hook``: ahead of its time (an event at ``math.inf`` fires only this way)."""
+        self._apply_event(self._event_plan[index], t)
+
     def _apply_event(self, plan, t: float) -> None:
         event, unit, slot, _vr = plan
         if slot is not None:  # replace the input's source by a constant slot
@@ -1175,8 +1201,6 @@ def run_system(system: System | Path | str, duration: float | None, step: float,
     :class:`master.checks.SystemCheckError`, :class:`master.ordering.AlgebraicLoopError` or
     :class:`SetupError` before the run when the request does not fit.
     """
-    from master.ssp import read_ssd
-
     if not isinstance(system, System):
         system = read_ssd(system)
     if isinstance(use, dict):
@@ -1191,7 +1215,7 @@ def progress_printer(stream=None) -> Callable[[float, float], None]:
 
     On a terminal one line is rewritten in place; elsewhere (a log file, CI) a full line is printed
     at every tenth of the run and at its end. The clock starts at the first call (the start of
-    stepping), so set-up and trim do not count."""
+    stepping), so the set-up does not count."""
     origin: list[tuple[float, float]] = []          # (wall clock, simulated time) of the first call
     next_tenth = [0]
 

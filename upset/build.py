@@ -148,15 +148,24 @@ def _run_hook(unit: UnitSource, hook: Path, function: str, *args):
 
 def _prebuild(unit: UnitSource, data_dir: Path | None, build_dir: Path) -> list[Path]:
     hook = _build_hook(unit, "bundle")
-    return [] if hook is None else [Path(p) for p in _run_hook(unit, hook, "prebuild", data_dir, build_dir)]
+    if hook is None:
+        return []
+    try:
+        return [Path(p) for p in _run_hook(unit, hook, "prebuild", data_dir, build_dir)]
+    except BuildError:
+        raise
+    except Exception as exc:  # the unit's importers raise whatever their parsers raise: name the file
+        source = _data_file_of(exc, data_dir)
+        where = f"source data file {source}" if source else f"its source data in {data_dir}"
+        raise BuildError(f"unit '{unit.name}': cannot import {where}: {type(exc).__name__}: {exc}") from None
 
 
 def _compile_blocker(unit: UnitSource, hook: Path | None) -> str | None:
     """Why this build gives the unit a pure-Python core, or None when it compiles the core."""
     if hook is None:
         return "no compile step for this unit"
-    if os.environ.get(COMPILE_ENV, "1") == "0":
-        return f"{COMPILE_ENV}=0"
+    if os.environ.get(COMPILE_ENV, "0") != "1":  # opt-in: the compiled core measured no faster yet
+        return f"{COMPILE_ENV}={os.environ.get(COMPILE_ENV, '0')}"
     return _run_hook(unit, hook, "compile_unavailable")
 
 
@@ -181,6 +190,31 @@ def built_core(unit_name: str, build_dir: Path = DEFAULT_BUILD_DIR) -> dict[str,
     path = build_dir / "fmus" / "cores.json"
     cores = json.loads(path.read_text()) if path.exists() else {}
     return cores.get(unit_name, {"core": PURE_PYTHON, "detail": "not recorded"})
+
+
+def _data_file_of(exc: BaseException, data_dir: Path | None) -> Path | None:
+    """The source data file an import failed on: the exception's own file name, else the innermost
+    frame's local variable naming a file (existing or missing) under ``data_dir``."""
+    filename = getattr(exc, "filename", None)
+    if filename:
+        return Path(filename)
+    if data_dir is None:
+        return None
+    root = Path(data_dir).resolve()
+    tb, frames = exc.__traceback__, []
+    while tb is not None:
+        frames.append(tb.tb_frame)
+        tb = tb.tb_next
+    for frame in reversed(frames):
+        for value in frame.f_locals.values():
+            if isinstance(value, str | Path) and len(str(value)) < 4096:
+                path = Path(value)
+                try:
+                    if path.is_absolute() and not path.is_dir() and path.resolve().is_relative_to(root):
+                        return path
+                except (OSError, ValueError):
+                    continue
+    return None
 
 
 def fmu_path(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR) -> Path:
@@ -218,6 +252,7 @@ def build_unit(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR,
         raise BuildError(f"unit '{unit.name}': FMU build failed: {exc}") from exc
     finally:
         sys.modules.pop(script.stem, None)
+    drop_untested_binaries(Path(built))
     problems = validation_problems(Path(built))
     if problems:
         raise BuildError(f"unit '{unit.name}': {Path(built).name} fails fmpy validation: "
@@ -225,6 +260,27 @@ def build_unit(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR,
     _record_core(build_dir, unit, *core)
     stamp.write_text(digest)
     return Path(built)
+
+
+#: Platforms whose pythonfmu binary ships in the FMU: the ones the test suite runs the FMUs on.
+TESTED_PLATFORMS = ("linux64",)
+
+
+def drop_untested_binaries(fmu: Path) -> None:
+    """Rewrite the FMU without the ``binaries/<platform>/`` folders of untested platforms
+    (pythonfmu adds win64 next to linux64)."""
+    import zipfile
+
+    with zipfile.ZipFile(fmu) as source:
+        kept = [info for info in source.infolist()
+                if not (info.filename.startswith("binaries/")
+                        and info.filename.split("/")[1] not in TESTED_PLATFORMS)]
+        if len(kept) == len(source.infolist()):
+            return
+        contents = [(info, source.read(info)) for info in kept]
+    with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as target:
+        for info, data in contents:
+            target.writestr(info, data)
 
 
 def validation_problems(fmu: Path) -> list[str]:

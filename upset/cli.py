@@ -9,8 +9,13 @@
     upset run SCENARIO.toml [--variant V] [--seed N] [--duration S] [--use U=F.fmu ...]
               [--map F.toml ...] [--set TARGET=VALUE ...] [--out DIR] [--no-trim] [--no-report]
     upset replay LOG.mcap --component UNIT [--use UNIT=F.fmu] [--out F.mcap]
+    upset fly SCENARIO.toml [--duration S] [--port P] [--speed X] [--rt-priority N] [--flightgear HOST:PORT]
+              [--motion HOST:PORT] [--origin LAT,LON[,ELEV]] [--events-on-time] [--out DIR] [--no-report]
     upset campaign CAMPAIGN.toml [--workers N | --cluster local:N | --scheduler ADDR] [--out DIR]
     upset report LOG.mcap|CAMPAIGN_DIR [-o PAGE] [--csv DIR] [--parquet DIR]
+
+Global options: ``--version``; ``-q`` (no progress line, no summary: only what was written and the
+errors) and ``-v`` (also the traceback of an error).
 
 ``--use unit=path.fmu`` replaces a component's FMU; ``--map file.toml`` maps the system's variable
 names to the new FMU's (``old = "new"`` for a single ``--use``, or ``[unit]`` tables).
@@ -19,23 +24,62 @@ names to the new FMU's (``old = "new"`` for a single ``--use``, or ``[unit]`` ta
 from __future__ import annotations
 
 import argparse
+import ast
+import signal
 import sys
 import tomllib
+import traceback
+from functools import cache
+from importlib import metadata as importlib_metadata
 from pathlib import Path
 
-from master.checks import SystemCheckError, check_system
+from master.checks import SystemCheckError, check_system, missing_binaries, unconnected_inputs
 from master.interface import InterfaceError, read_interface
+from master.logging import LogError
 from master.ordering import AlgebraicLoopError, schedule
 from master.replay import ReplayError, replay
 from master.runner import RunError, SetupError, Swap, apply_swaps, progress_printer, run_system
 from master.ssp import SspError, read_ssd, read_ssp
 from upset.build import BuildError, build_all, built_core
-from upset.paths import DEFAULT_BUILD_DIR, OUT_ROOT
+from upset.paths import DEFAULT_BUILD_DIR, FMUS_ROOT, OUT_ROOT
 from upset.scenario import ScenarioError, load_scenario
-from upset.scenario_run import CampaignTrimError, apply_values, run_scenario
+from upset.scenario_run import (
+    CampaignTrimError,
+    DiskFullError,
+    ParameterUnitError,
+    RunFailedError,
+    RunInterruptedError,
+    apply_values,
+    run_scenario,
+)
 from upset.system_file import DEFAULT_SSD, DEFAULT_TOML, write_default_ssd, write_system_ssp
 from upset.targets import value_in_si
 from upset.trim import TrimError
+
+#: Where the aero unit lists its model variants (``VARIANTS = (...)``), the one source of their names.
+AERO_VARIANTS_FILE = FMUS_ROOT / "aero" / "upset_aero" / "variants.py"
+QUIET, NORMAL, VERBOSE = 0, 1, 2
+
+
+@cache
+def aero_variants(path: Path = AERO_VARIANTS_FILE) -> tuple[str, ...]:
+    """The aero unit's variant names, read from its ``VARIANTS`` tuple without importing the unit."""
+    try:
+        tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    except (OSError, SyntaxError) as exc:
+        raise SystemExit(f"upset: cannot read the aero variants from {path}: {exc}") from exc
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "VARIANTS" for t in node.targets):
+            return tuple(ast.literal_eval(node.value))
+    raise SystemExit(f"upset: {path} defines no VARIANTS tuple")
+
+
+def package_version() -> str:
+    """The installed version of the project (``upset-sim``)."""
+    try:
+        return importlib_metadata.version("upset-sim")
+    except importlib_metadata.PackageNotFoundError:
+        return "unknown (not installed)"
 
 
 def parse_swaps(uses: list[str], maps: list[str]) -> list[Swap]:
@@ -93,6 +137,12 @@ def _cmd_check(args) -> int:
     system = apply_swaps(read_ssd(args.system), parse_swaps(args.use, args.map))
     fmus = {name: read_interface(system.source_path(name)) for name in system.components}
     report = check_system(system, fmus)
+    no_binary = missing_binaries(fmus)
+    if no_binary:
+        raise SystemCheckError(no_binary)
+    loose = unconnected_inputs(system, fmus)
+    if loose and args.strict_inputs:
+        raise SystemCheckError([f"{problem} (--strict-inputs)" for problem in loose])
     plan = schedule(fmus, system.connections)
     print(f"{system.name}: {len(system.components)} components, {len(system.connections)} connections OK")
     print(f"  state units (outputs first, inputs last): {' '.join(plan.state_units)}")
@@ -101,7 +151,7 @@ def _cmd_check(args) -> int:
         print(f"  one-step delay: {c}")
     for conn, conv in report.conversions.items():
         print(f"  unit conversion on {conn}: x {conv.scale:g} + {conv.offset:g}")
-    for warning in report.warnings:
+    for warning in [*report.warnings, *loose]:
         print(f"  warning: {warning}")
     return 0
 
@@ -114,11 +164,20 @@ def _cmd_run(args) -> int:
     scenario = apply_values(scenario, values, args.seed, args.duration)
     out = Path(args.out) if args.out else OUT_ROOT / scenario.name
     log_path = out / f"{scenario.name}.mcap"
-    print(f"run {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, seed {scenario.seed}",
-          file=sys.stderr)
-    info = run_scenario(scenario, log_path, reuse="reinstantiate", trim=not args.no_trim,
-                        use=tuple(parse_swaps(args.use, args.map)), progress=progress_printer())
-    if info.get("trim"):
+    quiet = args.verbosity == QUIET
+    if not quiet:
+        print(f"run {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, seed {scenario.seed}",
+              file=sys.stderr)
+    interrupt = _InterruptFlag()
+    try:
+        with interrupt:
+            info = run_scenario(scenario, log_path, reuse="reinstantiate", trim=not args.no_trim,
+                                use=tuple(parse_swaps(args.use, args.map)),
+                                progress=None if quiet else progress_printer(), should_stop=interrupt.reason)
+    except RunInterruptedError as exc:
+        print(f"upset run: {exc}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    if info.get("trim") and not quiet:
         print("trim    " + ", ".join(f"{k} {v}" for k, v in info["trim"].items()))
     print(f"log     {log_path}  ({info['steps']} steps in {info['wall_time']:.1f} s)")
     for key in ("stopped", "terminated"):
@@ -126,7 +185,96 @@ def _cmd_run(args) -> int:
             print(f"{key:<7} {info[key]}")
     from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
 
-    return report_scenario_run(log_path, out, write_report=not args.no_report)
+    return report_scenario_run(log_path, out, write_report=not args.no_report, summary=not quiet)
+
+
+def _cmd_fly(args) -> int:
+    """Fly a scenario in real time from the browser cockpit; report every flight's log."""
+    from master.pacing import PacingReport
+    from upset.fly.loop import FlyError, FlyOptions, FlySession  # the cockpit server: only for flying
+    from upset.fly.packets import Origin, parse_address
+
+    scenario = load_scenario(args.scenario)
+    values = {} if args.variant is None else {"aero.variant": args.variant}
+    values.update(parse_settings(args.set, "fly"))
+    scenario = apply_values(scenario, values, args.seed, args.duration)
+    try:
+        flightgear = parse_address(args.flightgear, "--flightgear") if args.flightgear else None
+        motion = parse_address(args.motion, "--motion") if args.motion else None
+        options = FlyOptions(speed=args.speed, port=args.port, serve=not args.no_cockpit,
+                             flightgear=flightgear, motion=motion,
+                             origin=Origin.parse(args.origin) if args.origin else Origin(),
+                             events_on_time=args.events_on_time, realtime_priority=args.rt_priority,
+                             hold_at_end=not (args.no_cockpit or args.exit_at_end))
+    except ValueError as exc:
+        raise SystemExit(f"upset fly: {exc}") from exc
+    out = Path(args.out) if args.out else OUT_ROOT / f"{scenario.name}_fly"
+    try:
+        session = FlySession(scenario, out, options).start()
+    except (FlyError, OSError) as exc:      # no manual mode; the cockpit port taken
+        raise SystemExit(f"upset fly: {exc}") from exc
+    if session.trim:
+        print("trim    " + ", ".join(f"{k} {v}" for k, v in session.trim.items()))
+    if session.url:
+        print(f"cockpit {session.url}  (open it in a browser: keyboard or gamepad)", flush=True)
+    print(f"fly {scenario.name}: {scenario.duration:g} s at {scenario.step:g} s, "
+          f"{args.speed:g}x real time", file=sys.stderr)
+    previous = signal.signal(signal.SIGINT, _end_flight_on_interrupt(session))
+    try:
+        records = session.fly(progress=progress_printer())
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        session.close()
+    from upset.report_run import report_scenario_run  # matplotlib: loaded only when a run is reported
+
+    for record in records:
+        print(f"flight {record.flight}: {record.log_path}  ({record.steps} steps, {record.ended})")
+        print(f"  {PacingReport(**record.pacing).describe()}; {record.scheduling}")
+        if record.takeovers:
+            print(f"  human pilot took over at t = {', '.join(f'{t:.2f}' for t in record.takeovers)} s")
+        if not args.no_report:
+            report_scenario_run(record.log_path, record.log_path.parent, write_report=True)
+    return 0
+
+
+def _end_flight_on_interrupt(session):
+    """A SIGINT handler: the first Ctrl-C ends the flight at the next step (its log complete), the
+    second interrupts as usual."""
+    def handler(signum, frame) -> None:
+        if session.end_requested:
+            raise KeyboardInterrupt
+        print("\nending the flight (Ctrl-C again to interrupt)", file=sys.stderr)
+        session.request_end()
+    return handler
+
+
+#: exit code of a run stopped by SIGINT (128 + SIGINT, as a shell reports it)
+EXIT_INTERRUPTED = 130
+
+
+class _InterruptFlag:
+    """``with`` block in which the first SIGINT asks the run to stop at its next step (the log is
+    closed properly) and a second one aborts with KeyboardInterrupt."""
+
+    def __init__(self) -> None:
+        self.interrupted = False
+        self._previous = None
+
+    def _handle(self, _signum, _frame) -> None:
+        if self.interrupted:
+            raise KeyboardInterrupt
+        self.interrupted = True
+        print("\nupset run: interrupted; stopping at the next step (Ctrl-C again to abort)", file=sys.stderr)
+
+    def reason(self) -> str | None:
+        return "interrupted (SIGINT)" if self.interrupted else None
+
+    def __enter__(self) -> _InterruptFlag:
+        self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        signal.signal(signal.SIGINT, self._previous)
 
 
 def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:
@@ -155,7 +303,16 @@ def parse_settings(items: list[str], command: str = "run") -> dict[str, object]:
 def _cmd_replay(args) -> int:
     """Run one component alone over an earlier run's log (e.g. the MDA over a recorded flight)."""
     out = args.out or args.log.with_name(f"{args.log.stem}_replay_{args.component}.mcap")
-    result = replay(args.log, args.component, out, use=tuple(parse_swaps(args.use, args.map)))
+    system = None
+    if args.system is not None:
+        system = read_ssp(args.system) if args.system.suffix == ".ssp" else read_ssd(args.system)
+    try:
+        result = replay(args.log, args.component, out, system=system,
+                        use=tuple(parse_swaps(args.use, args.map)))
+    except ReplayError as exc:
+        if "'system' argument" in str(exc):
+            raise ReplayError(str(exc).replace("the 'system' argument", "--system FILE.ssd")) from None
+        raise
     print(f"log     {out}  ({result.steps} steps in {result.wall_time:.1f} s)")
     return 0
 
@@ -173,12 +330,20 @@ def _cmd_campaign(args) -> int:
                 print(f"{plan.run_id}  seed={plan.seed}  {json.dumps(plan.values)}")
             print(f"{campaign.run_count} runs")
             return 0
+        from master.campaign.backends import tls_security
+
+        security = tls_security(args.tls_ca, args.tls_cert, args.tls_key)
         result = run_campaign(campaign, args.out, workers=args.workers, cluster=args.cluster,
                               scheduler=args.scheduler, retry_failed=args.retry_failed,
-                              restart=args.restart, reuse=args.reuse, progress=not args.quiet)
+                              restart=args.restart, reuse=args.reuse,
+                              progress=not args.quiet and args.verbosity != QUIET, security=security)
     except (CampaignError, CampaignStateError, ScenarioError, ValueError) as exc:
         print(f"upset campaign: {exc}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print("upset campaign: interrupted; the runs in progress are recorded as interrupted. Run the "
+              "same command again to resume.", file=sys.stderr)
+        return EXIT_INTERRUPTED
     ok = int((result.table["status"] == "ok").sum())
     recovered = int(result.table["recovered"].fillna(False).astype(bool).sum())
     print(f"{result.campaign.name}: {ok} ok, {result.failed} failed, {recovered} recovered "
@@ -233,6 +398,9 @@ def add_campaign_arguments(parser: argparse.ArgumentParser) -> None:
                        help="local process pool of N workers (default: one per core; 0 = in this process)")
     where.add_argument("--cluster", metavar="local:N", help="start a Dask LocalCluster of N worker processes")
     where.add_argument("--scheduler", metavar="ADDRESS", help="join a running Dask scheduler")
+    parser.add_argument("--tls-ca", metavar="FILE", help="TLS: the CA certificate of the Dask scheduler")
+    parser.add_argument("--tls-cert", metavar="FILE", help="TLS: this client's certificate")
+    parser.add_argument("--tls-key", metavar="FILE", help="TLS: this client's private key")
     parser.add_argument("--out", type=Path, help="output folder (default out/campaigns/<name>)")
     parser.add_argument("--retry-failed", action="store_true", help="run the failed runs again")
     parser.add_argument("--restart", action="store_true", help="discard earlier results in the folder")
@@ -257,6 +425,13 @@ def _swap_arguments(p: argparse.ArgumentParser) -> None:
 
 def make_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="upset", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--version", action="version", version=f"upset {package_version()}")
+    loudness = parser.add_mutually_exclusive_group()
+    loudness.add_argument("-q", "--quiet", dest="verbosity", action="store_const", const=QUIET,
+                          help="no progress line and no summary: only the files written and errors")
+    loudness.add_argument("-v", "--verbose", dest="verbosity", action="store_const", const=VERBOSE,
+                          help="also print the traceback of an error")
+    parser.set_defaults(verbosity=NORMAL)
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("build", help="build every unit FMU (only what changed) and the default .ssp")
     p.add_argument("--force", action="store_true", help="rebuild even when sources are unchanged")
@@ -269,12 +444,14 @@ def make_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_system)
     p = sub.add_parser("check", help="check a system against its FMUs")
     p.add_argument("system", type=Path)
+    p.add_argument("--strict-inputs", action="store_true",
+                   help="an input left unconnected is an error, not a warning")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_check)
     p = sub.add_parser("run", help="trim and fly a scenario: MCAP log, figures, report, summary")
     p.add_argument("scenario", type=Path)
-    p.add_argument("--variant", help="aerodynamic model variant (aero.variant: t2, original_hold, "
-                   "original_extrapolate, enhanced, roll)")
+    p.add_argument("--variant", choices=aero_variants(),
+                   help="aerodynamic model variant (aero.variant; the aero unit's VARIANTS)")
     p.add_argument("--seed", type=int, help="override the scenario's seed")
     p.add_argument("--duration", type=float, metavar="SECONDS", help="override the scenario's duration")
     p.add_argument("--out", type=Path, help="output folder (default out/<scenario>)")
@@ -285,10 +462,39 @@ def make_parser() -> argparse.ArgumentParser:
                    "--set aero.aero_asym=1 --set 'pilot.reaction_delay=2 s' (repeatable)")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_run)
+    p = sub.add_parser("fly", help="fly a scenario in real time: browser cockpit, human pilot, "
+                       "hardware outputs")
+    p.add_argument("scenario", type=Path)
+    p.add_argument("--variant", help="aerodynamic model variant (aero.variant)")
+    p.add_argument("--seed", type=int, help="override the scenario's seed")
+    p.add_argument("--duration", type=float, metavar="SECONDS", help="override the scenario's duration")
+    p.add_argument("--set", action="append", default=[], metavar="TARGET=VALUE",
+                   help="set a unit parameter, initial or recovery value (as upset run)")
+    p.add_argument("--port", type=int, default=8747, help="cockpit port on 127.0.0.1 (default 8747; 0: any)")
+    p.add_argument("--speed", type=float, default=1.0, help="simulated seconds per wall second (default 1)")
+    p.add_argument("--no-cockpit", action="store_true", help="no cockpit server (pacing and outputs only)")
+    p.add_argument("--rt-priority", type=int, default=0, metavar="N",
+                   help="fly under the real-time scheduler, SCHED_FIFO priority N (1..99; root or "
+                   "CAP_SYS_NICE): keeps pace on a loaded machine (default 0: normal scheduling)")
+    p.add_argument("--flightgear", metavar="HOST:PORT",
+                   help="send FlightGear native-fdm (FGNetFDM v24) UDP packets there (off by default)")
+    p.add_argument("--motion", metavar="HOST:PORT",
+                   help="send the motion platform's pose and actuator lengths there (UDP, off by default)")
+    p.add_argument("--origin", metavar="LAT,LON[,ELEV]",
+                   help="where the flat earth's origin is on the globe for FlightGear (deg, deg, m)")
+    p.add_argument("--events-on-time", action="store_true",
+                   help="the scenario's events also fire at their own times (default: on their trigger only)")
+    p.add_argument("--exit-at-end", action="store_true",
+                   help="end when a flight ends by itself (default: the cockpit offers restart or end)")
+    p.add_argument("--out", type=Path, help="output folder (default out/<scenario>_fly)")
+    p.add_argument("--no-report", action="store_true", help="logs only (no figures)")
+    p.set_defaults(func=_cmd_fly)
     p = sub.add_parser("replay", help="run one component alone over an earlier run's log")
     p.add_argument("log", type=Path, help="the run log (.mcap) whose recorded signals drive the unit")
     p.add_argument("--component", required=True, help="the component to replay (e.g. mda)")
     p.add_argument("--out", type=Path, help="output log (default <log>_replay_<component>.mcap)")
+    p.add_argument("--system", type=Path, metavar="FILE.ssd",
+                   help="the system the run flew (default: the log's 'system_file' metadata)")
     _swap_arguments(p)
     p.set_defaults(func=_cmd_replay)
     p = sub.add_parser("sim", help="run any system (.ssd/.ssp) for a time, logging every output")
@@ -318,10 +524,14 @@ def main(argv: list[str] | None = None) -> int:
     args = make_parser().parse_args(argv)
     expected: tuple[type[BaseException], ...] = (SystemCheckError, InterfaceError, AlgebraicLoopError,
                                                  RunError, SetupError, SspError, ScenarioError,
-                                                 BuildError, TrimError, CampaignTrimError, ReplayError)
+                                                 BuildError, TrimError, CampaignTrimError, ReplayError,
+                                                 RunFailedError, DiskFullError, ParameterUnitError,
+                                                 LogError)
     try:
         return args.func(args)
     except expected as exc:
+        if args.verbosity == VERBOSE:
+            traceback.print_exc()
         print(f"upset {args.command}: {exc}", file=sys.stderr)
         return 1
 

@@ -4,12 +4,10 @@ Variables as in docs/icd.md section Mda (plus ``limit_scale`` and the optional `
 ``parameter_file`` parameters). No direct feedthrough: every output is computed in ``do_step``
 from the inputs held over the step. Errors (an unknown parameter set, a hexapod whose neutral
 pose is unreachable, non-finite inputs) raise with a message naming the unit and the variable or
-file; pythonfmu reports them as fmi2Error/fmi2Fatal with the message in the FMU log.
+file; pythonfmu reports them as fmi2Fatal with the message in the FMU log.
 """
 
 from __future__ import annotations
-
-import math
 
 from upset_common.facade import UnitSlave
 from upset_mda.constants import G
@@ -17,20 +15,18 @@ from upset_mda.hexapod import GeometryError
 from upset_mda.parameters import ParameterSetError, load_parameter_set
 from upset_mda.washout import OUTPUT_NAMES, MotionDriveAlgorithm
 
-_INPUTS: tuple[tuple[str, str, float, str], ...] = (
-    ("fx_pilot", "m/s2", 0.0, "specific force at the pilot station, body x"),
-    ("fy_pilot", "m/s2", 0.0, "specific force at the pilot station, body y"),
-    ("fz_pilot", "m/s2", -G, "specific force at the pilot station, body z (rest: -g)"),
-    ("p", "rad/s", 0.0, "aircraft body roll rate"),
-    ("q", "rad/s", 0.0, "aircraft body pitch rate"),
-    ("r", "rad/s", 0.0, "aircraft body yaw rate"),
-    ("phi", "rad", 0.0, "aircraft roll angle (recorded; the classical MDA does not use it)"),
-    ("theta", "rad", 0.0, "aircraft pitch angle (recorded; not used by the classical MDA)"),
-    ("psi", "rad", 0.0, "aircraft heading (recorded; not used by the classical MDA)"),
+#: name, description (unit, range and start value from upset_common.signals).
+_INPUTS: tuple[tuple[str, str], ...] = (
+    ("fx_pilot", "specific force at the pilot station, body x"),
+    ("fy_pilot", "specific force at the pilot station, body y"),
+    ("fz_pilot", "specific force at the pilot station, body z (rest: -g)"),
+    ("p", "aircraft body roll rate"),
+    ("q", "aircraft body pitch rate"),
+    ("r", "aircraft body yaw rate"),
+    ("phi", "aircraft roll angle (recorded; the classical MDA does not use it)"),
+    ("theta", "aircraft pitch angle (recorded; not used by the classical MDA)"),
+    ("psi", "aircraft heading (recorded; not used by the classical MDA)"),
 )
-#: Physical input ranges: 50 g of specific force, 20 rad/s of rate, Euler angles (psi may wrap twice).
-_RANGES = {"m/s2": 500.0, "rad/s": 20.0}
-_ANGLE_RANGES = {"phi": math.pi + 1e-6, "theta": 0.5 * math.pi + 1e-6, "psi": 4.0 * math.pi}
 
 #: Start values of the outputs that are not zero at the neutral pose.
 _OUTPUT_STARTS = {"felt_fz": -G, "limit_scale": 1.0}
@@ -66,9 +62,8 @@ class Mda(UnitSlave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        for name, unit, start, text in _INPUTS:
-            bound = _ANGLE_RANGES.get(name, _RANGES.get(unit))
-            self.add_input(name, start, unit, text, -bound, bound)
+        for name, text in _INPUTS:
+            self.add_signal_input(name, text)
         self.add_string_parameter("parameter_set", "cw2_like",
                                   "named MDA parameter set bundled with the unit (cw2_like, "
                                   "second_order_rot, third_order_rot, body_frame_hp)")
@@ -84,31 +79,13 @@ class Mda(UnitSlave):
                                 depends_on=())
         self._core: MotionDriveAlgorithm | None = None
         self._core_key: tuple | None = None
-        self._initializing = False
-        self._input_names = tuple(name for name, _, _, _ in _INPUTS)
+        self._input_names = tuple(name for name, _ in _INPUTS)
 
     # ------------------------------------------------------------------ FMI life cycle
-    def enter_initialization_mode(self) -> None:
-        self._initializing = True
-
-    def exit_initialization_mode(self) -> None:
+    def start(self) -> None:
         self._build_core()
-        self._initializing = False
 
-    def get_real(self, vrs):
-        # In initialization mode the outputs follow the inputs set so far (steady state).
-        if self._initializing and self._dirty:
-            self._build_core()
-            self._dirty = False
-        return super().get_real(vrs)
-
-    def get_integer(self, vrs):
-        if self._initializing and self._dirty:
-            self._build_core()
-            self._dirty = False
-        return super().get_integer(vrs)
-
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def step(self, current_time: float, step_size: float) -> None:
         core = self._core
         if core is None:
             self.fail("do_step called before exit_initialization_mode")
@@ -117,7 +94,6 @@ class Mda(UnitSlave):
         core.step(step_size, self.fx_pilot, self.fy_pilot, self.fz_pilot, self.p, self.q, self.r,
                   self.phi, self.theta, self.psi)
         self._publish()
-        return True
 
     # ------------------------------------------------------------------ helpers
     def _build_core(self) -> None:

@@ -12,19 +12,29 @@ gives the result of an item whose worker died with it.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import multiprocessing
 import os
+import signal
 import sys
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 
-from master.campaign.records import started_marker
-from master.campaign.worker_exit import exit_without_teardown
+from master.campaign.records import started_marker, watch_interrupts
+from master.campaign.worker_exit import die_with_parent, exit_without_teardown
 
 Job = Callable[[object, object], object]
+
+
+def local_worker_setup() -> None:
+    """The initializer of every local-pool worker: it ends with its parent, without teardown, and
+    records an interrupted run as interrupted (:func:`master.campaign.records.watch_interrupts`)."""
+    exit_without_teardown()
+    die_with_parent()
+    watch_interrupts()
 
 
 def _no_crash_handler(item) -> object:
@@ -123,11 +133,11 @@ class LocalPoolBackend:
     def _pool(self) -> ProcessPoolExecutor:
         if self.pool is None:
             self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=self.context,
-                                            initializer=exit_without_teardown)
+                                            initializer=local_worker_setup)
         return self.pool
 
     def _alone(self, request, payload, job, on_crash) -> dict:
-        pool = ProcessPoolExecutor(max_workers=1, mp_context=self.context, initializer=exit_without_teardown)
+        pool = ProcessPoolExecutor(max_workers=1, mp_context=self.context, initializer=local_worker_setup)
         try:
             return pool.submit(job, request, payload).result()
         except BrokenProcessPool:
@@ -159,7 +169,9 @@ class LocalPoolBackend:
                         remaining.pop(request.index, None)
                         yield record
             except BaseException:
-                # Ctrl-C reaches the workers too; wait for them so no result file lands later
+                # the workers record their runs in progress as interrupted and start no other;
+                # wait for them so no result file lands later
+                self.interrupt_workers()
                 self.close(cancel=True, wait=True)
                 raise
             if not broken:
@@ -175,18 +187,56 @@ class LocalPoolBackend:
                 remaining.pop(request.index, None)
                 yield self._alone(request, payload, job, on_crash)
 
+    def interrupt_workers(self) -> None:
+        """SIGINT to every worker of the pool (a Ctrl-C to the process group reached them already;
+        a repeated SIGINT is ignored by the worker)."""
+        processes = getattr(self.pool, "_processes", None) or {}
+        for pid in list(processes):
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.kill(pid, signal.SIGINT)
+
     def close(self, cancel: bool = False, wait: bool | None = None) -> None:
         if self.pool is not None:
             self.pool.shutdown(wait=not cancel if wait is None else wait, cancel_futures=True)
             self.pool = None
 
 
+class BackendError(ValueError):
+    """A backend cannot be set up (scheduler unreachable, TLS configuration missing or unreadable)."""
+
+
+#: how long joining a running Dask scheduler may take before it is an error [s]
+SCHEDULER_TIMEOUT = 20.0
+
+
+def tls_security(ca_file: str | None, cert_file: str | None, key_file: str | None):
+    """A ``distributed.security.Security`` requiring TLS with this CA and client certificate and key
+    (None when none is given); every file must exist."""
+    given = {"--tls-ca": ca_file, "--tls-cert": cert_file, "--tls-key": key_file}
+    if not any(given.values()):
+        return None
+    missing = [option for option, value in given.items() if not value]
+    if missing:
+        raise BackendError(f"TLS needs --tls-ca, --tls-cert and --tls-key; missing {', '.join(missing)}")
+    for option, value in given.items():
+        if not os.path.isfile(str(value)):
+            raise BackendError(f"{option} {value}: no such file")
+    from distributed.security import Security
+
+    return Security(tls_ca_file=ca_file, tls_client_cert=cert_file, tls_client_key=key_file,
+                    require_encryption=True)
+
+
 class DaskBackend:
-    """A Dask distributed client: a new ``LocalCluster`` (``local_workers``) or a running scheduler."""
+    """A Dask distributed client: a new ``LocalCluster`` (``local_workers``) or a running scheduler
+    (``scheduler``, joined within ``timeout`` seconds; ``security``: a ``distributed`` Security, which
+    a ``tls://`` address needs). The scheduler authenticates nobody unless it requires TLS client
+    certificates: whoever reaches it can run code on its workers."""
 
     name = "dask"
 
-    def __init__(self, local_workers: int | None = None, scheduler: str | None = None) -> None:
+    def __init__(self, local_workers: int | None = None, scheduler: str | None = None, security=None,
+                 timeout: float = SCHEDULER_TIMEOUT) -> None:
         try:
             from distributed import Client, LocalCluster
         except ImportError as exc:  # pragma: no cover - dask is an optional dependency
@@ -194,7 +244,7 @@ class DaskBackend:
                                "'dask[distributed]')") from exc
         self.cluster = None
         if scheduler:
-            self.client = Client(scheduler)
+            self.client = _connect(Client, scheduler, security, timeout)
         else:
             self.cluster = LocalCluster(n_workers=local_workers or os.cpu_count() or 1, threads_per_worker=1,
                                         processes=True, dashboard_address=None, silence_logs=40)
@@ -234,6 +284,19 @@ class DaskBackend:
             self.cluster.close()
 
 
+def _connect(client_class, address: str, security, timeout: float):
+    """A Client of the scheduler at ``address``, or a BackendError saying why not."""
+    if address.startswith("tls://") and security is None:
+        raise BackendError(f"--scheduler {address}: a tls:// scheduler needs a TLS configuration: give "
+                           "--tls-ca (the CA certificate), --tls-cert and --tls-key (this client's "
+                           "certificate and key)")
+    try:
+        return client_class(address, security=security, timeout=timeout)
+    except (OSError, TimeoutError) as exc:
+        raise BackendError(f"cannot reach the Dask scheduler at {address} within {timeout:g} s "
+                           f"({type(exc).__name__}: {exc})") from None
+
+
 def parse_cluster(text: str) -> int:
     """``local:N`` -> N (>= 1)."""
     kind, _, count = text.partition(":")
@@ -243,12 +306,14 @@ def parse_cluster(text: str) -> int:
     return int(count)
 
 
-def make_backend(workers: int | None = None, cluster: str | None = None, scheduler: str | None = None):
-    """The backend for the command-line choices (default: a local pool of one worker per core)."""
+def make_backend(workers: int | None = None, cluster: str | None = None, scheduler: str | None = None,
+                 security=None, timeout: float = SCHEDULER_TIMEOUT):
+    """The backend for the command-line choices (default: a local pool of one worker per core);
+    ``security`` and ``timeout`` apply to joining a ``scheduler``."""
     if cluster and scheduler:
         raise ValueError("give --cluster or --scheduler, not both")
     if scheduler:
-        return DaskBackend(scheduler=scheduler)
+        return DaskBackend(scheduler=scheduler, security=security, timeout=timeout)
     if cluster:
         return DaskBackend(local_workers=parse_cluster(cluster))
     if workers == 0:

@@ -162,7 +162,8 @@ def compiled_core(build_fmu, tmp_path_factory) -> Path:
         return Path(os.environ[COMPILED_ENV])
     from upset_aero_build.compile_core import compile_unavailable
 
-    blocker = compile_unavailable() or ("UPSET_COMPILE=0" if os.environ.get(COMPILE_ENV) == "0" else None)
+    opted_out = os.environ.get(COMPILE_ENV, "0") != "1"
+    blocker = compile_unavailable() or (f"{COMPILE_ENV} is not 1 (opt-in)" if opted_out else None)
     if blocker:
         pytest.skip(f"no compiled aero core here: {blocker}")
     fmu = build_fmu("aero")

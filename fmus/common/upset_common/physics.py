@@ -22,3 +22,5 @@ KNOT = 1852.0 / 3600.0
 RAD_PER_DEG = math.pi / 180.0
 #: Degrees per radian: an angle in rad times DEG_PER_RAD is in deg.
 DEG_PER_RAD = 180.0 / math.pi
+#: Radians per degree (the same as RAD_PER_DEG: one degree in rad).
+DEG = RAD_PER_DEG
