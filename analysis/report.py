@@ -737,7 +737,7 @@ def find_results_table(folder: Path) -> Path:
 def _run_report_and_exports(log_path: Path, args: argparse.Namespace) -> list[Path]:
     """The exports of any log, then its flight report; a log of no flight (no aircraft state) is
     exported only, with a note, when exports were asked for."""
-    written = export_run(log_path, args.csv, args.parquet)
+    written = export_run(log_path, args.csv, args.parquet, csv_units=args.csv_units)
     try:
         page = write_run_report(log_path, args.out or log_path.with_suffix(".html"), figure_dir=args.figures,
                                 mda=args.mda)
@@ -750,11 +750,12 @@ def _run_report_and_exports(log_path: Path, args: argparse.Namespace) -> list[Pa
 
 
 def export_run(log_path: Path | str, csv_dir: Path | str | None = None,
-               parquet_dir: Path | str | None = None) -> list[Path]:
-    """One CSV and/or Parquet file per unit channel of a run log (``master.logging`` exports)."""
+               parquet_dir: Path | str | None = None, csv_units: bool = False) -> list[Path]:
+    """One CSV and/or Parquet file per unit channel of a run log (``master.logging`` exports;
+    ``csv_units``: CSV headers like ``alpha [rad]``; Parquet fields always carry their unit)."""
     files: list[Path] = []
     if csv_dir is not None:
-        files += export_csv(log_path, csv_dir)
+        files += export_csv(log_path, csv_dir, units_in_header=csv_units)
     if parquet_dir is not None:
         files += export_parquet(log_path, parquet_dir)
     return files
@@ -782,6 +783,7 @@ def make_report_parser() -> argparse.ArgumentParser:
     parser.add_argument("--out", type=Path, help="HTML file (default: <log>.html beside the log, "
                                                  "or report.html in the campaign folder)")
     parser.add_argument("--csv", type=Path, metavar="DIR", help="also export to CSV files in DIR")
+    parser.add_argument("--csv-units", action="store_true", help="CSV headers with units: 'alpha [rad]'")
     parser.add_argument("--parquet", type=Path, metavar="DIR", help="also export to Parquet files in DIR")
     parser.add_argument("--figures", type=Path, metavar="DIR", help="keep the run's PNG figures in DIR")
     parser.add_argument("--run-reports", action="store_true",

@@ -55,8 +55,8 @@ from recording import Figures, add_record_option  # noqa: E402
 from master.runner import Simulation  # noqa: E402
 from master.ssp import read_ssd  # noqa: E402
 from upset.build import build_all  # noqa: E402
-from upset.cli import initial_parameters  # noqa: E402
 from upset.scenario import load_scenario  # noqa: E402
+from upset.scenario_run import initial_parameters  # noqa: E402
 from upset.trim import TrimError, TrimRequest, trim  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "s1_nagoya_deep_stall.toml"

@@ -22,7 +22,7 @@ ORDER = ("closed_loop", "aero_eval", "master_overhead", "mda_step", "log_encodin
          "campaign_scaling", "realtime")
 #: benchmarks without a committed result yet: measured on an idle machine before one is committed
 #: (meanwhile the table lists their targets as not measured); a benchmark leaves this list with it
-AWAITING = ("realtime",)
+AWAITING: tuple[str, ...] = ()
 OTHER_UNITS = ("atmosphere", "controls", "eom", "mda", "pilot", "propulsion")
 
 

@@ -683,12 +683,13 @@ def _channel_frame(channel: Channel, messages: list[Message]) -> pd.DataFrame:
     return pd.DataFrame(table, columns=columns)
 
 
-def read_log(path: Path | str) -> dict[str, pd.DataFrame]:
+def read_log(path: Path | str, *, time_index: bool = False) -> dict[str, pd.DataFrame]:
     """Every unit channel of a run log: unit name -> DataFrame ('time' [s] + variables).
 
     Reals and Integers are float64, Enumerations int64, Booleans bool (as the channel metadata
     ``types`` says); String outputs (``<unit>/strings``) are merged in as str columns, each value
-    held from the time it was logged."""
+    held from the time it was logged. ``frame.attrs["units"]`` maps every column to its unit
+    ('' for none). ``time_index``: the time [s] is the index instead of a column."""
     contents = _scan(path)
     frames = {}
     strings = []
@@ -709,6 +710,14 @@ def read_log(path: Path | str) -> dict[str, pd.DataFrame]:
         unit = channel.metadata[STRINGS_OF]
         if unit in frames:
             _merge_strings(frames[unit], json.loads(channel.metadata.get("names", "[]")), messages)
+    units = {c.topic: json.loads(c.metadata.get("units", "[]")) for c in contents.channels.values()}
+    for unit, frame in list(frames.items()):
+        names = [c for c in frame.columns if c != TIME_FIELD]
+        column_units = {TIME_FIELD: "s", **dict.fromkeys(names, ""), **dict(zip(names, units.get(unit, []),
+                                                                                 strict=False))}
+        if time_index:
+            frame = frames[unit] = frame.set_index(TIME_FIELD)
+        frame.attrs["units"] = column_units
     return frames
 
 
@@ -747,28 +756,47 @@ def _file_stem(unit: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]", "_", unit) or "unit"
 
 
-def export_csv(path: Path | str, out_dir: Path | str) -> list[Path]:
-    """Write one ``<unit>.csv`` per unit channel into ``out_dir``; returns the files."""
+def _with_unit(name: str, unit: str) -> str:
+    return f"{name} [{unit}]" if unit else name
+
+
+def export_csv(path: Path | str, out_dir: Path | str, units_in_header: bool = False) -> list[Path]:
+    """Write one ``<unit>.csv`` per unit channel into ``out_dir``; returns the files.
+    ``units_in_header``: column headers like ``alpha [rad]``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = []
     for unit, frame in read_log(path).items():
         target = out / f"{_file_stem(unit)}.csv"
-        frame.to_csv(target, index=False)  # shortest round-trip repr of each float64
+        units = frame.attrs["units"]
+        header = [_with_unit(c, units.get(c, "")) for c in frame.columns] if units_in_header else True
+        frame.to_csv(target, index=False, header=header)  # shortest round-trip repr of each float64
         files.append(target)
     return files
 
 
 def export_parquet(path: Path | str, out_dir: Path | str) -> list[Path]:
-    """Write one ``<unit>.parquet`` per unit channel into ``out_dir``; returns the files."""
+    """Write one ``<unit>.parquet`` per unit channel into ``out_dir`` (each field's unit in its
+    field metadata, key ``unit``); returns the files."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = []
     for unit, frame in read_log(path).items():
         target = out / f"{_file_stem(unit)}.parquet"
-        frame.to_parquet(target, index=False)
+        _write_parquet_with_units(frame, target)
         files.append(target)
     return files
+
+
+def _write_parquet_with_units(frame: pd.DataFrame, target: Path) -> None:
+    """The frame as Parquet, each field's unit in its field metadata (``unit``)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    units = frame.attrs.get("units", {})
+    table = pa.Table.from_pandas(frame, preserve_index=False)
+    fields = [field.with_metadata({b"unit": units.get(field.name, "").encode()}) for field in table.schema]
+    pq.write_table(table.cast(pa.schema(fields, metadata=table.schema.metadata)), target)
 
 
 def describe(path: Path | str) -> dict[str, Any]:

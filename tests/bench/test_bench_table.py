@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -105,3 +106,12 @@ def test_the_table_replaces_only_what_is_between_the_markers():
     assert table.with_table(text, "new") == f"intro\n{table.BEGIN}\nnew\n{table.END}\noutro\n"
     with pytest.raises(ValueError, match="needs the lines"):
         table.with_table("no markers\n", "new")
+
+
+@pytest.mark.parametrize("script", [p.name for p in benchmark_scripts()])
+def test_every_benchmark_imports_and_shows_its_options(script):
+    """A benchmark whose imports broke (a module moved) fails here, not at measuring time."""
+    done = subprocess.run([sys.executable, str(BENCH / script), "--help"], capture_output=True,
+                          text=True, timeout=120, cwd=BENCH.parent)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "usage" in done.stdout.lower()

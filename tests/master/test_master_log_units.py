@@ -1,0 +1,48 @@
+"""Units through the data path: ``read_log`` attrs and time index, CSV headers with units, Parquet
+field metadata."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pyarrow.parquet as pq
+
+from master.logging import RunLogger, export_csv, export_parquet, read_log
+
+
+def _log(tmp_path):
+    path = tmp_path / "run.mcap"
+    with RunLogger(path, {"system": "s"}) as log:
+        channel = log.add_channel("plant", ["angle", "speed", "count"], ["rad", "m/s", ""])
+        for k in range(3):
+            log.write(channel, 0.1 * k, np.array([0.01 * k, 80.0 + k, float(k)]))
+    return path
+
+
+def test_read_log_gives_each_columns_unit_in_attrs(tmp_path):
+    frame = read_log(_log(tmp_path))["plant"]
+    assert frame.attrs["units"] == {"time": "s", "angle": "rad", "speed": "m/s", "count": ""}
+    assert list(frame.columns) == ["time", "angle", "speed", "count"]
+
+
+def test_read_log_with_a_time_index(tmp_path):
+    frame = read_log(_log(tmp_path), time_index=True)["plant"]
+    assert frame.index.name == "time" and list(frame.index) == [0.0, 0.1, 0.2]
+    assert "time" not in frame.columns and frame.attrs["units"]["speed"] == "m/s"
+
+
+def test_csv_headers_carry_units_when_asked(tmp_path):
+    log = _log(tmp_path)
+    (plain,) = export_csv(log, tmp_path / "plain")
+    (with_units,) = export_csv(log, tmp_path / "units", units_in_header=True)
+    assert next(csv.reader(plain.open()))[:3] == ["time", "angle", "speed"]
+    assert next(csv.reader(with_units.open())) == ["time [s]", "angle [rad]", "speed [m/s]", "count"]
+
+
+def test_parquet_fields_carry_their_unit(tmp_path):
+    (path,) = export_parquet(_log(tmp_path), tmp_path / "parquet")
+    schema = pq.read_schema(path)
+    assert schema.field("angle").metadata == {b"unit": b"rad"}
+    assert schema.field("speed").metadata == {b"unit": b"m/s"}
+    assert pq.read_table(path).to_pandas()["speed"].tolist() == [80.0, 81.0, 82.0]
