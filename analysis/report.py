@@ -323,11 +323,9 @@ def _scenario_section(metadata: Mapping[str, str]) -> str:
 
 
 def _file_digest(path: Path) -> str:
-    digest = hashlib.sha256()
+    """sha256 of a file's bytes, in hex."""
     with open(path, "rb") as stream:
-        for block in iter(lambda: stream.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
+        return hashlib.file_digest(stream, "sha256").hexdigest()
 
 
 def _provenance_section(metadata: Mapping[str, str], log_path: Path,
