@@ -762,7 +762,7 @@ def _with_unit(name: str, unit: str) -> str:
 
 def export_csv(path: Path | str, out_dir: Path | str, units_in_header: bool = False) -> list[Path]:
     """Write one ``<unit>.csv`` per unit channel into ``out_dir``; returns the files.
-    ``units_in_header``: column headers like ``alpha [rad]``."""
+    ``units_in_header``: column headers like ``angle [rad]``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = []

@@ -23,3 +23,12 @@ def build_fmu():
         return cache[name]
 
     return _build
+
+
+DEFAULT_UNITS = ("atmosphere", "eom", "aero", "propulsion", "controls", "mda", "pilot")
+
+
+@pytest.fixture(scope="session")
+def built_fmus(build_fmu) -> dict[str, Path]:
+    """Every unit FMU of the default system built into build/fmus (only what changed)."""
+    return {unit: build_fmu(unit) for unit in DEFAULT_UNITS}

@@ -32,7 +32,7 @@ def _extract_in_a_crashing_process(fmu: Path, cache: Path, temp: Path) -> Path:
     return Path(done.stdout.strip())
 
 
-@pytest.mark.skipif(not FMU.exists(), reason="the FMUs are not built (upset build)")
+@pytest.mark.usefixtures("built_fmus")
 def test_extracted_fmus_are_shared_by_processes_and_a_crash_leaves_no_temporary_folder(tmp_path):
     cache, temp = tmp_path / "cache", tmp_path / "temp"
     temp.mkdir()

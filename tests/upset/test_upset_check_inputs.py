@@ -14,8 +14,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SYSTEM = ROOT / "scenarios" / "systems" / "default.ssd"
 LOOSE = '<ssd:Connection startElement="eom" startConnector="pos_east" endElement="atmosphere" ' \
         'endConnector="pos_east" />'
-pytestmark = pytest.mark.skipif(not (ROOT / "build" / "fmus" / "Atmosphere.fmu").exists(),
-                                reason="the FMUs are not built (upset build)")
+pytestmark = pytest.mark.usefixtures("built_fmus")
 
 
 def _system_copy(tmp_path: Path, text: str) -> Path:

@@ -21,8 +21,7 @@ sys.path.insert(0, str(ROOT / "tests" / "campaign"))
 from campaign_cases import CAMPAIGN, write_case  # noqa: E402
 
 SYSTEM = ROOT / "scenarios" / "systems" / "default.ssd"
-BUILT = (ROOT / "build" / "fmus" / "Pilot.fmu").exists()
-needs_build = pytest.mark.skipif(not BUILT, reason="the FMUs are not built (upset build)")
+needs_build = pytest.mark.usefixtures("built_fmus")
 
 
 def _scenario_text(**head: str) -> str:
