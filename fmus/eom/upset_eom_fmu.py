@@ -9,10 +9,8 @@ pythonfmu reports them as fmi2Fatal with the message in the FMU log.
 
 from __future__ import annotations
 
-import operator
-
 from upset_common.facade import UnitSlave
-from upset_eom.rigid_body import EomError, EomOutputs, RigidBodyEom
+from upset_eom.rigid_body import FORCE_INPUTS, MOMENT_INPUTS, WIND_INPUTS, EomError, EomOutputs, RigidBodyEom
 from upset_eom.settings import EomSettings
 
 _OUTPUTS: tuple[tuple[str, str, str], ...] = (
@@ -56,9 +54,6 @@ _OUTPUTS: tuple[tuple[str, str, str], ...] = (
     ("quat_3", "1", "attitude quaternion, z"),
 )
 
-_FORCE_INPUTS = ("aero_fx", "aero_fy", "aero_fz", "prop_fx", "prop_fy", "prop_fz")
-_MOMENT_INPUTS = ("aero_mx", "aero_my", "aero_mz", "prop_mx", "prop_my", "prop_mz")
-_WIND_INPUTS = ("wind_north", "wind_east", "wind_down")
 
 
 class Eom(UnitSlave):
@@ -70,11 +65,11 @@ class Eom(UnitSlave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        for name in _FORCE_INPUTS:
+        for name in FORCE_INPUTS:
             self.add_signal_input(name, f"{name[:4]} force, body axes")
-        for name in _MOMENT_INPUTS:
+        for name in MOMENT_INPUTS:
             self.add_signal_input(name, f"{name[:4]} moment about the CG, body axes")
-        for name in _WIND_INPUTS:
+        for name in WIND_INPUTS:
             self.add_signal_input(name, "total wind velocity, NED")
 
         self.add_parameters_from(EomSettings)   # mass, inertia, pilot station, substeps, init_*
@@ -84,10 +79,10 @@ class Eom(UnitSlave):
         self.add_integer_output("below_ground", 0, "1 when altitude < 0 (reported, not an error)",
                                 depends_on=())
 
-        self._output_names = tuple(name for name, _, _ in _OUTPUTS)
-        self._read_outputs = operator.attrgetter(*self._output_names)
-        assert set(self._output_names) <= set(EomOutputs.NAMES)
+        assert {name for name, _, _ in _OUTPUTS} <= set(EomOutputs.NAMES)
         self._core: RigidBodyEom | None = None
+        #: the core's step_from once it is built (it writes the outputs into this object's attributes)
+        self._core_step = self._not_started
         self._start_time = 0.0
 
     # ------------------------------------------------------------------ FMI life cycle
@@ -99,16 +94,11 @@ class Eom(UnitSlave):
         self._build_core()
 
     def step(self, current_time: float, step_size: float) -> None:
-        core = self._core
-        if core is None:
-            self.fail("do_step called before exit_initialization_mode")
-        core.time = current_time
+        """The core steps from the inputs (attributes) and writes the outputs into the attributes."""
         try:
-            core.step(step_size, self._total_force(), self._total_moment(),
-                      (self.wind_north, self.wind_east, self.wind_down))
+            self._core_step(current_time, step_size, self.__dict__)
         except EomError as exc:
             self.fail(str(exc))
-        self._publish(core.outputs)
 
     # ------------------------------------------------------------------ helpers
     def _build_core(self) -> None:
@@ -118,11 +108,15 @@ class Eom(UnitSlave):
                                 wind_ned=(self.wind_north, self.wind_east, self.wind_down),
                                 pilot_position=settings.pilot_position(),
                                 substeps=settings.substeps, start_time=self._start_time,
-                                force=self._total_force(), moment=self._total_moment())
+                                force=self._total_force(), moment=self._total_moment(),
+                                values=self.__dict__)
         except EomError as exc:
             self.fail(str(exc))
         self._core = core
-        self._publish(core.outputs)
+        self._core_step = core.step_from
+
+    def _not_started(self, current_time: float, step_size: float, inputs: dict) -> None:
+        self.fail("do_step called before exit_initialization_mode")
 
     def _total_force(self) -> tuple[float, float, float]:
         """Aero + propulsion force, body axes [N]."""
@@ -131,7 +125,3 @@ class Eom(UnitSlave):
     def _total_moment(self) -> tuple[float, float, float]:
         """Aero + propulsion moment about the CG, body axes [N.m]."""
         return (self.aero_mx + self.prop_mx, self.aero_my + self.prop_my, self.aero_mz + self.prop_mz)
-
-    def _publish(self, outputs: EomOutputs) -> None:
-        self.__dict__.update(zip(self._output_names, self._read_outputs(outputs)))  # noqa: B905
-        self.below_ground = 1 if outputs.altitude < 0.0 else 0

@@ -14,7 +14,13 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from upset_common.frames import quaternion_dcm, quaternion_to_matrix
+from upset_common.frames import (
+    ned_to_body,
+    quaternion_dcm,
+    quaternion_rate,
+    quaternion_to_matrix,
+    rotate_transposed,
+)
 from upset_eom import DEFAULT_MASS_PROPERTIES, InitialCondition, MassProperties, RigidBodyEom
 
 ZERO = (0.0, 0.0, 0.0)
@@ -164,3 +170,27 @@ def test_rk4_error_falls_sixteen_fold_when_the_step_halves():
     assert all(12.0 < ratio < 20.0 for ratio in ratios), (errors, ratios)
     # substeps are the same thing as a smaller communication step
     np.testing.assert_allclose(final_state(0.2, substeps=2), final_state(0.1), rtol=0, atol=1e-9)
+
+
+def test_the_written_out_kinematics_are_the_shared_frames_transforms():
+    """The core writes out frames.quaternion_dcm, rotate_transposed, quaternion_rate and ned_to_body
+    (so that its step runs as C): the same order of operations, so bit-identical values."""
+    wind = (3.0, -4.0, 1.5)
+    ic = InitialCondition(altitude=1e3, V_tas=100.0, alpha=0.1, beta=0.05, phi=0.3, theta=0.2, psi=-1.0,
+                          p=0.1, q=-0.05, r=0.02)
+    body = RigidBodyEom(DEFAULT_MASS_PROPERTIES, ic, wind_ned=wind)
+    body.step(0.01, (1e5, 2e4, -2e6), (1e6, -5e5, 3e5), wind)
+    s = body.state
+    ax, ay, az, moment = 0.5, -0.2, -9.0, (1e6, -5e5, 3e5)
+    k = body.derivatives(s, ax, ay, az, *moment)
+    dcm = quaternion_dcm(*s[6:10])
+    u, v, w = s[3:6]
+    p, q, r = s[10:13]
+    g = body.gravity
+    assert tuple(k[0:3]) == rotate_transposed(dcm, u, v, w)
+    assert tuple(k[3:6]) == (ax + g * dcm[2] - q * w + r * v, ay + g * dcm[5] - r * u + p * w,
+                             az + g * dcm[8] - p * v + q * u)
+    assert tuple(k[6:10]) == quaternion_rate(s[6:10], p, q, r)
+    wx, wy, wz = ned_to_body(s[6:10], *wind)
+    o = body.outputs
+    assert (o.u, o.v, o.w) == (u - wx, v - wy, w - wz)

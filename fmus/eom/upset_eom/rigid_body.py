@@ -24,16 +24,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from math import hypot as _hypot  # Python's (see _update_outputs)
 
 from upset_common.frames import (
     Vector,  # the hints say Vector, not tuple[float, ...], which Cython would compile to a C tuple
     body_velocity,
     ned_to_body,
-    quaternion_dcm,
     quaternion_from_euler,
-    quaternion_rate,
     quaternion_to_euler,
-    rotate_transposed,
 )
 from upset_eom.constants import (
     DEFAULT_PILOT_POSITION,
@@ -80,7 +78,10 @@ class InitialCondition:
 
 
 class EomOutputs:
-    """Outputs of the unit at the current time (attribute names = ICD variable names)."""
+    """Outputs of the unit at the current time (attribute names = ICD variable names).
+
+    A view of the core's output values (``RigidBodyEom.values``): it always shows the latest step.
+    """
 
     NAMES: tuple[str, ...] = (
         "pos_north", "pos_east", "pos_down", "altitude",
@@ -93,18 +94,35 @@ class EomOutputs:
         "fx_pilot", "fy_pilot", "fz_pilot",
         "quat_0", "quat_1", "quat_2", "quat_3",
     )
-    __slots__ = NAMES
+    __slots__ = ("_values",)
 
-    def __init__(self) -> None:
-        for name in self.NAMES:
-            setattr(self, name, 0.0)
+    def __init__(self, values: dict | None = None) -> None:
+        object.__setattr__(self, "_values", dict.fromkeys(self.NAMES, 0.0) if values is None else values)
+
+    def __getattr__(self, name: str) -> float:
+        if name in EomOutputs.NAMES:
+            return self._values[name]
+        raise AttributeError(f"eom has no output '{name}'")
 
     def as_dict(self) -> dict[str, float]:
-        return {name: getattr(self, name) for name in self.NAMES}
+        values = self._values
+        return {name: values[name] for name in self.NAMES}
+
+
+#: The inputs ``RigidBodyEom.step_from`` reads (ICD names): body forces [N] and moments [N.m] about
+#: the CG of the aero and propulsion units, and the total wind [m/s, NED].
+FORCE_INPUTS: tuple[str, ...] = ("aero_fx", "aero_fy", "aero_fz", "prop_fx", "prop_fy", "prop_fz")
+MOMENT_INPUTS: tuple[str, ...] = ("aero_mx", "aero_my", "aero_mz", "prop_mx", "prop_my", "prop_mz")
+WIND_INPUTS: tuple[str, ...] = ("wind_north", "wind_east", "wind_down")
 
 
 class RigidBodyEom:
-    """The 6-DOF airplane: parameters, 13-float state, RK4 stepping and the output set."""
+    """The 6-DOF airplane: parameters, 13-float state, RK4 stepping and the output set.
+
+    Compiled (``rigid_body.pxd``), the state, the held inputs and the inertia constants are C
+    doubles and a step is C float math; the outputs are written into the dict ``values`` (given to
+    the constructor, e.g. a facade's attribute dict, or a new one), viewed by ``outputs``.
+    """
 
     def __init__(
         self,
@@ -117,13 +135,15 @@ class RigidBodyEom:
         gravity: float = GRAVITY,
         force: Vector = (0.0, 0.0, 0.0),
         moment: Vector = (0.0, 0.0, 0.0),
+        values: dict | None = None,
     ) -> None:
         """Validate the parameters and set the initial state.
 
         ``wind_ned`` [m/s] is the wind at the initial time: the initial ground velocity is
         the air velocity of ``initial`` plus this wind, so the initial airspeed is exact.
         ``force`` [N] and ``moment`` [N.m] (body, CG) only set the initial outputs
-        (accelerations, load factors, specific force).
+        (accelerations, load factors, specific force). ``values``: the dict the outputs are
+        written into (ICD names, plus the flag ``below_ground``); a new one if None.
         """
         try:
             mass_properties.validate()
@@ -145,18 +165,52 @@ class RigidBodyEom:
         self.mass_properties = mass_properties
         self.inertia_constants = InertiaConstants.from_mass_properties(mass_properties)
         c = self.inertia_constants
-        self._c = (c.C1, c.C2, c.C3, c.C4, c.C5, c.C6, c.C7, c.C8, c.C9, c.C10, c.C11)
+        self._c1, self._c2, self._c3, self._c4 = c.C1, c.C2, c.C3, c.C4
+        self._c5, self._c6, self._c7 = c.C5, c.C6, c.C7
+        self._c8, self._c9, self._c10, self._c11 = c.C8, c.C9, c.C10, c.C11
         self._inv_mass = 1.0 / mass_properties.mass
         self.gravity = float(gravity)
-        self.pilot_position = tuple(float(x) for x in pilot_position)
+        self._rx, self._ry, self._rz = (float(x) for x in pilot_position)
         self.substeps = int(substeps)
         self.time = float(start_time)
-        self.force = tuple(float(x) for x in force)
-        self.moment = tuple(float(x) for x in moment)
-        self.wind_ned = tuple(float(x) for x in wind_ned)
-        self.state = self._initial_state(initial, self.wind_ned)
-        self.outputs = EomOutputs()
+        self._fx, self._fy, self._fz = (float(x) for x in force)
+        self._L, self._M, self._N = (float(x) for x in moment)
+        self._wn, self._we, self._wd = (float(x) for x in wind_ned)
+        self._set_state(self._initial_state(initial, self.wind_ned))
+        self.values = {} if values is None else values
+        self.outputs = EomOutputs(self.values)
         self._update_outputs()
+
+    # ------------------------------------------------------------------ state and held inputs
+    @property
+    def state(self) -> list[float]:
+        """The 13 state floats in :data:`STATE_NAMES` order (a copy)."""
+        return [self._n, self._e, self._d, self._ug, self._vg, self._wg,
+                self._q0, self._q1, self._q2, self._q3, self._p, self._q, self._r]
+
+    def _set_state(self, s: list[float]) -> None:
+        (self._n, self._e, self._d, self._ug, self._vg, self._wg,
+         self._q0, self._q1, self._q2, self._q3, self._p, self._q, self._r) = s
+
+    @property
+    def pilot_position(self) -> Vector:
+        """Pilot station from the CG, body axes [m]."""
+        return (self._rx, self._ry, self._rz)
+
+    @property
+    def force(self) -> Vector:
+        """Force held over the last step, body axes [N]."""
+        return (self._fx, self._fy, self._fz)
+
+    @property
+    def moment(self) -> Vector:
+        """Moment about the CG held over the last step, body axes [N.m]."""
+        return (self._L, self._M, self._N)
+
+    @property
+    def wind_ned(self) -> Vector:
+        """Wind held over the last step, NED [m/s]."""
+        return (self._wn, self._we, self._wd)
 
     # ------------------------------------------------------------------ initial state
     @staticmethod
@@ -171,22 +225,44 @@ class RigidBodyEom:
 
     # ------------------------------------------------------------------ dynamics
     def derivatives(self, s, ax: float, ay: float, az: float, L: float, M: float, N: float):
-        """Time derivative of the state for specific force (ax, ay, az) = F/m [m/s^2, body]
-        and moments (L, M, N) [N.m, body, about the CG]. Eqs 3.1-3.6."""
-        _, _, _, u, v, w, q0, q1, q2, q3, p, q, r = s
-        c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11 = self._c
+        """Time derivative of the state ``s`` (13 floats) for specific force (ax, ay, az) = F/m
+        [m/s^2, body] and moments (L, M, N) [N.m, body, about the CG]. Eqs 3.1-3.6."""
+        return self._rates(s[3], s[4], s[5], s[6], s[7], s[8], s[9], s[10], s[11], s[12],
+                           ax, ay, az, L, M, N)
+
+    def _rates(self, u: float, v: float, w: float, q0: float, q1: float, q2: float, q3: float,
+               p: float, q: float, r: float, ax: float, ay: float, az: float,
+               L: float, M: float, N: float):
+        """:meth:`derivatives` of the state's velocity, attitude and rates (the position does not
+        enter). The direction cosines, their transpose and the quaternion rate are those of
+        ``upset_common.frames`` (quaternion_dcm, rotate_transposed, quaternion_rate) written out in
+        the same order of operations, so that this runs as C (tests/eom/test_eom_rotation.py
+        checks them equal)."""
         g = self.gravity
-        dcm = quaternion_dcm(q0, q1, q2, q3)      # L_BE (NED -> body)
-        l13, l23, l33 = dcm[2], dcm[5], dcm[8]    # -sin(theta), sin(phi) cos(theta), cos(phi) cos(theta)
+        # L_BE (NED -> body) of the quaternion, row-major
+        m0 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+        m1 = 2.0 * (q1 * q2 + q0 * q3)
+        m2 = 2.0 * (q1 * q3 - q0 * q2)            # l13 = -sin(theta)
+        m3 = 2.0 * (q1 * q2 - q0 * q3)
+        m4 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+        m5 = 2.0 * (q2 * q3 + q0 * q1)            # l23 = sin(phi) cos(theta)
+        m6 = 2.0 * (q1 * q3 + q0 * q2)
+        m7 = 2.0 * (q2 * q3 - q0 * q1)
+        m8 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3  # l33 = cos(phi) cos(theta)
         return (
-            *rotate_transposed(dcm, u, v, w),       # north_dot, east_dot, down_dot (L_EB v)
-            ax + g * l13 - q * w + r * v,           # eq. 3.1
-            ay + g * l23 - r * u + p * w,           # eq. 3.2
-            az + g * l33 - p * v + q * u,           # eq. 3.3
-            *quaternion_rate((q0, q1, q2, q3), p, q, r),
-            c1 * p * q + c2 * q * r + c3 * L + c4 * N,        # eq. 3.4
-            c5 * p * r + c6 * (p * p - r * r) + c7 * M,       # eq. 3.5
-            c8 * q * r + c9 * p * q + c10 * L + c11 * N,      # eq. 3.6
+            m0 * u + m3 * v + m6 * w,               # north_dot (L_EB v)
+            m1 * u + m4 * v + m7 * w,               # east_dot
+            m2 * u + m5 * v + m8 * w,               # down_dot
+            ax + g * m2 - q * w + r * v,            # eq. 3.1
+            ay + g * m5 - r * u + p * w,            # eq. 3.2
+            az + g * m8 - p * v + q * u,            # eq. 3.3
+            0.5 * (-q1 * p - q2 * q - q3 * r),      # quaternion rate
+            0.5 * (q0 * p + q2 * r - q3 * q),
+            0.5 * (q0 * q - q1 * r + q3 * p),
+            0.5 * (q0 * r + q1 * q - q2 * p),
+            self._c1 * p * q + self._c2 * q * r + self._c3 * L + self._c4 * N,          # eq. 3.4
+            self._c5 * p * r + self._c6 * (p * p - r * r) + self._c7 * M,               # eq. 3.5
+            self._c8 * q * r + self._c9 * p * q + self._c10 * L + self._c11 * N,        # eq. 3.6
         )
 
     def step(self, dt: float, force: Vector, moment: Vector,
@@ -195,57 +271,112 @@ class RigidBodyEom:
         held constant; returns the outputs at the end of the step."""
         fx, fy, fz = force
         L, M, N = moment
-        if not math.isfinite(fx + fy + fz + L + M + N + sum(wind_ned)):
-            self._reject_inputs(force, moment, wind_ned)
+        wn, we, wd = wind_ned
+        self.advance(dt, fx, fy, fz, L, M, N, wn, we, wd)
+        return self.outputs
+
+    def step_from(self, time: float, dt: float, inputs: dict) -> None:
+        """Advance from ``time`` by ``dt`` [s] with the inputs held, read from the dict ``inputs``
+        by their ICD names (:data:`FORCE_INPUTS`, :data:`MOMENT_INPUTS`, :data:`WIND_INPUTS`): the
+        force and moment are the aero plus the propulsion ones. Outputs go to ``values``."""
+        self.time = time
+        self.advance(dt, inputs["aero_fx"] + inputs["prop_fx"], inputs["aero_fy"] + inputs["prop_fy"],
+                     inputs["aero_fz"] + inputs["prop_fz"], inputs["aero_mx"] + inputs["prop_mx"],
+                     inputs["aero_my"] + inputs["prop_my"], inputs["aero_mz"] + inputs["prop_mz"],
+                     inputs["wind_north"], inputs["wind_east"], inputs["wind_down"])
+
+    def advance(self, dt: float, fx: float, fy: float, fz: float, L: float, M: float, N: float,
+                wn: float, we: float, wd: float) -> None:
+        """Advance by ``dt`` [s] with force (fx, fy, fz) [N], moment (L, M, N) [N.m] (body, CG) and
+        wind (wn, we, wd) [m/s, NED] held constant: ``substeps`` classic RK4 steps, the quaternion
+        normalised after each; the outputs at the end of the step go to ``values``."""
+        if not math.isfinite(fx + fy + fz + L + M + N + (wn + we + wd)):
+            self._reject_inputs((fx, fy, fz), (L, M, N), (wn, we, wd))
         if not (dt > 0.0 and math.isfinite(dt)):
             raise EomError(f"step size {dt} s must be finite and > 0")
-        self.force = (fx, fy, fz)
-        self.moment = (L, M, N)
-        self.wind_ned = tuple(wind_ned)
+        self._fx, self._fy, self._fz = fx, fy, fz
+        self._L, self._M, self._N = L, M, N
+        self._wn, self._we, self._wd = wn, we, wd
         inv_m = self._inv_mass
-        ax, ay, az = fx * inv_m, fy * inv_m, fz * inv_m
+        ax = fx * inv_m
+        ay = fy * inv_m
+        az = fz * inv_m
         h = dt / self.substeps
         half = 0.5 * h
         sixth = h / 6.0
-        deriv = self.derivatives
-        s = self.state
-        for _ in range(self.substeps):
-            # classic RK4 over the 13 state floats (zip without strict=: the lengths are fixed)
-            k1 = deriv(s, ax, ay, az, L, M, N)
-            k2 = deriv([x + half * d for x, d in zip(s, k1)], ax, ay, az, L, M, N)  # noqa: B905
-            k3 = deriv([x + half * d for x, d in zip(s, k2)], ax, ay, az, L, M, N)  # noqa: B905
-            k4 = deriv([x + h * d for x, d in zip(s, k3)], ax, ay, az, L, M, N)  # noqa: B905
-            s = [x + sixth * (a + 2.0 * (b + c) + e)
-                 for x, a, b, c, e in zip(s, k1, k2, k3, k4)]  # noqa: B905
-            if not math.isfinite(sum(s)):
-                self._reject_state(s, self.time + dt)
-            inv_norm = 1.0 / math.sqrt(s[6] * s[6] + s[7] * s[7] + s[8] * s[8] + s[9] * s[9])
-            s[6] *= inv_norm
-            s[7] *= inv_norm
-            s[8] *= inv_norm
-            s[9] *= inv_norm
-        self.state = s
+        n, e, d = self._n, self._e, self._d
+        ug, vg, wg = self._ug, self._vg, self._wg
+        q0, q1, q2, q3 = self._q0, self._q1, self._q2, self._q3
+        p, q, r = self._p, self._q, self._r
+        for _substep in range(self.substeps):
+            # classic RK4 over the 13 state floats (the position does not enter the rates)
+            a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12 = self._rates(
+                ug, vg, wg, q0, q1, q2, q3, p, q, r, ax, ay, az, L, M, N)
+            b0, b1, b2, b3, b4, b5, b6, b7, b8, b9, b10, b11, b12 = self._rates(
+                ug + half * a3, vg + half * a4, wg + half * a5, q0 + half * a6, q1 + half * a7,
+                q2 + half * a8, q3 + half * a9, p + half * a10, q + half * a11, r + half * a12,
+                ax, ay, az, L, M, N)
+            c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11, c12 = self._rates(
+                ug + half * b3, vg + half * b4, wg + half * b5, q0 + half * b6, q1 + half * b7,
+                q2 + half * b8, q3 + half * b9, p + half * b10, q + half * b11, r + half * b12,
+                ax, ay, az, L, M, N)
+            d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11, d12 = self._rates(
+                ug + h * c3, vg + h * c4, wg + h * c5, q0 + h * c6, q1 + h * c7,
+                q2 + h * c8, q3 + h * c9, p + h * c10, q + h * c11, r + h * c12,
+                ax, ay, az, L, M, N)
+            n = n + sixth * (a0 + 2.0 * (b0 + c0) + d0)
+            e = e + sixth * (a1 + 2.0 * (b1 + c1) + d1)
+            d = d + sixth * (a2 + 2.0 * (b2 + c2) + d2)
+            ug = ug + sixth * (a3 + 2.0 * (b3 + c3) + d3)
+            vg = vg + sixth * (a4 + 2.0 * (b4 + c4) + d4)
+            wg = wg + sixth * (a5 + 2.0 * (b5 + c5) + d5)
+            q0 = q0 + sixth * (a6 + 2.0 * (b6 + c6) + d6)
+            q1 = q1 + sixth * (a7 + 2.0 * (b7 + c7) + d7)
+            q2 = q2 + sixth * (a8 + 2.0 * (b8 + c8) + d8)
+            q3 = q3 + sixth * (a9 + 2.0 * (b9 + c9) + d9)
+            p = p + sixth * (a10 + 2.0 * (b10 + c10) + d10)
+            q = q + sixth * (a11 + 2.0 * (b11 + c11) + d11)
+            r = r + sixth * (a12 + 2.0 * (b12 + c12) + d12)
+            if not math.isfinite(n + e + d + ug + vg + wg + q0 + q1 + q2 + q3 + p + q + r):
+                self._reject_state([n, e, d, ug, vg, wg, q0, q1, q2, q3, p, q, r], self.time + dt)
+            inv_norm = 1.0 / math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+            q0 *= inv_norm
+            q1 *= inv_norm
+            q2 *= inv_norm
+            q3 *= inv_norm
+        self._n, self._e, self._d = n, e, d
+        self._ug, self._vg, self._wg = ug, vg, wg
+        self._q0, self._q1, self._q2, self._q3 = q0, q1, q2, q3
+        self._p, self._q, self._r = p, q, r
         self.time += dt
         self._update_outputs()
-        return self.outputs
 
     # ------------------------------------------------------------------ outputs
     def _update_outputs(self) -> None:
-        """All outputs from the current state and the held inputs."""
-        o = self.outputs
-        s = self.state
-        n, e, d, ug, vg, wg, q0, q1, q2, q3, p, q, r = s
-        fx, fy, fz = self.force
+        """All outputs from the current state and the held inputs, into ``values``."""
+        ug, vg, wg = self._ug, self._vg, self._wg
+        q0, q1, q2, q3 = self._q0, self._q1, self._q2, self._q3
+        p, q, r = self._p, self._q, self._r
         inv_m = self._inv_mass
-        ax, ay, az = fx * inv_m, fy * inv_m, fz * inv_m
-        k = self.derivatives(s, ax, ay, az, *self.moment)
-        vn, ve, vd = k[0], k[1], k[2]
-        udot_g, vdot_g, wdot_g = k[3], k[4], k[5]
-        p_dot, q_dot, r_dot = k[10], k[11], k[12]
+        ax = self._fx * inv_m
+        ay = self._fy * inv_m
+        az = self._fz * inv_m
+        vn, ve, vd, udot_g, vdot_g, wdot_g, _q0_dot, _q1_dot, _q2_dot, _q3_dot, p_dot, q_dot, r_dot = (
+            self._rates(
+                ug, vg, wg, q0, q1, q2, q3, p, q, r, ax, ay, az, self._L, self._M, self._N))
 
-        # Air-relative velocity (eqs A.1-A.3): ground velocity minus the body-axis wind.
-        wx, wy, wz = ned_to_body((q0, q1, q2, q3), *self.wind_ned)
-        u, v, w = ug - wx, vg - wy, wg - wz
+        # Air-relative velocity (eqs A.1-A.3): ground velocity minus the body-axis wind
+        # (frames.ned_to_body: L_BE of the quaternion times the NED wind, written out).
+        wn, we, wd = self._wn, self._we, self._wd
+        wx = ((q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3) * wn + 2.0 * (q1 * q2 + q0 * q3) * we
+              + 2.0 * (q1 * q3 - q0 * q2) * wd)
+        wy = (2.0 * (q1 * q2 - q0 * q3) * wn + (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * we
+              + 2.0 * (q2 * q3 + q0 * q1) * wd)
+        wz = (2.0 * (q1 * q3 + q0 * q2) * wn + 2.0 * (q2 * q3 - q0 * q1) * we
+              + (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * wd)
+        u = ug - wx
+        v = vg - wy
+        w = wg - wz
         # d/dt of the body-axis wind for a wind held constant in NED: -omega x W_b.
         udot = udot_g + (q * wz - r * wy)
         vdot = vdot_g + (r * wx - p * wz)
@@ -266,25 +397,52 @@ class RigidBodyEom:
         g = self.gravity
         # Specific force at the CG (f = a - g = F/m) and at the pilot station:
         # f_P = f_CG + omega_dot x r_P + omega x (omega x r_P).
-        rx, ry, rz = self.pilot_position
+        rx, ry, rz = self._rx, self._ry, self._rz
         wxr_x = q * rz - r * ry
         wxr_y = r * rx - p * rz
         wxr_z = p * ry - q * rx
 
-        o.pos_north, o.pos_east, o.pos_down, o.altitude = n, e, d, -d
-        o.vel_north, o.vel_east, o.vel_down = vn, ve, vd
-        o.u, o.v, o.w, o.V_tas = u, v, w, V
-        o.alpha, o.beta, o.alpha_dot, o.beta_dot = alpha, beta, alpha_dot, beta_dot
-        o.p, o.q, o.r = p, q, r
-        o.p_dot, o.q_dot, o.r_dot = p_dot, q_dot, r_dot
-        o.phi, o.theta, o.psi = phi, theta, psi
-        o.gamma = math.atan2(-vd, math.hypot(vn, ve))
-        o.nx, o.ny, o.nz = ax / g, ay / g, 0.0 - az / g
-        o.fx_cg, o.fy_cg, o.fz_cg = ax, ay, az
-        o.fx_pilot = ax + (q_dot * rz - r_dot * ry) + (q * wxr_z - r * wxr_y)
-        o.fy_pilot = ay + (r_dot * rx - p_dot * rz) + (r * wxr_x - p * wxr_z)
-        o.fz_pilot = az + (p_dot * ry - q_dot * rx) + (p * wxr_y - q * wxr_x)
-        o.quat_0, o.quat_1, o.quat_2, o.quat_3 = q0, q1, q2, q3
+        o = self.values
+        o["pos_north"] = self._n
+        o["pos_east"] = self._e
+        o["pos_down"] = self._d
+        o["altitude"] = -self._d
+        o["vel_north"] = vn
+        o["vel_east"] = ve
+        o["vel_down"] = vd
+        o["u"] = u
+        o["v"] = v
+        o["w"] = w
+        o["V_tas"] = V
+        o["alpha"] = alpha
+        o["beta"] = beta
+        o["alpha_dot"] = alpha_dot
+        o["beta_dot"] = beta_dot
+        o["p"] = p
+        o["q"] = q
+        o["r"] = r
+        o["p_dot"] = p_dot
+        o["q_dot"] = q_dot
+        o["r_dot"] = r_dot
+        o["phi"] = phi
+        o["theta"] = theta
+        o["psi"] = psi
+        # Python's hypot, compiled too: the C library's may differ in the last bit
+        o["gamma"] = math.atan2(-vd, _hypot(vn, ve))
+        o["nx"] = ax / g
+        o["ny"] = ay / g
+        o["nz"] = 0.0 - az / g
+        o["fx_cg"] = ax
+        o["fy_cg"] = ay
+        o["fz_cg"] = az
+        o["fx_pilot"] = ax + (q_dot * rz - r_dot * ry) + (q * wxr_z - r * wxr_y)
+        o["fy_pilot"] = ay + (r_dot * rx - p_dot * rz) + (r * wxr_x - p * wxr_z)
+        o["fz_pilot"] = az + (p_dot * ry - q_dot * rx) + (p * wxr_y - q * wxr_x)
+        o["quat_0"] = q0
+        o["quat_1"] = q1
+        o["quat_2"] = q2
+        o["quat_3"] = q3
+        o["below_ground"] = 1 if self._d > 0.0 else 0
 
     # ------------------------------------------------------------------ errors
     @staticmethod
