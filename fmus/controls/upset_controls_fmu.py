@@ -54,25 +54,28 @@ class Controls(UnitSlave):
                             "gear position (0 up, 1 down)" if name == "gear" else f"{name} position")
         self.add_integer_output("failure_active", 0, "bit mask: 1 jam, 2 rudder hardover, 4 stab runaway")
         self.core: ControlsModel | None = None
+        self._core_step = self._not_started
+
+    def _not_started(self, current_time: float, step_size: float, inputs: dict) -> None:
+        self.fail("do_step called before exit_initialization_mode")
 
     def start(self) -> None:
         """Build the core from the parameters and start it from the current inputs."""
         try:
             tables = _fcs_tables(str(Path(self.resources or ".") / TABLES_FILE_NAME))
-            self.core = ControlsModel(tables, ControlsParameters(**self.settings_values(ControlsParameters)))
+            # the core keeps the surface positions in this object's attributes (the outputs)
+            self.core = ControlsModel(tables, ControlsParameters(**self.settings_values(ControlsParameters)),
+                                      position=self.__dict__)
         except ValueError as exc:
             self.fail(str(exc).removeprefix("controls: "))
         self.core.initialize(self._inputs(), 0.0)
-        self._publish()
+        self.failure_active = int(self.core.failure_active)
+        self._core_step = self.core.step_from
 
     def step(self, current_time: float, step_size: float) -> None:
-        self.core.step(current_time, step_size, self._inputs())
-        self._publish()
+        """The core steps from the inputs (attributes) and moves the outputs (attributes)."""
+        self._core_step(current_time, step_size, self.__dict__)
 
     def _inputs(self) -> ControlInputs:
         return ControlInputs(self.column, self.wheel, self.pedal, self.stab_trim_cmd, self.speedbrake_handle,
                              self.flap_lever, self.gear_lever, self.V_tas, self.rho)
-
-    def _publish(self) -> None:
-        self.__dict__.update(self.core.position)  # the outputs are plain attributes named like the surfaces
-        self.failure_active = int(self.core.failure_active)

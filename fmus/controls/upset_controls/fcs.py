@@ -66,7 +66,7 @@ from .constants import (
 )
 from .schedules import (
     FcsTables,
-    aileron_commands,
+    aileron_command_values,
     elevator_command,
     outboard_aileron_gain,
     rudder_command,
@@ -77,6 +77,11 @@ AILERONS = ("aileron_left_inboard", "aileron_left_outboard",
 SPOILERS = tuple(f"spoiler_{n}" for n in range(1, N_SPOILERS + 1))
 #: Output names in docs/icd.md order.
 SURFACES = ("elevator", "stabilizer", *AILERONS, *SPOILERS, "rudder", "flaps", "gear")
+#: The surfaces moved toward a command of the pilot controls, in the order of ``commands``.
+COMMANDED = ("elevator", *AILERONS, *SPOILERS, "rudder")
+#: The inputs ``ControlsModel.step_from`` reads (ICD names, the fields of ``ControlInputs``).
+INPUT_NAMES = ("column", "wheel", "pedal", "stab_trim_cmd", "speedbrake_handle", "flap_lever", "gear_lever",
+               "V_tas", "rho")
 
 
 def _rad(limits_deg: tuple[float, float]) -> tuple[float, float]:
@@ -206,11 +211,15 @@ def _active(start_time: float, time: float) -> bool:
 class ControlsModel:
     """State and step of the flight-control system (plain Python, no FMI)."""
 
-    def __init__(self, tables: FcsTables, parameters: ControlsParameters | None = None) -> None:
+    def __init__(self, tables: FcsTables, parameters: ControlsParameters | None = None,
+                 position: dict | None = None) -> None:
+        """``position``: the dict the surface positions [rad; gear 0-1] are kept in, by their ICD
+        names (a facade passes its attribute dict); a new one if None."""
         self.tables = tables
         self.parameters = parameters or ControlsParameters()
         self.parameters.validate()
-        self.position: dict[str, float] = dict.fromkeys(SURFACES, 0.0)
+        self.position = {} if position is None else position
+        self.position.update(dict.fromkeys(SURFACES, 0.0))
         self._jam_targets: dict[str, float] | None = None
         self.failure_active = 0
         p = self.parameters
@@ -220,12 +229,21 @@ class ControlsModel:
             **{name: float(rate) for name, rate in zip(SPOILERS, tables.spoiler_rates, strict=True)}}
         self._flap_positions = tuple(float(v) for v in tables.flap_positions)
         self._flap_rates = tuple(float(v) for v in tables.flap_rates)
+        #: per surface of COMMANDED: unfailed rate limit [rad/s] and position limits [rad]
+        self._command_rates = [self._rates[name] for name in COMMANDED]
+        self._command_lows = [LIMITS[name][0] for name in COMMANDED]
+        self._command_highs = [LIMITS[name][1] for name in COMMANDED]
+        self._flap_low, self._flap_high = LIMITS["flaps"]
 
     # ------------------------------------------------------------------ commands
     def stab_trim_rate(self, inputs: ControlInputs) -> float:
         """Trim rate [rad/s] at the equivalent airspeed (D6-30643 graph 8.3-2 schedule)."""
+        return self._trim_rate(inputs.V_tas, inputs.rho)
+
+    def _trim_rate(self, V_tas: float, rho: float) -> float:
+        """:meth:`stab_trim_rate` at true airspeed ``V_tas`` [m/s] and density ``rho`` [kg/m3]."""
         p = self.parameters
-        eas_kt = inputs.V_tas * math.sqrt(inputs.rho / RHO_SL) / KT_TO_MS
+        eas_kt = V_tas * math.sqrt(rho / RHO_SL) / KT_TO_MS
         # numpy.interp over the two breaks, written out (same formula and clamping)
         if eas_kt <= STAB_RATE_BREAK_LOW_KT:
             return p.stab_trim_rate
@@ -237,17 +255,21 @@ class ControlsModel:
 
     def commands(self, inputs: ControlInputs, flaps: float) -> dict[str, float]:
         """Unfailed surface commands [rad] from the pilot controls at this flap position."""
+        return self._commands(inputs.column, inputs.wheel, inputs.pedal, inputs.speedbrake_handle, flaps)
+
+    def _commands(self, column: float, wheel: float, pedal: float, speedbrake_handle: float,
+                  flaps: float) -> dict[str, float]:
         gain = outboard_aileron_gain(flaps, self.parameters.outboard_aileron_unlock_flap)
-        ailerons = aileron_commands(inputs.wheel, gain)
-        spoilers = self.tables.spoiler_command_values(inputs.speedbrake_handle, inputs.wheel)
+        left_in, left_out, right_in, right_out = aileron_command_values(wheel, gain)
+        spoilers = self.tables.spoiler_command_values(speedbrake_handle, wheel)
         return {
-            "elevator": elevator_command(inputs.column),
-            "aileron_left_inboard": ailerons.left_inboard,
-            "aileron_left_outboard": ailerons.left_outboard,
-            "aileron_right_inboard": ailerons.right_inboard,
-            "aileron_right_outboard": ailerons.right_outboard,
+            "elevator": elevator_command(column),
+            "aileron_left_inboard": left_in,
+            "aileron_left_outboard": left_out,
+            "aileron_right_inboard": right_in,
+            "aileron_right_outboard": right_out,
             **dict(zip(SPOILERS, spoilers, strict=True)),
-            "rudder": rudder_command(inputs.pedal),
+            "rudder": rudder_command(pedal),
         }
 
     def _jam_target_values(self) -> dict[str, float]:
@@ -298,20 +320,54 @@ class ControlsModel:
 
     def step(self, time: float, dt: float, inputs: ControlInputs) -> None:
         """Advance every actuator from time to time + dt with the inputs held."""
+        self.advance(time, dt, inputs.column, inputs.wheel, inputs.pedal, inputs.stab_trim_cmd,
+                     inputs.speedbrake_handle, inputs.flap_lever, inputs.gear_lever, inputs.V_tas, inputs.rho)
+
+    def step_from(self, time: float, dt: float, inputs: dict) -> None:
+        """:meth:`step` with the inputs read from the dict ``inputs`` by their names
+        (:data:`INPUT_NAMES`); writes ``failure_active`` into it (the positions are in ``position``)."""
+        self.advance(time, dt, inputs["column"], inputs["wheel"], inputs["pedal"], inputs["stab_trim_cmd"],
+                     inputs["speedbrake_handle"], inputs["flap_lever"], inputs["gear_lever"],
+                     inputs["V_tas"], inputs["rho"])
+        inputs["failure_active"] = self.failure_active
+
+    def advance(self, time: float, dt: float, column: float, wheel: float, pedal: float,
+                stab_trim_cmd: float, speedbrake_handle: float, flap_lever: float, gear_lever: float,
+                V_tas: float, rho: float) -> None:
+        """:meth:`step` with the inputs as floats (the fields of ``ControlInputs``)."""
         p = self.parameters
         pos = self.position
         jammed = self._update_failures(time)
 
-        pos["flaps"] = clip(flap_traverse(pos["flaps"], inputs.flap_lever, dt, self._flap_positions,
-                                          self._flap_rates), LIMITS["flaps"])
-        gear_command = 1.0 if inputs.gear_lever >= 0.5 else 0.0
+        flaps = flap_traverse(pos["flaps"], flap_lever, dt, self._flap_positions, self._flap_rates)
+        flaps = min(max(flaps, self._flap_low), self._flap_high)    # clip(flaps, LIMITS["flaps"])
+        pos["flaps"] = flaps
+        gear_command = 1.0 if gear_lever >= 0.5 else 0.0
         pos["gear"] = rate_limited(pos["gear"], gear_command, 1.0 / p.gear_transit_time, dt)
-        self._step_stabilizer(dt, inputs, jammed)
+        self._step_stabilizer(dt, stab_trim_cmd, self._trim_rate(V_tas, rho), jammed)
 
-        commands = self.commands(inputs, pos["flaps"])
-        rates = self._rates
-        if self.failure_active & FAILURE_RUDDER_HARDOVER or jammed:
-            rates = dict(rates)  # failures change some rates: a copy, the unfailed ones stay
+        if jammed or self.failure_active & FAILURE_RUDDER_HARDOVER:
+            self._actuate_failed(dt, self._commands(column, wheel, pedal, speedbrake_handle, flaps), jammed)
+            return
+        # the unfailed commands (as _commands), each surface moved at once
+        gain = outboard_aileron_gain(flaps, p.outboard_aileron_unlock_flap)
+        left_in, left_out, right_in, right_out = aileron_command_values(wheel, gain)
+        spoilers = self.tables.spoiler_command_values(speedbrake_handle, wheel)
+        rates, lows, highs = self._command_rates, self._command_lows, self._command_highs
+        _actuate(pos, "elevator", elevator_command(column), rates[0], lows[0], highs[0], dt)
+        _actuate(pos, "aileron_left_inboard", left_in, rates[1], lows[1], highs[1], dt)
+        _actuate(pos, "aileron_left_outboard", left_out, rates[2], lows[2], highs[2], dt)
+        _actuate(pos, "aileron_right_inboard", right_in, rates[3], lows[3], highs[3], dt)
+        _actuate(pos, "aileron_right_outboard", right_out, rates[4], lows[4], highs[4], dt)
+        for k in range(N_SPOILERS):
+            _actuate(pos, SPOILERS[k], spoilers[k], rates[5 + k], lows[5 + k], highs[5 + k], dt)
+        last = 5 + N_SPOILERS
+        _actuate(pos, "rudder", rudder_command(pedal), rates[last], lows[last], highs[last], dt)
+
+    def _actuate_failed(self, dt: float, commands: dict, jammed: dict) -> None:
+        """Move the commanded surfaces with a jam or a rudder hardover active."""
+        p = self.parameters
+        rates = dict(self._rates)  # failures change some rates: a copy, the unfailed ones stay
         if self.failure_active & FAILURE_RUDDER_HARDOVER:
             commands["rudder"] = p.rudder_hardover_target
             rates["rudder"] = p.rudder_hardover_rate
@@ -319,22 +375,14 @@ class ControlsModel:
             if name in commands:
                 commands[name] = value
                 rates[name] = p.rudder_rate if name == "rudder" else rates[name]
+        pos = self.position
         for name, command in commands.items():
-            # clip(rate_limited(pos[name], command, rates[name], dt), LIMITS[name]), written out
-            # (twenty surfaces a step: the two calls cost more than the arithmetic)
-            position = pos[name]
-            travel = rates[name] * dt
-            delta = command - position
-            if abs(delta) <= travel:
-                position = command
-            else:
-                position += travel if delta > 0.0 else -travel
             low, high = LIMITS[name]
-            pos[name] = min(max(position, low), high)
+            _actuate(pos, name, command, rates[name], low, high, dt)
 
-    def _step_stabilizer(self, dt: float, inputs: ControlInputs, jammed: dict[str, float]) -> None:
+    def _step_stabilizer(self, dt: float, stab_trim_cmd: float, rate: float, jammed: dict) -> None:
+        """The stabilizer over dt: trim at ``rate`` [rad/s], or its failure (jam, runaway)."""
         p = self.parameters
-        rate = self.stab_trim_rate(inputs)
         stab = self.position["stabilizer"]
         if "stabilizer" in jammed:
             stab = rate_limited(stab, jammed["stabilizer"], rate, dt)
@@ -343,5 +391,18 @@ class ControlsModel:
             stop = low if p.stab_runaway_direction > 0 else high   # nose up = trailing edge up
             stab = rate_limited(stab, stop, p.stab_runaway_rate or rate, dt)
         else:
-            stab -= inputs.stab_trim_cmd * rate * dt               # +1 = nose-up trim = negative
+            stab -= stab_trim_cmd * rate * dt                       # +1 = nose-up trim = negative
         self.position["stabilizer"] = clip(stab, LIMITS["stabilizer"])
+
+
+def _actuate(pos: dict, name: str, command: float, rate: float, low: float, high: float, dt: float) -> None:
+    """pos[name] = clip(rate_limited(pos[name], command, rate, dt), (low, high)), written out (twenty
+    surfaces a step: the two calls cost more than the arithmetic)."""
+    position = pos[name]
+    travel = rate * dt
+    delta = command - position
+    if abs(delta) <= travel:
+        position = command
+    else:
+        position += travel if delta > 0.0 else -travel
+    pos[name] = min(max(position, low), high)

@@ -63,6 +63,12 @@ def aileron_commands(wheel: float, outboard_gain: float) -> AileronCommands:
     inboard +-20 deg; outboard 25 deg trailing edge up on the wing that goes down and
     15 deg trailing edge down on the other (differential aileron, thesis Table 3.1 [-25, 15]).
     """
+    return AileronCommands(*aileron_command_values(wheel, outboard_gain))
+
+
+def aileron_command_values(wheel: float, outboard_gain: float):
+    """:func:`aileron_commands` as floats (left inboard, left outboard, right inboard, right
+    outboard) [rad], for the per-step path (no object built)."""
     up_in, down_in = INBOARD_AILERON_LIMITS_DEG       # (-20, 20)
     up_out, down_out = OUTBOARD_AILERON_LIMITS_DEG    # (-25, 15)
     # right wing: right roll (wheel +1) raises the right ailerons, left roll lowers them
@@ -71,7 +77,7 @@ def aileron_commands(wheel: float, outboard_gain: float) -> AileronCommands:
     # left wing: mirror image
     left_in = piecewise_gain(wheel, down_in, up_in)
     left_out = piecewise_gain(wheel, down_out, up_out) * outboard_gain
-    return AileronCommands(left_in * DEG, left_out * DEG, right_in * DEG, right_out * DEG)
+    return left_in * DEG, left_out * DEG, right_in * DEG, right_out * DEG
 
 
 def rudder_command(pedal: float) -> float:
