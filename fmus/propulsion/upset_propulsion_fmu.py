@@ -11,7 +11,6 @@ from upset_propulsion.engines import PropulsionModel, PropulsionParameters
 ENGINES = range(1, N_ENGINES + 1)
 FORCE_OUTPUTS = (("fx", "N"), ("fy", "N"), ("fz", "N"), ("mx", "N.m"), ("my", "N.m"), ("mz", "N.m"))
 THROTTLE_NAMES = tuple(f"throttle_{n}" for n in ENGINES)
-THRUST_NAMES = tuple(f"thrust_{n}" for n in ENGINES)
 FAILED_NAMES = tuple(f"engine_failed_{n}" for n in ENGINES)
 
 
@@ -72,14 +71,14 @@ class Propulsion(UnitSlave):
         self._failed_version = self.parameter_version
         start = self._throttles() if self.init_throttle < 0.0 else [self.init_throttle] * N_ENGINES
         self.core.initialize(start, 0.0)
-        self._publish()
+        self.core.write_outputs(self.__dict__)
 
     def step(self, current_time: float, step_size: float) -> None:
+        """The core steps from the inputs (attributes) and writes the outputs into the attributes."""
         if self._failed_version != self.parameter_version:  # a failure flag may have been set
             self.core.set_failed(self._failed_flags())
             self._failed_version = self.parameter_version
-        self.core.step(current_time, step_size, self._throttles())
-        self._publish()
+        self.core.step_from(current_time, step_size, self.__dict__)
 
     def _failed_flags(self) -> tuple[bool, ...]:
         return tuple(bool(getattr(self, name)) for name in FAILED_NAMES)
@@ -87,11 +86,3 @@ class Propulsion(UnitSlave):
     def _throttles(self) -> list[float]:
         attributes = self.__dict__
         return [attributes[name] for name in THROTTLE_NAMES]
-
-    def _publish(self) -> None:
-        thrust, forces = self.core.output_values(self.V_tas, self.rho, self.speed_of_sound)
-        attributes = self.__dict__
-        for name, value in zip(THRUST_NAMES, thrust, strict=True):
-            attributes[name] = float(value)
-        for (name, _), value in zip(FORCE_OUTPUTS, forces, strict=True):
-            attributes[name] = float(value)

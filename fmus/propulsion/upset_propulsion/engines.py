@@ -46,6 +46,10 @@ from .constants import (
 )
 from .lapse import thrust_lapse
 
+#: The inputs ``PropulsionModel.step_from`` reads and the outputs it writes (ICD names).
+INPUT_NAMES = tuple(f"throttle_{n}" for n in range(1, N_ENGINES + 1)) + ("V_tas", "rho", "speed_of_sound")
+OUTPUT_NAMES = tuple(f"thrust_{n}" for n in range(1, N_ENGINES + 1)) + ("fx", "fy", "fz", "mx", "my", "mz")
+
 
 @dataclass
 class PropulsionParameters:
@@ -167,6 +171,29 @@ class PropulsionModel:
         up, down = p.spool_time_constant, p.spool_down_time_constant
         spool = self.spool
         self.spool = [lag_update(spool[i], command[i], dt, up, down) for i in range(N_ENGINES)]
+
+    def step_from(self, time: float, dt: float, values: dict) -> None:
+        """:meth:`step` and :meth:`output_values` over the dict ``values``: the inputs read from it
+        and the outputs written into it by their ICD names (:data:`INPUT_NAMES`,
+        :data:`OUTPUT_NAMES`)."""
+        self.step(time, dt, (values["throttle_1"], values["throttle_2"], values["throttle_3"],
+                             values["throttle_4"]))
+        self.write_outputs(values)
+
+    def write_outputs(self, values: dict) -> None:
+        """:meth:`output_values` at the flight condition in ``values`` (V_tas, rho,
+        speed_of_sound), written into it: thrust_1..4 [N], fx, fy, fz [N], mx, my, mz [N.m]."""
+        thrust, forces = self.output_values(values["V_tas"], values["rho"], values["speed_of_sound"])
+        values["thrust_1"] = thrust[0]
+        values["thrust_2"] = thrust[1]
+        values["thrust_3"] = thrust[2]
+        values["thrust_4"] = thrust[3]
+        values["fx"] = forces[0]
+        values["fy"] = forces[1]
+        values["fz"] = forces[2]
+        values["mx"] = forces[3]
+        values["my"] = forces[4]
+        values["mz"] = forces[5]
 
     def output_values(self, V_tas: float, rho: float,
                       speed_of_sound: float) -> tuple[list[float], tuple[float, ...]]:

@@ -1,3 +1,5 @@
+# cython: cpow=True
+# (compiled, a ** b of two C doubles is the C library's pow, as Python's float power is)
 """Maximum-thrust lapse of a JT9D-class high-bypass turbofan with altitude and Mach number.
 
 Two published models, each where it holds for this engine, blended over Mach:

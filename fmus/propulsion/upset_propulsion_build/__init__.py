@@ -1,0 +1,1 @@
+"""Build-time modules of the propulsion unit (not bundled into the FMU)."""
