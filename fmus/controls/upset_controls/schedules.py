@@ -99,10 +99,14 @@ def _interp_index(breaks, value: float) -> tuple[int, float]:
     ``breaks`` is an increasing sequence (a tuple of floats on the hot path; ``bisect_right``
     is ``numpy.searchsorted(side="right")`` without the array call).
     """
-    value = min(max(value, breaks[0]), breaks[-1])
+    first = breaks[0]
+    last = breaks[-1]
+    value = min(max(value, first), last)
     i = bisect.bisect_right(breaks, value) - 1
     i = min(max(i, 0), len(breaks) - 2)
-    return i, (value - breaks[i]) / (breaks[i + 1] - breaks[i])
+    low = breaks[i]
+    high = breaks[i + 1]
+    return i, (value - low) / (high - low)
 
 
 @dataclass(frozen=True)
@@ -135,12 +139,26 @@ class SpoilerPanelTable:
     def at(self, i: int, fi: float, j: int, fj: float) -> float:
         """The deflection [deg] at handle segment ``i`` and fraction ``fi`` (and wheel segment
         ``j``, fraction ``fj``; ignored for a handle-only panel), as :func:`_interp_index` gives."""
-        d = self._deg
-        if self._wheel is None:
-            return d[i] + fi * (d[i + 1] - d[i])
-        low = d[i][j] + fj * (d[i][j + 1] - d[i][j])
-        high = d[i + 1][j] + fj * (d[i + 1][j + 1] - d[i + 1][j])
-        return low + fi * (high - low)
+        return _table_at(self._deg, self._wheel is not None, i, fi, j, fj)
+
+
+def _table_at(d: tuple, by_wheel, i, fi: float, j, fj: float) -> float:
+    """:meth:`SpoilerPanelTable.at` of the panel's deflections ``d`` [deg] (rows of wheel values
+    when ``by_wheel``, a bool) at segments ``i``, ``j`` (ints; unhinted: compiled, schedules.pxd
+    types them as C integers) and fractions ``fi``, ``fj``."""
+    if not by_wheel:
+        a = d[i]
+        b = d[i + 1]
+        return a + fi * (b - a)
+    row = d[i]
+    next_row = d[i + 1]
+    a = row[j]
+    b = row[j + 1]
+    c = next_row[j]
+    e = next_row[j + 1]
+    low = a + fj * (b - a)
+    high = c + fj * (e - c)
+    return low + fi * (high - low)
 
 
 @dataclass(frozen=True)
@@ -186,24 +204,16 @@ class FcsTables:
         last = self.__dict__.get("_last_spoilers")
         if last is not None and last[0] == key:
             return last[1]
-        handle_deg = speedbrake_handle * self.handle_full_deg
-        wheel_deg = wheel * self.wheel_full_deg
         handles, wheels, plan = self.__dict__.get("_lookup_plan") or self._prepare_lookups()
-        # one lookup per distinct breakpoint set (the panels share the handle's, and a few wheels)
-        at_handle = [_interp_index(breaks, handle_deg) for breaks in handles]
-        at_wheel = [_interp_index(breaks, wheel_deg) for breaks in wheels]
-        values = []
-        for table, h, w in plan:
-            i, fi = at_handle[h]
-            j, fj = (0, 0.0) if w is None else at_wheel[w]
-            values.append(table.at(i, fi, j, fj) * DEG)
-        result = tuple(values)
+        result = _spoiler_values(handles, wheels, plan, speedbrake_handle * self.handle_full_deg,
+                                 wheel * self.wheel_full_deg)
         object.__setattr__(self, "_last_spoilers", (key, result))
         return result
 
     def _prepare_lookups(self) -> tuple[list[tuple], list[tuple], list[tuple]]:
-        """(distinct handle breakpoints, distinct wheel breakpoints, per panel in order (table,
-        index of its handle breakpoints, index of its wheel breakpoints or None))."""
+        """(distinct handle breakpoints, distinct wheel breakpoints, per panel in order (its
+        deflections, whether they are by wheel too, index of its handle breakpoints, index of its
+        wheel breakpoints or -1))."""
         handles: list[tuple] = []
         wheels: list[tuple] = []
         plan = []
@@ -212,8 +222,8 @@ class FcsTables:
                 handles.append(table._handle)
             if table._wheel is not None and table._wheel not in wheels:
                 wheels.append(table._wheel)
-            plan.append((table, handles.index(table._handle),
-                         None if table._wheel is None else wheels.index(table._wheel)))
+            plan.append((table._deg, table._wheel is not None, handles.index(table._handle),
+                         -1 if table._wheel is None else wheels.index(table._wheel)))
         prepared = (handles, wheels, plan)
         object.__setattr__(self, "_lookup_plan", prepared)
         return prepared
@@ -222,3 +232,16 @@ class FcsTables:
     def spoiler_rates(self) -> np.ndarray:
         """Actuator rate limit [rad/s] of each panel."""
         return np.array([table.rate_deg_s for table in self.spoilers]) * DEG
+
+
+def _spoiler_values(handles: list, wheels: list, plan: list, handle_deg: float, wheel_deg: float) -> tuple:
+    """Panel 1..12 commands [rad] at handle and wheel [deg] (:meth:`FcsTables.spoiler_command_values`):
+    one lookup per distinct breakpoint set (the panels share the handle's, and a few wheels)."""
+    at_handle = [_interp_index(breaks, handle_deg) for breaks in handles]
+    at_wheel = [_interp_index(breaks, wheel_deg) for breaks in wheels]
+    values = []
+    for deg, by_wheel, h, w in plan:
+        i, fi = at_handle[h]
+        j, fj = at_wheel[w] if by_wheel else (0, 0.0)
+        values.append(_table_at(deg, by_wheel, i, fi, j, fj) * DEG)
+    return tuple(values)
