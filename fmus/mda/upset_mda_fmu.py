@@ -112,7 +112,4 @@ class Mda(UnitSlave):
         self._publish()
 
     def _publish(self) -> None:
-        core = self._core
-        for name, value in zip(OUTPUT_NAMES, core.outputs(), strict=True):
-            setattr(self, name, value)
-        self.limiting_active = core.limiting_active
+        self._core.write_outputs(self.__dict__)   # every output a plain attribute (the base's protocol)

@@ -1,3 +1,4 @@
+# cython: annotation_typing=False
 """Washout filters as exact zero-order-hold state-space systems stepped with plain floats.
 
 Every linear filter of the MDA is a *chain* filter
@@ -102,61 +103,103 @@ def _zoh(denominator: tuple[float, ...], h: float) -> tuple[tuple, tuple]:
 
 
 class DiscreteChain:
-    """ZOH-discretised chain filter; ``state`` is a list of plain floats (z, z', ...)."""
+    """ZOH-discretised chain filter of order 1 to 3; the state (z, z', ...) is held in plain floats.
 
-    __slots__ = ("continuous", "h", "phi", "gamma", "d", "order", "state", "_step")
+    :meth:`advance` is the step of the hot path (compiled, ``filters.pxd`` makes the matrices and
+    the state C fields); :attr:`state` gives and takes the state as a list.
+    """
 
     def __init__(self, continuous: ChainFilter, h: float, phi: tuple, gamma: tuple) -> None:
         self.continuous = continuous
-        self.h = h
-        self.phi = phi
-        self.gamma = gamma
         self.d = continuous.d
         self.order = continuous.order
-        self.state = [0.0] * self.order
-        self._step = {1: self._step1, 2: self._step2, 3: self._step3}[self.order]
+        if not 1 <= self.order <= 3:
+            raise ValueError(f"chain filter order {self.order} is not 1, 2 or 3")
+        self._d0, self._d1, self._d2 = self.d + (0.0,) * (3 - self.order)
+        self.set_matrices(phi, gamma, h)
+        self.reset()
+
+    def set_matrices(self, phi: tuple, gamma: tuple, h: float) -> None:
+        """Use the discrete (Phi, Gamma) of step ``h`` [s], keeping the state."""
+        self.phi, self.gamma, self.h = phi, gamma, h
+        n = self.order
+        flat = [0.0] * 9
+        for i in range(n):
+            for j in range(n):
+                flat[3 * i + j] = float(phi[i][j])
+        (self._p00, self._p01, self._p02, self._p10, self._p11, self._p12,
+         self._p20, self._p21, self._p22) = flat
+        self._g0, self._g1, self._g2 = tuple(float(g) for g in gamma) + (0.0,) * (3 - n)
 
     def reset(self) -> None:
-        self.state = [0.0] * self.order
+        self._z0 = self._z1 = self._z2 = 0.0
+        self._y0 = self._y1 = self._y2 = 0.0
+
+    @property
+    def state(self) -> list[float]:
+        """The state (z, z', ...) as a new list."""
+        return [self._z0, self._z1, self._z2][:self.order]
+
+    @state.setter
+    def state(self, values) -> None:
+        z = [float(v) for v in values]
+        if len(z) != self.order:
+            raise ValueError(f"chain filter of order {self.order} given a state of {len(z)} values")
+        self._z0, self._z1, self._z2 = z + [0.0] * (3 - self.order)
+
+    @property
+    def previous_state(self) -> list[float]:
+        """The state before the last :meth:`advance`, as a new list."""
+        return [self._y0, self._y1, self._y2][:self.order]
 
     def step(self, u: float) -> list[float]:
         """Advance one step with input ``u`` held; returns the new state (z, z', ...)."""
-        return self._step(u)
+        self.advance(u)
+        return self.state
 
-    def _step1(self, u: float) -> list[float]:
-        (p00,), = self.phi
-        s = [p00 * self.state[0] + self.gamma[0] * u]
-        self.state = s
-        return s
+    def advance(self, u: float) -> None:
+        """Advance one step with input ``u`` held (the previous state is kept)."""
+        z0, z1, z2 = self._z0, self._z1, self._z2
+        self._y0, self._y1, self._y2 = z0, z1, z2
+        order = self.order
+        if order == 3:
+            self._z0 = self._p00 * z0 + self._p01 * z1 + self._p02 * z2 + self._g0 * u
+            self._z1 = self._p10 * z0 + self._p11 * z1 + self._p12 * z2 + self._g1 * u
+            self._z2 = self._p20 * z0 + self._p21 * z1 + self._p22 * z2 + self._g2 * u
+        elif order == 2:
+            self._z0 = self._p00 * z0 + self._p01 * z1 + self._g0 * u
+            self._z1 = self._p10 * z0 + self._p11 * z1 + self._g1 * u
+        else:
+            self._z0 = self._p00 * z0 + self._g0 * u
 
-    def _step2(self, u: float) -> list[float]:
-        (p00, p01), (p10, p11) = self.phi
-        g0, g1 = self.gamma
-        z0, z1 = self.state
-        s = [p00 * z0 + p01 * z1 + g0 * u, p10 * z0 + p11 * z1 + g1 * u]
-        self.state = s
-        return s
+    def output(self, k: int) -> float:
+        """State component z^(k), k < order."""
+        if k == 0:
+            return self._z0
+        if k == 1:
+            return self._z1
+        return self._z2
 
-    def _step3(self, u: float) -> list[float]:
-        (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = self.phi
-        g0, g1, g2 = self.gamma
-        z0, z1, z2 = self.state
-        s = [p00 * z0 + p01 * z1 + p02 * z2 + g0 * u,
-             p10 * z0 + p11 * z1 + p12 * z2 + g1 * u,
-             p20 * z0 + p21 * z1 + p22 * z2 + g2 * u]
-        self.state = s
-        return s
+    def step_output(self, u: float, k: int) -> float:
+        """:meth:`advance` with ``u`` held, then z^(k) of the new state."""
+        self.advance(u)
+        return self.output(k)
 
     def highpass(self, u: float) -> float:
         """Feedthrough output z^(n) = u - d . z at the current state (input ``u`` held)."""
         acc = u
-        for di, zi in zip(self.d, self.state, strict=True):
-            acc -= di * zi
+        acc -= self._d0 * self._z0
+        if self.order >= 2:
+            acc -= self._d1 * self._z1
+            if self.order == 3:
+                acc -= self._d2 * self._z2
         return acc
 
-    def scale_state(self, factor: float) -> None:
-        """Multiply the state by ``factor`` (anti-windup back-calculation to an achieved pose)."""
-        self.state = [factor * z for z in self.state]
+    def blend_state(self, previous: list[float], fraction: float, scale: float) -> None:
+        """State (1 - fraction) x_prev + fraction scale x (anti-windup back-calculation to an
+        achieved pose; ``previous`` the state before the step)."""
+        self.state = [(1.0 - fraction) * a + fraction * scale * b
+                      for a, b in zip(previous, self.state, strict=True)]
 
     def frequency_response(self, omega: float, k: int) -> complex:
         """Discrete frequency response of output k at ``omega`` [rad/s], y_j = C x_j + D u_j."""

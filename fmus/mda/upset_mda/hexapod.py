@@ -1,3 +1,4 @@
+# cython: annotation_typing=False
 """6-DOF synergistic hexapod: geometry, inverse and forward kinematics (MOTION_ENV_QLC 1.7).
 
 Frames (NED, like docs/icd.md): base frame fixed to the ground with its origin at the centre of
@@ -24,6 +25,7 @@ attitude); actuator extension e_i = l_i - l_mid, from mid-stroke.
 from __future__ import annotations
 
 import math
+from array import array
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,6 +99,8 @@ class Hexapod:
         self.base = geometry.base_joints()
         self.upper = geometry.platform_joints()
         self._legs = tuple((p[0], p[1], b[0], b[1]) for p, b in zip(self.upper, self.base, strict=True))
+        #: (p_x, p_y, b_x, b_y) of legs 1..6 in one flat float64 buffer (the compiled loop reads it)
+        self._joints = array("d", [c for leg in self._legs for c in leg])
         self.h0 = geometry.neutral_height
         neutral = geometry.neutral_leg_lengths()
         self.l_mid = neutral[0] if geometry.mid_stroke_length is None else geometry.mid_stroke_length
@@ -122,8 +126,10 @@ class Hexapod:
         r01, r11, r21 = sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct
         tz = z - self.h0
         l_mid = self.l_mid
+        joints = self._joints
         out = []
-        for px, py, bx, by in self._legs:
+        for i in range(6):
+            px, py, bx, by = joints[4 * i], joints[4 * i + 1], joints[4 * i + 2], joints[4 * i + 3]
             dx = x + r00 * px + r01 * py - bx
             dy = y + r10 * px + r11 * py - by
             dz = tz + r20 * px + r21 * py

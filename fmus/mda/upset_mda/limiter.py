@@ -1,3 +1,4 @@
+# cython: annotation_typing=False
 """Input soft limiter (MOTION_ENV_QLC 1.2: smooth C1 saturation instead of a hard clip)."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# cython: annotation_typing=False
 """Classical washout motion drive algorithm with tilt coordination and pose-scaling limiter.
 
 Structure (Reid & Nahon classical MDA as used at UTIAS, thesis sec. 2.4 and 4.4; equations from
@@ -33,7 +34,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from upset_common.frames import body_rates, euler_dcm, transpose
+from upset_common.frames import Vector, euler_dcm, transpose
 
 from .constants import DEFAULT_STEP, DEG, LIMITER_BISECTIONS, G
 from .filters import ChainFilter, DiscreteChain, first_order, poly_product, second_order
@@ -92,7 +93,12 @@ def continuous_filters(params: MdaParameters) -> ContinuousFilters:
 
 
 class MotionDriveAlgorithm:
-    """The MDA core: ``step(h, inputs)`` advances one communication step; outputs as attributes."""
+    """The MDA core: ``step(h, inputs)`` advances one communication step; outputs as attributes.
+
+    The step works on plain floats held in attributes (``washout.pxd`` makes them C fields of an
+    extension type when the module is compiled); ``pose``, ``felt_f`` and ``felt_w`` give them as
+    tuples.
+    """
 
     def __init__(self, params: MdaParameters | str = "cw2_like") -> None:
         if isinstance(params, str):
@@ -101,21 +107,22 @@ class MotionDriveAlgorithm:
         self.hexapod = Hexapod(params.hexapod, params.usable_extension)
         self.filters = continuous_filters(params)
         sc = params.scaling
-        self._force_gain = sc.force_gain
-        self._rate_gain = sc.rate_gain
-        self._force_limit = sc.force_limit
-        self._rate_limit = sc.rate_limit
+        self._fg0, self._fg1, self._fg2 = sc.force_gain
+        self._wg0, self._wg1, self._wg2 = sc.rate_gain
+        self._fl0, self._fl1, self._fl2 = sc.force_limit
+        self._wl0, self._wl1, self._wl2 = sc.rate_limit
         self._knee = sc.knee
         self._tilt_rate = params.tilt.rate_limit_deg * DEG
         self._tilt_max = params.tilt.angle_limit_deg * DEG
+        self._tilt_gain = self.filters.tilt_gain
         self._body_frame = params.body_frame.enabled
         self._brake = params.limiting.brake_acceleration
         self._anti_windup = params.limiting.anti_windup
-        self._pilot = params.cockpit.pilot_offset
+        self._ox, self._oy, self._oz = params.cockpit.pilot_offset
         self._check_tilt_reachable()
-        self._h: float | None = None
-        self._chains: list[DiscreteChain] = []
-        self._matrix_cache: dict[float, list[tuple[tuple, tuple]]] = {}
+        self._h = 0.0    # the step the filters are discretised at (0: none yet)
+        self._chains = []
+        self._matrix_cache = {}
         self._discretise(DEFAULT_STEP)
         self.reset()
 
@@ -146,6 +153,12 @@ class MotionDriveAlgorithm:
             self._tilt_lp = self._chains[6:8]
             self._bf_force = self._chains[8:11]
             self._bf_rate = self._chains[11:14]
+            self._tx, self._ty, self._tz = self._trans
+            self._rx, self._ry, self._rz = self._rot
+            self._lpx, self._lpy = self._tilt_lp
+            self._bfx, self._bfy, self._bfz = self._bf_force
+            self._bpx, self._bpy, self._bpz = self._bf_rate
+            self._rot_k = self._rx.order - 1
         matrices = self._matrix_cache.get(h)
         if matrices is None:
             if len(self._matrix_cache) > 64:
@@ -153,7 +166,7 @@ class MotionDriveAlgorithm:
             matrices = [(d.phi, d.gamma) for d in (c.continuous.discretise(h) for c in self._chains)]
             self._matrix_cache[h] = matrices
         for chain, (phi, gamma) in zip(self._chains, matrices, strict=True):
-            chain.phi, chain.gamma, chain.h = phi, gamma, h
+            chain.set_matrices(phi, gamma, h)
         self._h = h
 
     def reset(self) -> None:
@@ -168,26 +181,67 @@ class MotionDriveAlgorithm:
         self.limiting_active = 0
         self.time = 0.0
 
-    # ------------------------------------------------------------------ helpers
-    def _scaled(self, fx: float, fy: float, fz: float, p: float, q: float,
-                r: float) -> tuple[float, float, float, tuple[float, float, float]]:
-        """Scaled, soft-limited specific force f_AS (body, m/s2) and rates omega_AS (rad/s)."""
-        fg, wg, knee = self._force_gain, self._rate_gain, self._knee
-        fl, wl = self._force_limit, self._rate_limit
-        fsx = fg[0] * soft_limit(fx, fl[0], knee)
-        fsy = fg[1] * soft_limit(fy, fl[1], knee)
-        fsz = fg[2] * soft_limit(fz + G, fl[2], knee) - G
-        ws = (wg[0] * soft_limit(p, wl[0], knee), wg[1] * soft_limit(q, wl[1], knee),
-              wg[2] * soft_limit(r, wl[2], knee))
-        return fsx, fsy, fsz, ws
+    # ------------------------------------------------------------------ the pose and the cues
+    @property
+    def pose(self) -> tuple[float, float, float, float, float, float]:
+        """Platform pose excursion (x, y, z [m, base NED], phi, theta, psi [rad])."""
+        return (self._x, self._y, self._z, self._phi, self._theta, self._psi)
 
-    def _tilt_target(self, lpx: float, lpy: float) -> tuple[float, float]:
+    @property
+    def felt_f(self) -> Vector:
+        """Specific force felt at the pilot's head [m/s2, platform axes]."""
+        return (self._ffx, self._ffy, self._ffz)
+
+    @property
+    def felt_w(self) -> Vector:
+        """Platform body rates (p, q, r) [rad/s]."""
+        return (self._fwp, self._fwq, self._fwr)
+
+    @property
+    def _hp_pose(self) -> tuple[float, float, float, float, float, float]:
+        """High-pass (limited) part of the pose, the tilt excluded."""
+        return (self._hx, self._hy, self._hz, self._hphi, self._htheta, self._hpsi)
+
+    def _set_rotation(self, phi: float, theta: float, psi: float) -> None:
+        """The platform's body-to-NED matrix L_IS (MOTION_ENV_QLC 1.1) into ``_r0`` .. ``_r8``,
+        row-major: the transpose of ``upset_common.frames.euler_dcm``, same arithmetic."""
+        sf, cf = math.sin(phi), math.cos(phi)
+        st, ct = math.sin(theta), math.cos(theta)
+        sp, cp = math.sin(psi), math.cos(psi)
+        self._r0, self._r1, self._r2 = ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp
+        self._r3, self._r4, self._r5 = ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp
+        self._r6, self._r7, self._r8 = -st, sf * ct, cf * ct
+
+    def _head_position(self) -> None:
+        """Pilot head position [m, base NED axes] of the pose and ``_r0`` .. ``_r8`` into
+        ``_headx`` .. ``_headz``."""
+        ox, oy, oz = self._ox, self._oy, self._oz
+        self._headx = self._x + self._r0 * ox + self._r1 * oy + self._r2 * oz
+        self._heady = self._y + self._r3 * ox + self._r4 * oy + self._r5 * oz
+        self._headz = self._z + self._r6 * ox + self._r7 * oy + self._r8 * oz
+
+    # ------------------------------------------------------------------ helpers
+    def _scale_inputs(self, fx: float, fy: float, fz: float, p: float, q: float, r: float) -> None:
+        """Scaled, soft-limited specific force f_AS (body, m/s2) into ``_fsx`` .. ``_fsz`` and
+        rates omega_AS (rad/s) into ``_wsp`` .. ``_wsr``."""
+        knee = self._knee
+        g = G
+        self._fsx = self._fg0 * soft_limit(fx, self._fl0, knee)
+        self._fsy = self._fg1 * soft_limit(fy, self._fl1, knee)
+        self._fsz = self._fg2 * soft_limit(fz + g, self._fl2, knee) - g
+        self._wsp = self._wg0 * soft_limit(p, self._wl0, knee)
+        self._wsq = self._wg1 * soft_limit(q, self._wl1, knee)
+        self._wsr = self._wg2 * soft_limit(r, self._wl2, knee)
+
+    def _aim_tilt(self, lpx: float, lpy: float) -> None:
         """(roll, pitch) [rad] whose static specific force matches the low-passed (f_x, f_y),
-        each magnitude-limited: theta = asin(f_x/g), phi = -asin(f_y/(g cos theta))."""
+        each magnitude-limited: theta = asin(f_x/g), phi = -asin(f_y/(g cos theta)); into
+        ``_roll_target`` and ``_pitch_target``."""
+        g = G
         smax = math.sin(self._tilt_max)
-        pitch = math.asin(_clip(lpx / G, smax))
-        roll = -math.asin(_clip(lpy / (G * math.cos(pitch)), smax))
-        return roll, pitch
+        pitch = math.asin(_clip(lpx / g, smax))
+        self._roll_target = -math.asin(_clip(lpy / (g * math.cos(pitch)), smax))
+        self._pitch_target = pitch
 
     def initialise(self, fx: float, fy: float, fz: float, p: float = 0.0, q: float = 0.0,
                    r: float = 0.0, phi_a: float = 0.0, theta_a: float = 0.0, psi_a: float = 0.0) -> None:
@@ -199,11 +253,14 @@ class MotionDriveAlgorithm:
         Level 1-g flight with zero attitude gives the neutral pose and all states zero.
         """
         self.reset()
-        fsx, fsy, fsz, ws = self._scaled(fx, fy, fz, p, q, r)
-        w2 = self.filters.tilt_gain
-        self._tilt_lp[0].state = [fsx / w2, 0.0]
-        self._tilt_lp[1].state = [fsy / w2, 0.0]
-        roll, pitch = self._tilt_target(fsx, fsy)
+        self._scale_inputs(fx, fy, fz, p, q, r)
+        fsx, fsy, fsz = self._fsx, self._fsy, self._fsz
+        ws = (self._wsp, self._wsq, self._wsr)
+        w2 = self._tilt_gain
+        self._lpx.state = [fsx / w2, 0.0]
+        self._lpy.state = [fsy / w2, 0.0]
+        self._aim_tilt(fsx, fsy)
+        roll, pitch = self._roll_target, self._pitch_target
         rm = _body_to_ned(roll, pitch, 0.0)
         d = (fsx + G * rm[6], fsy + G * rm[7], fsz + G * rm[8])
         if self._body_frame:
@@ -220,35 +277,31 @@ class MotionDriveAlgorithm:
 
     def _set_static_pose(self, pose: tuple[float, ...]) -> None:
         """Put the platform at rest in ``pose`` (legs, history of the felt-cue differences)."""
-        self.pose = pose
-        self._hp_pose = (pose[0], pose[1], pose[2], 0.0, 0.0, pose[5])
-        self.legs = self.hexapod.extensions(*pose)
+        self._x, self._y, self._z, self._phi, self._theta, self._psi = pose
+        self._hx, self._hy, self._hz = pose[0], pose[1], pose[2]
+        self._hphi, self._htheta, self._hpsi = 0.0, 0.0, pose[5]
+        self.legs = self.hexapod.extensions(pose[0], pose[1], pose[2], pose[3], pose[4], pose[5])
         self._prev_legs = list(self.legs)
-        r = _body_to_ned(*pose[3:])
-        self._rm = r
-        head = self._head_position(pose, r)
-        self._head_hist = (head, head)  # head positions at t_{k-1}, t_{k-2}
-        self._prev_att = pose[3:]
-        self.felt_f = (-G * r[6], -G * r[7], -G * r[8])
-        self.felt_w = (0.0, 0.0, 0.0)
-
-    def _head_position(self, pose: tuple[float, ...], r: tuple[float, ...]) -> tuple[float, float, float]:
-        """Pilot head position [m, base NED axes] for a pose with body-to-NED matrix ``r``."""
-        x, y, z = pose[0], pose[1], pose[2]
-        ox, oy, oz = self._pilot
-        return (x + r[0] * ox + r[1] * oy + r[2] * oz,
-                y + r[3] * ox + r[4] * oy + r[5] * oz,
-                z + r[6] * ox + r[7] * oy + r[8] * oz)
+        self._set_rotation(pose[3], pose[4], pose[5])
+        self._head_position()
+        self._h1x, self._h1y, self._h1z = self._headx, self._heady, self._headz  # head at t_{k-1}
+        self._h2x, self._h2y, self._h2z = self._headx, self._heady, self._headz  # and at t_{k-2}
+        self._pphi, self._ptheta, self._ppsi = pose[3], pose[4], pose[5]
+        g = G
+        self._ffx, self._ffy, self._ffz = -g * self._r6, -g * self._r7, -g * self._r8
+        self._fwp = self._fwq = self._fwr = 0.0
 
     def _feasible(self, legs: list[float], h: float, use_braking: bool) -> bool:
         e_lim = self.hexapod.e_lim
         brake2 = 2.0 * self._brake
-        for e, e_prev in zip(legs, self._prev_legs, strict=True):
+        prev_legs = self._prev_legs
+        for i in range(6):
+            e = legs[i]
             ae = abs(e)
             if ae > e_lim:
                 return False
             if use_braking:
-                v = (e - e_prev) / h
+                v = (e - prev_legs[i]) / h
                 if v * e > 0.0 and v * v > brake2 * (e_lim - ae):
                     return False
         return True
@@ -261,56 +314,57 @@ class MotionDriveAlgorithm:
         does not use it)."""
         if h != self._h:
             self._discretise(h)
+        g = G
         # 1. scaling and soft limiting of the deviation from 1 g
-        fsx, fsy, fsz, ws = self._scaled(fx, fy, fz, p, q, r)
-        # simulator attitude of the previous step
-        _, _, _, sphi, sthe, spsi = self.pose
-        rm = self._rm
-        # 2. translational demand in platform axes: d = f_AS + L_SI g_I (L_SI g_I = g * third row of L_IS)
-        dx = fsx + G * rm[6]
-        dy = fsy + G * rm[7]
-        dz = fsz + G * rm[8]
+        self._scale_inputs(fx, fy, fz, p, q, r)
+        fsx, fsy = self._fsx, self._fsy
+        wp, wq, wr = self._wsp, self._wsq, self._wsr
+        # 2. translational demand in platform axes: d = f_AS + L_SI g_I (L_SI g_I = g * third row of
+        # L_IS), with the simulator attitude of the previous step
+        dx = fsx + g * self._r6
+        dy = fsy + g * self._r7
+        dz = self._fsz + g * self._r8
         if self._body_frame:
-            bff, bfr = self._bf_force, self._bf_rate
-            dx, dy, dz = _highpass(bff[0], dx), _highpass(bff[1], dy), _highpass(bff[2], dz)
-            ws = (_highpass(bfr[0], ws[0]), _highpass(bfr[1], ws[1]), _highpass(bfr[2], ws[2]))
-        ax = rm[0] * dx + rm[1] * dy + rm[2] * dz
-        ay = rm[3] * dx + rm[4] * dy + rm[5] * dz
-        az = rm[6] * dx + rm[7] * dy + rm[8] * dz
-        tr = self._trans
-        rot = self._rot
-        prev_states = [tr[0].state, tr[1].state, tr[2].state, rot[0].state, rot[1].state, rot[2].state]
-        sx = tr[0].step(ax)[1]
-        sy = tr[1].step(ay)[1]
-        sz = tr[2].step(az)[1]
+            dx, dy, dz = _highpass(self._bfx, dx), _highpass(self._bfy, dy), _highpass(self._bfz, dz)
+            wp, wq, wr = _highpass(self._bpx, wp), _highpass(self._bpy, wq), _highpass(self._bpz, wr)
+        ax = self._r0 * dx + self._r1 * dy + self._r2 * dz
+        ay = self._r3 * dx + self._r4 * dy + self._r5 * dz
+        az = self._r6 * dx + self._r7 * dy + self._r8 * dz
+        sx = self._tx.step_output(ax, 1)
+        sy = self._ty.step_output(ay, 1)
+        sz = self._tz.step_output(az, 1)
         # 3. Euler rates with the simulator attitude, rotational high-pass
+        sphi, sthe = self._phi, self._theta
         sf, cf = math.sin(sphi), math.cos(sphi)
         ct = math.cos(sthe)
         tt = math.tan(sthe)
-        wp, wq, wr = ws
         phid = wp + sf * tt * wq + cf * tt * wr
         thed = cf * wq - sf * wr
         psid = (sf * wq + cf * wr) / ct
-        k = rot[0].order - 1
-        b_phi = rot[0].step(phid)[k]
-        b_the = rot[1].step(thed)[k]
-        b_psi = rot[2].step(psid)[k]
+        k = self._rot_k
+        b_phi = self._rx.step_output(phid, k)
+        b_the = self._ry.step_output(thed, k)
+        b_psi = self._rz.step_output(psid, k)
         # 4. tilt coordination: low-pass, asin, magnitude limit, exact rate limit
-        gain = self.filters.tilt_gain
-        lpx = gain * self._tilt_lp[0].step(fsx)[0]
-        lpy = gain * self._tilt_lp[1].step(fsy)[0]
-        roll_target, pitch_target = self._tilt_target(lpx, lpy)
+        gain = self._tilt_gain
+        lpx = gain * self._lpx.step_output(fsx, 0)
+        lpy = gain * self._lpy.step_output(fsy, 0)
+        self._aim_tilt(lpx, lpy)
         dmax = self._tilt_rate * h
-        tilt_pitch = self.tilt_pitch + _clip(pitch_target - self.tilt_pitch, dmax)
-        tilt_roll = self.tilt_roll + _clip(roll_target - self.tilt_roll, dmax)
+        tilt_pitch = self.tilt_pitch + _clip(self._pitch_target - self.tilt_pitch, dmax)
+        tilt_roll = self.tilt_roll + _clip(self._roll_target - self.tilt_roll, dmax)
         # 5. pose, inverse kinematics, limiting
-        self._limit_and_commit(h, (sx, sy, sz, b_phi, b_the, b_psi), tilt_roll, tilt_pitch, prev_states)
+        legs = self.hexapod.extensions(sx, sy, sz, b_phi + tilt_roll, b_the + tilt_pitch, b_psi)
+        if self._feasible(legs, h, True):
+            self._commit(sx, sy, sz, b_phi, b_the, b_psi, tilt_roll, tilt_pitch, 1.0, 0, legs)
+        else:
+            self._limit_and_commit(h, (sx, sy, sz, b_phi, b_the, b_psi), tilt_roll, tilt_pitch, None)
         # 6. felt cues from the achieved pose
         self._felt(h)
         self.time += h
 
     def _limit_and_commit(self, h: float, hp: tuple[float, ...], tilt_roll: float, tilt_pitch: float,
-                          prev_states: list[list[float]]) -> None:
+                          prev_states: list[list[float]] | None) -> None:
         """Pose = tilt + high-pass excursion, limited so every leg stays within travel and can brake.
 
         lambda: largest scale of the commanded high-pass excursion toward neutral that keeps
@@ -320,6 +374,7 @@ class MotionDriveAlgorithm:
         holds its previous angles (rate 0, within its limit) and the pose stays where it was, which
         is always feasible.  Anti-windup: the high-pass filter states are set to
         (1 - mu) x_prev + mu lambda x_new, whose outputs are exactly the achieved excursion.
+        ``prev_states``: the high-pass states before the step (None: the chains' own).
         """
         ik = self.hexapod.extensions
         legs = ik(hp[0], hp[1], hp[2], hp[3] + tilt_roll, hp[4] + tilt_pitch, hp[5])
@@ -347,43 +402,70 @@ class MotionDriveAlgorithm:
             achieved = blended(mu)
             if self._anti_windup:
                 chains = self._trans + self._rot
+                if prev_states is None:
+                    prev_states = [chain.previous_state for chain in chains]
                 for chain, old in zip(chains, prev_states, strict=True):
-                    new = chain.state
-                    chain.state = [(1.0 - mu) * a + mu * lam * b for a, b in zip(old, new, strict=True)]
-        self._hp_pose = achieved
+                    chain.blend_state(old, mu, lam)
+        self._commit(achieved[0], achieved[1], achieved[2], achieved[3], achieved[4], achieved[5],
+                     tilt_roll, tilt_pitch, lam * mu, active, legs)
+
+    def _commit(self, x: float, y: float, z: float, phi: float, theta: float, psi: float,
+                tilt_roll: float, tilt_pitch: float, scale: float, active: int, legs: list[float]) -> None:
+        """Take the achieved high-pass excursion (x, y, z, phi, theta, psi), the tilt, the
+        limiter's scale and state and the legs of the pose."""
+        self._hx, self._hy, self._hz, self._hphi, self._htheta, self._hpsi = x, y, z, phi, theta, psi
         self.tilt_roll, self.tilt_pitch = tilt_roll, tilt_pitch
-        self.roll_hp, self.pitch_hp = achieved[3], achieved[4]
-        self.pose = (achieved[0], achieved[1], achieved[2], achieved[3] + tilt_roll, achieved[4] + tilt_pitch,
-                     achieved[5])
-        self.limit_scale = lam * mu
+        self.roll_hp, self.pitch_hp = phi, theta
+        self._x, self._y, self._z = x, y, z
+        self._phi, self._theta, self._psi = phi + tilt_roll, theta + tilt_pitch, psi
+        self.limit_scale = scale
         self.limiting_active = active
         self.legs = legs
         self._prev_legs = legs
 
     def _felt(self, h: float) -> None:
-        pose = self.pose
-        _, _, _, phi, theta, psi = pose
-        r = _body_to_ned(phi, theta, psi)
-        self._rm = r
-        head = self._head_position(pose, r)
-        h1, h2 = self._head_hist
+        """Felt specific force and platform rates of the achieved pose (backward differences)."""
+        phi, theta, psi = self._phi, self._theta, self._psi
+        self._set_rotation(phi, theta, psi)
+        self._head_position()
+        g = G
         inv_h2 = 1.0 / (h * h)
-        ax = (head[0] - 2.0 * h1[0] + h2[0]) * inv_h2
-        ay = (head[1] - 2.0 * h1[1] + h2[1]) * inv_h2
-        az = (head[2] - 2.0 * h1[2] + h2[2]) * inv_h2 - G  # a - g_I
-        self._head_hist = (head, h1)
-        self.felt_f = (r[0] * ax + r[3] * ay + r[6] * az,
-                       r[1] * ax + r[4] * ay + r[7] * az,
-                       r[2] * ax + r[5] * ay + r[8] * az)
-        pphi, pthe, ppsi = self._prev_att
-        self.felt_w = body_rates(phi, theta, (phi - pphi) / h, (theta - pthe) / h, (psi - ppsi) / h)
-        self._prev_att = (phi, theta, psi)
+        ax = (self._headx - 2.0 * self._h1x + self._h2x) * inv_h2
+        ay = (self._heady - 2.0 * self._h1y + self._h2y) * inv_h2
+        az = (self._headz - 2.0 * self._h1z + self._h2z) * inv_h2 - g  # a - g_I
+        self._h2x, self._h2y, self._h2z = self._h1x, self._h1y, self._h1z
+        self._h1x, self._h1y, self._h1z = self._headx, self._heady, self._headz
+        self._ffx = self._r0 * ax + self._r3 * ay + self._r6 * az
+        self._ffy = self._r1 * ax + self._r4 * ay + self._r7 * az
+        self._ffz = self._r2 * ax + self._r5 * ay + self._r8 * az
+        # body rates of the Euler rates (upset_common.frames.body_rates, same arithmetic)
+        phi_dot = (phi - self._pphi) / h
+        theta_dot = (theta - self._ptheta) / h
+        psi_dot = (psi - self._ppsi) / h
+        sf, cf = math.sin(phi), math.cos(phi)
+        st, ct = math.sin(theta), math.cos(theta)
+        self._fwp = phi_dot - st * psi_dot
+        self._fwq = cf * theta_dot + sf * ct * psi_dot
+        self._fwr = -sf * theta_dot + cf * ct * psi_dot
+        self._pphi, self._ptheta, self._ppsi = phi, theta, psi
 
     # ------------------------------------------------------------------ outputs
     def outputs(self) -> tuple[float, ...]:
         """Output values in the order of :data:`OUTPUT_NAMES`."""
-        return (*self.pose, *self.legs, *self.felt_f, *self.felt_w,
+        legs = self.legs
+        return (self._x, self._y, self._z, self._phi, self._theta, self._psi,
+                legs[0], legs[1], legs[2], legs[3], legs[4], legs[5],
+                self._ffx, self._ffy, self._ffz, self._fwp, self._fwq, self._fwr,
                 self.pitch_hp, self.tilt_pitch, self.roll_hp, self.tilt_roll, self.limit_scale)
+
+    def write_outputs(self, target: dict) -> None:
+        """Put the outputs into ``target`` under the names of :data:`OUTPUT_NAMES` (a facade's
+        attribute dictionary), and ``limiting_active``."""
+        names = OUTPUT_NAMES
+        values = self.outputs()
+        for i in range(23):
+            target[names[i]] = values[i]
+        target["limiting_active"] = self.limiting_active
 
 
 def _bisect(legs_at, feasible) -> tuple[float, list[float]]:
@@ -405,7 +487,7 @@ def _bisect(legs_at, feasible) -> tuple[float, list[float]]:
 
 def _highpass(chain: DiscreteChain, u: float) -> float:
     """Step a first-order chain with ``u`` held and return its high-pass output at the step end."""
-    chain.step(u)
+    chain.advance(u)
     return chain.highpass(u)
 
 
