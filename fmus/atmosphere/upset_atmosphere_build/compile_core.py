@@ -1,0 +1,9 @@
+"""The atmosphere core's hot modules, compiled by ``upset build`` with Cython (pure-Python mode).
+
+The modules stay plain Python files: uncompiled they run as they are; compiled, an extension module
+lies beside each ``.py`` and Python imports it first, with bit-identical outputs
+(tests/atmosphere/test_atmosphere_compiled.py replays both).
+"""
+
+#: the evaluation at a position (ISA, steady wind, microburst table, turbulence output and step)
+HOT_MODULES = ("environment", "isa", "wind", "microburst", "turbulence")
