@@ -5,5 +5,7 @@ lies beside each ``.py`` and Python imports it first, with bit-identical outputs
 (tests/atmosphere/test_atmosphere_compiled.py replays both).
 """
 
-#: the evaluation at a position (ISA, steady wind, microburst table, turbulence output and step)
-HOT_MODULES = ("environment", "isa", "wind", "microburst", "turbulence")
+#: the evaluation at a position (ISA, steady wind, microburst table). The turbulence stays Python: its
+#: step is numpy's (matrix products and the seeded generator), and compiled its gust scaling rounded
+#: differently (Cython turns ``x ** 2`` of a C double into ``x * x``)
+HOT_MODULES = ("environment", "isa", "wind", "microburst")

@@ -1,0 +1,111 @@
+"""The compiled atmosphere core gives bit-identical outputs to its pure-Python source.
+
+``upset build`` compiles the evaluation at a position
+(fmus/atmosphere/upset_atmosphere_build/compile_core.py); the compiled code keeps the source's order
+of operations, so the tolerance is zero. One flight path drives both FMUs through fmpy: a descent
+through a sheared steady wind, moderate Dryden turbulence and a microburst, with a changing
+attitude and airspeed.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from upset.build import (
+    COMPILE_ENV,
+    COMPILED,
+    PURE_PYTHON,
+    UnitSource,
+    build_unit,
+    built_core,
+    compile_unavailable,
+)
+
+PROJECT_ROOT = Path(__file__).resolve().parents[2]
+#: the parameters of the flight: shear, turbulence, a microburst on the path
+START = {"wind_speed": 12.0, "wind_from": 0.7, "wind_shear_model": 1, "turbulence_model": 1,
+         "turbulence_intensity": 2, "seed": 11, "microburst_enabled": 1, "microburst_north": 1500.0,
+         "microburst_east": 200.0}
+#: every Real output and ``out_of_range`` after each 10 ms step of the FMU stepped through fmpy (3 s)
+PROBE = r"""
+import json, math, sys
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+path, start = sys.argv[1], json.loads(sys.argv[2])
+md = read_model_description(path)
+vr = {v.name: v.valueReference for v in md.modelVariables}
+inputs = ["pos_north", "pos_east", "pos_down", "phi", "theta", "psi", "V_tas"]
+reals = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
+                instanceName="probe")
+fmu.instantiate()
+fmu.setupExperiment(startTime=0.0)
+for name, value in start.items():
+    if isinstance(value, int):
+        fmu.setInteger([vr[name]], [value])
+    else:
+        fmu.setReal([vr[name]], [value])
+fmu.enterInitializationMode()
+fmu.exitInitializationMode()
+rows, h = [], 0.01
+for k in range(300):
+    t = k * h
+    u = [1000.0 + 400.0 * t, 150.0 + 20.0 * t, -600.0 + 30.0 * t, 0.3 * math.sin(2.0 * t),
+         0.1 * math.cos(1.5 * t), 0.2 + 0.05 * t, 130.0 - 2.0 * t]
+    fmu.setReal([vr[n] for n in inputs], u)
+    rows.append(fmu.getReal([vr[n] for n in reals]) + fmu.getInteger([vr["out_of_range"]]))
+    fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+fmu.terminate()
+fmu.freeInstance()
+print(json.dumps({"names": reals + ["out_of_range"], "rows": rows}))
+"""
+
+
+def probe(fmu: Path) -> dict:
+    done = subprocess.run([sys.executable, "-c", PROBE, str(fmu), json.dumps(START)], capture_output=True,
+                          text=True, timeout=300, cwd=PROJECT_ROOT)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return json.loads(done.stdout.splitlines()[-1])
+
+
+@pytest.fixture(scope="module")
+def compiled_fmu(built_fmus) -> Path:
+    blocker = compile_unavailable()
+    if blocker:
+        pytest.skip(f"nothing is compiled here: {blocker}")
+    assert built_core("atmosphere", built_fmus["atmosphere"].parents[1])["core"] == COMPILED
+    return built_fmus["atmosphere"]
+
+
+@pytest.fixture(scope="module")
+def pure_fmu(tmp_path_factory) -> Path:
+    folder = tmp_path_factory.mktemp("pure_atmosphere")
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv(COMPILE_ENV, "0")
+        fmu = build_unit(UnitSource("atmosphere", PROJECT_ROOT / "fmus" / "atmosphere"), folder)
+    assert built_core("atmosphere", folder)["core"] == PURE_PYTHON
+    return fmu
+
+
+def test_the_compiled_atmosphere_fmu_carries_the_hot_modules_as_extension_modules(compiled_fmu):
+    with zipfile.ZipFile(compiled_fmu) as archive:
+        names = archive.namelist()
+    for module in ("environment", "isa", "wind", "microburst"):
+        prefix = f"resources/upset_atmosphere/{module}."
+        assert any(n.startswith(prefix) and n.endswith(".so") for n in names), module
+        assert f"resources/upset_atmosphere/{module}.py" in names   # the fallback
+
+
+def test_compiled_and_pure_atmosphere_give_bit_identical_outputs(compiled_fmu, pure_fmu):
+    compiled, pure = probe(compiled_fmu), probe(pure_fmu)
+    assert compiled["names"] == pure["names"]
+    assert compiled["rows"] == pure["rows"]
+    columns = {n: [row[i] for row in compiled["rows"]] for i, n in enumerate(compiled["names"])}
+    for name in ("wind_turb_north", "wind_mb_down", "wind_steady_north", "gust_p", "rho", "wind_w"):
+        assert len(set(columns[name])) > 100, f"{name} hardly moves"
