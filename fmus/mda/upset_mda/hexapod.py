@@ -129,7 +129,8 @@ class Hexapod:
         joints = self._joints
         out = []
         for i in range(6):
-            px, py, bx, by = joints[4 * i], joints[4 * i + 1], joints[4 * i + 2], joints[4 * i + 3]
+            j = 4 * i
+            px, py, bx, by = joints[j], joints[j + 1], joints[j + 2], joints[j + 3]
             dx = x + r00 * px + r01 * py - bx
             dy = y + r10 * px + r11 * py - by
             dz = tz + r20 * px + r21 * py
