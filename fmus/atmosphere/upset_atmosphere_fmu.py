@@ -79,12 +79,11 @@ class Atmosphere(UnitSlave):
     # ------------------------------------------------------------------ FMI
     def evaluate(self) -> None:
         model = self._ensure_model()
-        try:
-            out = model.evaluate(self.pos_north, self.pos_east, self.pos_down,
-                                 self.phi, self.theta, self.psi, self.V_tas)
+        try:   # every output a plain attribute (the base's protocol), out_of_range included
+            model.evaluate_into(self.__dict__, self.pos_north, self.pos_east, self.pos_down,
+                                self.phi, self.theta, self.psi, self.V_tas)
         except AtmosphereRangeError as error:
             self.fail(str(error))
-        self.__dict__.update(out.__dict__)  # every output (plain attributes), out_of_range included
 
     def step(self, current_time: float, step_size: float) -> None:
         self._ensure_model().step(current_time, step_size, self.V_tas, self.pos_down)

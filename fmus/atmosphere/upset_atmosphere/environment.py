@@ -1,3 +1,4 @@
+# cython: annotation_typing=False
 """The whole atmosphere unit as one plain-Python model: ISA + steady wind + turbulence + microburst.
 
 Frames (docs/icd.md): NED earth axes with the origin on the ground, so the height above ground is
@@ -11,11 +12,10 @@ import math
 from dataclasses import dataclass, field, fields
 
 from upset_atmosphere.constants import ISA_H_MAX, ISA_H_MIN
-from upset_atmosphere.isa import geopotential_height, isa_geopotential
+from upset_atmosphere.isa import geopotential_height, isa_values
 from upset_atmosphere.microburst import Microburst, MicroburstSettings
 from upset_atmosphere.turbulence import Turbulence, TurbulenceSettings
-from upset_atmosphere.wind import SteadyWind
-from upset_common.frames import euler_dcm, rotate
+from upset_atmosphere.wind import SHEAR_UNIFORM, SteadyWind
 
 POLICY_ERROR, POLICY_CLAMP = 0, 1
 AXES_HEADING, AXES_MEAN_WIND = 0, 1
@@ -80,13 +80,31 @@ class EnvironmentOutputs:
         return [f.name for f in fields(cls) if f.name != "out_of_range"]
 
 
+#: The Real outputs in declaration order (the order :meth:`AtmosphereModel.evaluate_into` computes).
+REAL_OUTPUT_NAMES: tuple[str, ...] = tuple(EnvironmentOutputs.real_names())
+
+
 class AtmosphereModel:
-    """Evaluate air data and wind at a position; advance the turbulence in time."""
+    """Evaluate air data and wind at a position; advance the turbulence in time.
+
+    ``environment.pxd`` makes it an extension type with C fields when the module is compiled.
+    """
 
     def __init__(self, settings: AtmosphereSettings) -> None:
         self.settings = settings
         self.turbulence = Turbulence(settings.turbulence)
         self.microburst = Microburst(settings.microburst)
+        self._field_elevation = settings.field_elevation
+        self._temperature_offset = settings.temperature_offset
+        self._clamp = settings.altitude_policy == POLICY_CLAMP
+        self._mean_wind_axes = settings.turbulence_axes == AXES_MEAN_WIND
+        self._turbulence_active = settings.turbulence.active
+        self._microburst_enabled = settings.microburst.enabled
+        wind = settings.wind
+        self._wind_uniform = wind.shear_model == SHEAR_UNIFORM or wind.speed == 0.0
+        # the uniform wind of SteadyWind.wind_ned, same arithmetic
+        self._uniform_north = -wind.speed * math.cos(wind.from_direction)
+        self._uniform_east = -wind.speed * math.sin(wind.from_direction)
 
     def geopotential(self, pos_down: float) -> float:
         """ISA geopotential height [m] of a NED down position [m]."""
@@ -101,37 +119,63 @@ class AtmosphereModel:
 
     def step(self, time: float, dt: float, airspeed: float, pos_down: float) -> None:
         """Advance the turbulence from ``time`` over ``dt`` [s] at true airspeed [m/s]."""
-        self.turbulence.advance(time, dt, airspeed, -pos_down)
+        if self._turbulence_active:
+            self.turbulence.advance(time, dt, airspeed, -pos_down)
 
     def evaluate(self, pos_north: float, pos_east: float, pos_down: float,
                  phi: float, theta: float, psi: float, airspeed: float = 0.0) -> EnvironmentOutputs:
         """All outputs at a position [m, NED] and attitude [rad]."""
-        s = self.settings
+        values: dict = {}
+        self.evaluate_into(values, pos_north, pos_east, pos_down, phi, theta, psi, airspeed)
+        return EnvironmentOutputs(**values)
+
+    def evaluate_into(self, target: dict, pos_north: float, pos_east: float, pos_down: float,
+                      phi: float, theta: float, psi: float, airspeed: float) -> None:
+        """:meth:`evaluate` into ``target`` (a facade's attribute dictionary): the outputs under
+        their names, ``out_of_range`` included."""
         out_of_range = 0
-        h_geo = geopotential_height(-pos_down + s.field_elevation)
+        altitude = -pos_down + self._field_elevation
+        h_geo = geopotential_height(altitude)
         if not ISA_H_MIN <= h_geo <= ISA_H_MAX:
-            if s.altitude_policy == POLICY_ERROR:
+            if not self._clamp:
                 raise AtmosphereRangeError(
-                    f"altitude -pos_down + field_elevation = {-pos_down + s.field_elevation:g} m "
+                    f"altitude -pos_down + field_elevation = {altitude:g} m "
                     f"(geopotential {h_geo:g} m) outside the ISA range [{ISA_H_MIN:g}, {ISA_H_MAX:g}] m "
                     f"(pos_down = {pos_down:g} m)")
             h_geo = min(max(h_geo, ISA_H_MIN), ISA_H_MAX)
             out_of_range |= FLAG_ALTITUDE_CLAMPED
-        air = isa_geopotential(h_geo, s.temperature_offset)
+        temperature, pressure, density, speed_of_sound = isa_values(h_geo, self._temperature_offset)
 
         height = -pos_down
-        sn, se, sd = s.wind.wind_ned(height)
-        ug, vg, wg, pg, qg, rg = self.turbulence.output(height, airspeed)
-        azimuth = self.turbulence_azimuth(height, psi)
+        if self._wind_uniform:
+            sn, se, sd = self._uniform_north, self._uniform_east, 0.0
+        else:
+            sn, se, sd = self.settings.wind.wind_ned(height)
+        if self._turbulence_active:
+            ug, vg, wg, pg, qg, rg = self.turbulence.output(height, airspeed)
+        else:
+            ug = vg = wg = pg = qg = rg = 0.0
+        azimuth = self.turbulence_azimuth(height, psi) if self._mean_wind_axes else psi
         ca, sa = math.cos(azimuth), math.sin(azimuth)
         tn, te, td = ug * ca - vg * sa, ug * sa + vg * ca, wg
         pn, pe, pd = pg * ca - qg * sa, pg * sa + qg * ca, rg
-        mn, me, md = self.microburst.wind_ned(pos_north, pos_east, pos_down)
+        if self._microburst_enabled:
+            mn, me, md = self.microburst.wind_ned(pos_north, pos_east, pos_down)
+        else:
+            mn = me = md = 0.0
         wn, we, wd = sn + tn + mn, se + te + me, sd + td + md
-        l_be = euler_dcm(phi, theta, psi)       # body axes: v_body = L_BE v_ned
-        return EnvironmentOutputs(
-            air.density, air.pressure, air.temperature, air.speed_of_sound,
-            wn, we, wd, *rotate(l_be, wn, we, wd),
-            sn, se, sd, tn, te, td, mn, me, md,
-            *rotate(l_be, pn, pe, pd),
-            out_of_range)
+        # body axes: v_body = L_BE v_ned (upset_common.frames.euler_dcm and rotate, same arithmetic)
+        sf, cf = math.sin(phi), math.cos(phi)
+        st, ct = math.sin(theta), math.cos(theta)
+        sp, cp = math.sin(psi), math.cos(psi)
+        l0, l1, l2 = ct * cp, ct * sp, -st
+        l3, l4, l5 = sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct
+        l6, l7, l8 = cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct
+        values = (density, pressure, temperature, speed_of_sound, wn, we, wd,
+                  l0 * wn + l1 * we + l2 * wd, l3 * wn + l4 * we + l5 * wd, l6 * wn + l7 * we + l8 * wd,
+                  sn, se, sd, tn, te, td, mn, me, md,
+                  l0 * pn + l1 * pe + l2 * pd, l3 * pn + l4 * pe + l5 * pd, l6 * pn + l7 * pe + l8 * pd)
+        names = REAL_OUTPUT_NAMES
+        for i in range(22):
+            target[names[i]] = values[i]
+        target["out_of_range"] = out_of_range

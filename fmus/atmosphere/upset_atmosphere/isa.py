@@ -1,3 +1,4 @@
+# cython: annotation_typing=False
 """International Standard Atmosphere to 20 km geopotential (US 1976 / ICAO, MOTION_ENV_QLC.md 2.1).
 
 A temperature offset ``dT`` shifts the temperature at every height while the pressure stays the
@@ -61,12 +62,18 @@ def in_range(geopotential: float) -> bool:
 
 def isa_geopotential(h: float, temperature_offset: float = 0.0) -> IsaState:
     """ISA at geopotential height ``h`` [m] with temperature offset [K]; ValueError outside range."""
+    return IsaState(*isa_values(h, temperature_offset))
+
+
+def isa_values(h: float, temperature_offset: float) -> tuple[float, float, float, float]:
+    """(temperature [K], pressure [Pa], density [kg/m3], speed of sound [m/s]) of
+    :func:`isa_geopotential`, as plain floats; ValueError outside the range."""
     if not in_range(h):
         raise ValueError(f"geopotential height {h:g} m outside the ISA range "
                          f"[{ISA_H_MIN:g}, {ISA_H_MAX:g}] m")
     index = 0
-    for i, layer in enumerate(ISA_LAYERS):
-        if h >= layer[0]:
+    for i in range(len(ISA_LAYERS)):
+        if h >= ISA_LAYERS[i][0]:
             index = i
     h_base, t_base, lapse = ISA_LAYERS[index]
     pressure = _pressure_in_layer(h, h_base, t_base, lapse, _BASE_PRESSURES[index])
@@ -74,7 +81,7 @@ def isa_geopotential(h: float, temperature_offset: float = 0.0) -> IsaState:
     if temperature <= 0.0:
         raise ValueError(f"temperature {temperature:g} K is not positive (offset {temperature_offset:g} K)")
     density = pressure / (R_AIR * temperature)
-    return IsaState(temperature, pressure, density, math.sqrt(GAMMA_AIR * R_AIR * temperature))
+    return temperature, pressure, density, math.sqrt(GAMMA_AIR * R_AIR * temperature)
 
 
 def isa(geometric_altitude: float, temperature_offset: float = 0.0) -> IsaState:

@@ -2,7 +2,8 @@
 
 The modules stay plain Python files: uncompiled they run as they are; compiled, an extension module
 lies beside each ``.py`` and Python imports it first, with bit-identical outputs
-(tests/atmosphere/test_atmosphere_compiled.py replays both).
+(tests/atmosphere/test_atmosphere_compiled.py replays both). The augmenting ``environment.pxd`` and
+``isa.pxd`` make the evaluation at a position C code.
 """
 
 #: the evaluation at a position (ISA, steady wind, microburst table). The turbulence stays Python: its
