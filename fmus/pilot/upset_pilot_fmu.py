@@ -7,7 +7,7 @@ import operator
 from upset_common.facade import UnitSlave
 from upset_pilot.human import HUMAN_INPUTS, MANUAL_ON, human_controls
 from upset_pilot.pilot import Phase, PilotCore, PilotSettings
-from upset_pilot.recognition import AircraftState, Thresholds
+from upset_pilot.recognition import AIRCRAFT_STATE_FIELDS, AircraftState, Thresholds
 from upset_pilot.script import ControlScript, ScriptError
 
 #: Inputs (unit, range and start value from upset_common.signals).
@@ -18,6 +18,7 @@ CONTROL_OUTPUTS: tuple[str, ...] = (
 )
 THROTTLE_OUTPUTS: tuple[str, ...] = tuple(f"throttle_{n}" for n in range(1, 5))
 _read_controls = operator.attrgetter(*CONTROL_OUTPUTS)
+_read_state = operator.attrgetter(*AIRCRAFT_STATE_FIELDS)
 
 
 class Pilot(UnitSlave):
@@ -71,8 +72,7 @@ class Pilot(UnitSlave):
         self._publish(controls)
 
     def _state(self) -> AircraftState:
-        return AircraftState(self.alpha, self.beta, self.V_tas, self.p, self.q, self.r, self.phi,
-                             self.theta, self.gamma, self.nz, self.altitude, self.vel_down, self.rho)
+        return AircraftState.from_values(_read_state(self))   # the inputs of the same names
 
     def _publish(self, controls) -> None:
         if self.manual_control >= MANUAL_ON:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 from upset_common.settings import setting
 from upset_pilot.laws import DEG, RHO_SL
@@ -82,6 +82,19 @@ class AircraftState:
     def V_eas(self) -> float:
         """Equivalent airspeed [m/s] (what the airspeed indicator shows, compressibility aside)."""
         return self.V_tas * math.sqrt(self.rho / RHO_SL)
+
+    @classmethod
+    def from_values(cls, values: tuple) -> AircraftState:
+        """The state of its field values in declaration order (:data:`AIRCRAFT_STATE_FIELDS`), built
+        without the frozen dataclass's one ``object.__setattr__`` per field: the instance dictionary
+        is filled at once (the per-step path of the pilot's facade)."""
+        state = object.__new__(cls)
+        state.__dict__.update(zip(AIRCRAFT_STATE_FIELDS, values, strict=True))
+        return state
+
+
+#: The fields of :class:`AircraftState` in declaration order.
+AIRCRAFT_STATE_FIELDS: tuple[str, ...] = tuple(item.name for item in fields(AircraftState))
 
 
 def classify_upset(state: AircraftState, reference_airspeed: float,
