@@ -3,9 +3,11 @@
 The FMU is built (if its sources changed) and stepped at 100 Hz with a mild manoeuvre (sinusoidal
 specific force and rates that keep the limiter off, the normal case), one fmi2SetReal of the nine
 inputs, one fmi2DoStep, one fmi2GetReal of the 23 Real outputs and one fmi2GetInteger of
-``limiting_active`` per step, each step timed on its own. Also prints the median of the core step
-alone and of a step while the limiter acts (bisection). Last line: ``mda_step_us: <median>``, recorded
-in ``bench/results/mda_step.json`` unless ``--no-record``.
+``limiting_active`` per step, each step timed on its own, in a fresh interpreter (an FMU's core
+package has the same name as the core timed here, and Python imports a package once). Also prints
+the median of the core step alone, the core the FMU carries (compiled where ``upset build``
+compiled it), and of a step while the limiter acts (bisection). Last line: ``mda_step_us:
+<median>``, recorded in ``bench/results/mda_step.json`` unless ``--no-record``.
 Run: ``.venv/bin/python bench/mda_step.py [--no-record]``.
 """
 
@@ -15,13 +17,14 @@ import argparse
 import math
 import shutil
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(ROOT), str(ROOT / "fmus" / "common"), str(ROOT / "fmus" / "mda")]  # run as a script
+sys.path[:0] = [str(ROOT), str(ROOT / "bench")]  # run as a script
 
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
@@ -29,7 +32,6 @@ from machine import describe  # noqa: E402
 from recording import Figures, add_record_option  # noqa: E402
 
 from upset.build import DEFAULT_BUILD_DIR, UnitSource, build_unit  # noqa: E402
-from upset_mda.washout import OUTPUT_NAMES, MotionDriveAlgorithm  # noqa: E402
 
 G = 9.80665
 H = 0.01
@@ -60,7 +62,8 @@ def time_fmu(fmu_path: Path) -> float:
         fmu.enterInitializationMode()
         fmu.exitInitializationMode()
         in_vrs = [vr[n] for n in INPUTS]
-        out_vrs = [vr[n] for n in OUTPUT_NAMES]
+        out_vrs = [v.valueReference for v in md.modelVariables
+                   if v.causality == "output" and v.type == "Real"]
         int_vrs = [vr["limiting_active"]]
         inputs = [manoeuvre(k) for k in range(STEPS + WARMUP)]
         durations = []
@@ -83,9 +86,18 @@ def time_fmu(fmu_path: Path) -> float:
     return statistics.median(durations) / 1000.0
 
 
-def time_core(amplitude: float) -> tuple[float, float]:
+def fmu_core(fmu_path: Path, folder: Path):
+    """The FMU's own ``upset_mda.washout`` (extracted into ``folder``) and whether it is compiled."""
+    extract(str(fmu_path), unzipdir=str(folder))
+    sys.path.insert(0, str(folder / "resources"))
+    import upset_mda.washout as washout
+
+    return washout, not washout.__file__.endswith(".py")
+
+
+def time_core(washout, amplitude: float) -> tuple[float, float]:
     """Median core step [us] and the fraction of steps with the limiter acting."""
-    mda = MotionDriveAlgorithm("cw2_like")
+    mda = washout.MotionDriveAlgorithm("cw2_like")
     durations = []
     limited = 0
     clock = time.perf_counter_ns
@@ -101,14 +113,26 @@ def time_core(amplitude: float) -> tuple[float, float]:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_record_option(parser)
+    parser.add_argument("--fmu-only", metavar="FMU", help="print the median FMU step of FMU [us] and exit")
     args = parser.parse_args(argv)
+    if args.fmu_only:
+        print(time_fmu(Path(args.fmu_only)))
+        return
     print(describe())
     fmu_path = build_unit(UnitSource("mda", ROOT / "fmus" / "mda"), DEFAULT_BUILD_DIR)
-    core_us, core_limited = time_core(1.0)
-    hard_us, hard_limited = time_core(6.0)
-    print(f"core step (mild manoeuvre, limiter active {core_limited:.0%} of steps): {core_us:.1f} us")
-    print(f"core step (6x manoeuvre, limiter active {hard_limited:.0%} of steps): {hard_us:.1f} us")
-    fmu_us = time_fmu(fmu_path)
+    done = subprocess.run([sys.executable, __file__, "--fmu-only", str(fmu_path)], capture_output=True,
+                          text=True, check=True)
+    fmu_us = float(done.stdout.split()[-1])
+    folder = Path(tempfile.mkdtemp(prefix="mda_core_"))
+    try:
+        washout, compiled = fmu_core(fmu_path, folder)
+        core_us, core_limited = time_core(washout, 1.0)
+        hard_us, hard_limited = time_core(washout, 6.0)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    kind = "compiled" if compiled else "pure-Python"
+    print(f"{kind} core step (mild manoeuvre, limiter active {core_limited:.0%} of steps): {core_us:.1f} us")
+    print(f"{kind} core step (6x manoeuvre, limiter active {hard_limited:.0%} of steps): {hard_us:.1f} us")
     print(f"FMU step through fmpy (set 9 inputs, do_step, get 23 Real + 1 Integer): {fmu_us:.1f} us")
     figures = Figures("mda_step")
     figures.add("mda_step_us", fmu_us, 1)
