@@ -181,6 +181,8 @@ def compiled_common_modules() -> list[Path]:
                             f"{' '.join(LINK_ARGS)}".encode())
     for module in COMMON_HOT_MODULES:
         digest.update((COMMON_PACKAGE / f"{module}.py").read_bytes())
+        declarations = COMMON_PACKAGE / f"{module}.pxd"   # Cython's augmenting declarations, if any
+        digest.update(declarations.read_bytes() if declarations.is_file() else b"")
     folder = compile_cache_dir() / digest.hexdigest()[:24]
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
     wanted = [folder / COMMON_PACKAGE.name / f"{module}{suffix}" for module in COMMON_HOT_MODULES]

@@ -54,7 +54,7 @@ import hashlib
 import math
 import operator
 import uuid
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement
@@ -64,6 +64,13 @@ from pythonfmu.enums import Fmi2Initial
 
 from .compiled import core_report
 from .signals import SIGNALS
+
+try:  # Cython is a build-time dependency: without it (or uncompiled) the plain-Python paths run
+    import cython
+
+    _COMPILED = cython.compiled
+except ImportError:  # pragma: no cover - the run-time environment of an FMU
+    _COMPILED = False
 
 #: SI unit -> (display unit, factor, offset) as FMI DisplayUnit, display = factor*si + offset.
 DISPLAY_UNITS: dict[str, tuple[str, float, float]] = {
@@ -110,28 +117,95 @@ class VariableMeta:
     extra: dict[str, str] = field(default_factory=dict)
 
 
-def _getter(names: Sequence[str]) -> Callable[[dict], list]:
-    """A function dict -> list of the values under ``names`` (in order), as fast as it gets."""
-    if not names:
-        return lambda attributes: []
-    if len(names) == 1:
-        name = names[0]
-        return lambda attributes: [attributes[name]]
-    pick = operator.itemgetter(*names)
-    return lambda attributes: list(pick(attributes))
+#: kind of each value of a set plan: an output (not checked), a checked input, a checked parameter
+_OUTPUT, _INPUT, _PARAMETER = 0, 1, 2
 
 
-@dataclass(frozen=True)
+class _GetPlan:
+    """A prepared read of one tuple of value references: their names in the instance ``__dict__``."""
+
+    def __init__(self, names: tuple[str, ...]) -> None:
+        self.names = names
+        self.n = len(names)
+        #: the uncompiled path's reader (one C call); unused when compiled
+        self.pick = operator.itemgetter(*names) if len(names) > 1 else None
+
+    def values(self, attributes: dict) -> list:
+        """The values under ``names``, in order, as a new list (the list pythonfmu's bridge reads)."""
+        if _COMPILED:
+            return [attributes[name] for name in self.names]
+        if self.pick is None:
+            return [attributes[name] for name in self.names]
+        return list(self.pick(attributes))
+
+    def first_not_finite(self, attributes: dict) -> int:
+        """Position of the first value under ``names`` that is NaN or infinite, or -1."""
+        if _COMPILED:
+            for i in range(self.n):
+                value = attributes[self.names[i]]
+                if value - value != 0.0:     # NaN for NaN and infinities
+                    return i
+            return -1
+        values = self.values(attributes)
+        total = sum(values)
+        if not (total - total):   # finite only when every value is (or the sum overflowed)
+            return -1
+        for i in range(self.n):
+            if not math.isfinite(values[i]):
+                return i
+        return -1
+
+
 class _SetPlan:
     """A prepared ``set_real`` of one tuple of value references (see ``UnitSlave.set_real``)."""
 
-    names: tuple[str, ...]
-    #: (position, name, low, high) of every checked value (inputs and parameters, not outputs)
-    checked: tuple[tuple[int, str, float, float], ...]
-    #: (position, low, high) of the checked values with a finite bound
-    ranged: tuple[tuple[int, float, float], ...]
-    #: how many of the values are parameters (each set bumps ``parameter_version``)
-    parameters: int
+    def __init__(self, names: tuple[str, ...], kinds: bytes, lows: tuple[float, ...],
+                 highs: tuple[float, ...]) -> None:
+        self.names = names
+        self.kinds = kinds          # _OUTPUT, _INPUT or _PARAMETER per value (one byte each)
+        self.lows = lows            # range per value (-inf, inf for outputs and unranged values)
+        self.highs = highs
+        self.n = len(names)
+        self.parameters = kinds.count(_PARAMETER)
+        #: the uncompiled path: positions of checked values, and of those with a finite bound
+        self.checked = tuple(i for i, kind in enumerate(kinds) if kind != _OUTPUT)
+        self.ranged = tuple((i, lows[i], highs[i]) for i in self.checked
+                            if math.isfinite(lows[i]) or math.isfinite(highs[i]))
+
+    def apply(self, attributes: dict, values: list) -> int:
+        """Set ``values`` (as many as ``names``) into ``attributes`` in order, checking each
+        input and parameter (finite, within [low, high]); returns -1, or the position of the first
+        value that fails, with only the values before it set."""
+        if _COMPILED:
+            for i in range(self.n):
+                item = values[i]
+                if self.kinds[i] != _OUTPUT:
+                    value = item
+                    low = self.lows[i]
+                    high = self.highs[i]
+                    if not (value - value == 0.0 and low <= value <= high):
+                        return i
+                attributes[self.names[i]] = item
+            return -1
+        total = sum(values)
+        passed = not (total - total)   # finite only when every value is (or the sum overflowed)
+        if passed:
+            for position, low, high in self.ranged:
+                if not low <= values[position] <= high:
+                    passed = False
+                    break
+        if not passed:
+            for position in self.checked:
+                value = values[position]
+                if (value - value) or not self.lows[position] <= value <= self.highs[position]:
+                    attributes.update(zip(self.names[:position], values[:position]))  # noqa: B905
+                    return position
+        attributes.update(zip(self.names, values))  # noqa: B905 (lengths checked by the caller)
+        return -1
+
+    def parameters_before(self, position: int) -> int:
+        """How many of the values before ``position`` are parameters."""
+        return self.kinds[:position].count(_PARAMETER)
 
 
 class UnitSlave(Fmi2Slave):
@@ -155,19 +229,22 @@ class UnitSlave(Fmi2Slave):
         self._ranged_plan: dict[int, tuple[str, float | None, float | None, bool]] = {}
         self._lenient_plan: dict[int, tuple[str, float | None, float | None, bool]] = {}
         self._set_plan = self._lenient_plan
-        #: tuple of vrs -> _SetPlan under the plan in force (emptied when it changes)
+        #: tuple of vrs -> _SetPlan under the plan in force (emptied when it changes), and the
+        #: last one used with its vrs (a master sets the same block every step)
         self._set_plans: dict[tuple[int, ...], _SetPlan] = {}
+        self._last_set: tuple[list[int] | None, _SetPlan | None] = (None, None)
         self._inputs_unchecked = True
         self._core_logged = False
         self._initializing = False
-        self._output_check: tuple[tuple[str, ...], Callable[[dict], list]] | None = None
+        self._output_check: _GetPlan | None = None
         #: settings dataclass -> the parameter names declared from its fields
         self._settings_fields: dict[type, tuple[str, ...]] = {}
         #: Integer vr -> attribute name, for the Integer variables declared through this base.
         self._int_names: dict[int, str] = {}
-        #: tuple of vrs -> itemgetter over __dict__ (see get_real / get_integer).
-        self._real_getters: dict[tuple[int, ...], Callable[[dict], list]] = {}
-        self._int_getters: dict[tuple[int, ...], Callable[[dict], list]] = {}
+        #: tuple of vrs -> _GetPlan (see get_real / get_integer), and the last Real one used
+        self._real_getters: dict[tuple[int, ...], _GetPlan] = {}
+        self._int_getters: dict[tuple[int, ...], _GetPlan] = {}
+        self._last_get: tuple[list[int] | None, _GetPlan | None] = (None, None)
         #: Bumped whenever a parameter is set (compare with a saved value to detect changes).
         self.parameter_version = 0
         self._dirty = True
@@ -377,12 +454,8 @@ class UnitSlave(Fmi2Slave):
             self._check_inputs()
         self.step(current_time, step_size)
         check = self._output_check
-        if check is None:
+        if check is None or check.first_not_finite(self.__dict__) >= 0:
             self._check_outputs()
-        else:   # _check_outputs inlined: one sum is finite only when every output is
-            total: float = sum(check[1](self.__dict__))
-            if total - total:
-                self._check_outputs()
         return True
 
     @property
@@ -410,21 +483,19 @@ class UnitSlave(Fmi2Slave):
                 self._reject(name, value, low, high)
         self._set_plan = self._ranged_plan
         self._set_plans = {}
+        self._last_set = (None, None)
         self._inputs_unchecked = False
 
     def _check_outputs(self) -> None:
         """Fail naming the first Real output that is NaN or infinite."""
         if self._output_check is None:
-            names = tuple(name for name in self._real_names.values()
-                          if self._meta[name].causality == "output")
-            self._output_check = (names, _getter(list(names)))
-        names, getter = self._output_check
-        values = getter(self.__dict__)
-        total: float = sum(values)
-        if total - total:      # NaN when any value is NaN or infinite
-            for name, value in zip(names, values, strict=True):
-                if not math.isfinite(value):
-                    self.fail(f"output '{name}' = {value} is not finite")
+            self._output_check = _GetPlan(tuple(name for name in self._real_names.values()
+                                                if self._meta[name].causality == "output"))
+        check = self._output_check
+        position = check.first_not_finite(self.__dict__)
+        if position >= 0:
+            name = check.names[position]
+            self.fail(f"output '{name}' = {getattr(self, name)} is not finite")
 
     # ------------------------------------------------------------------ errors
     def fail(self, message: str) -> None:
@@ -433,59 +504,47 @@ class UnitSlave(Fmi2Slave):
 
     # ------------------------------------------------------------------ fast access
     def set_real(self, vrs: Iterable[int], values: Iterable[float]) -> None:
-        key = vrs if type(vrs) is tuple else tuple(vrs)
-        plan = self._set_plans.get(key)
-        if plan is None:
-            plan = self._prepare_set(key)
+        last_vrs, plan = self._last_set
+        if type(vrs) is not list or vrs != last_vrs:
+            key = vrs if type(vrs) is tuple else tuple(vrs)
+            plan = self._set_plans.get(key)
+            if plan is None:
+                plan = self._prepare_set(key)
+            self._last_set = (list(key), plan)
         if type(values) is not list:
             values = list(values)
-        names = plan.names
-        if len(values) != len(names):
-            raise ValueError(f"{self.unit_name}: set_real of {len(names)} value references "
+        if len(values) != plan.n:
+            raise ValueError(f"{self.unit_name}: set_real of {plan.n} value references "
                              f"got {len(values)} values")
-        total: float = sum(values)
-        if total - total:      # NaN when a value is NaN or infinite (or the sum overflows)
-            self._check_each(plan, values)
-        else:
-            for position, low, high in plan.ranged:
-                value: float = values[position]
-                if not low <= value <= high:
-                    self._check_each(plan, values)
-        self.__dict__.update(zip(names, values))  # noqa: B905 (lengths checked above)
+        position = plan.apply(self.__dict__, values)
+        if position >= 0:
+            self.parameter_version += plan.parameters_before(position)
+            name = plan.names[position]
+            self._reject(name, values[position], plan.lows[position], plan.highs[position])
         if plan.parameters:
             self.parameter_version += plan.parameters
         self._dirty = True
 
     def _prepare_set(self, key: tuple[int, ...]) -> _SetPlan:
         """The set plan of the value references ``key`` under the plan in force."""
-        names, checked, ranged, parameters = [], [], [], 0
-        for position, vr in enumerate(key):
+        names, kinds, lows, highs = [], bytearray(), [], []
+        for vr in key:
             entry = self._set_plan.get(vr)
             if entry is None:
                 raise UnitInputError(f"{self.unit_name}: value reference {vr} is not a Real variable")
             name, low, high, is_parameter = entry
             names.append(name)
             if low is None:
-                continue
-            checked.append((position, name, low, high))
-            if math.isfinite(low) or math.isfinite(high):
-                ranged.append((position, low, high))
-            parameters += is_parameter
-        plan = _SetPlan(tuple(names), tuple(checked), tuple(ranged), parameters)
+                kinds.append(_OUTPUT)
+                lows.append(-math.inf)
+                highs.append(math.inf)
+            else:
+                kinds.append(_PARAMETER if is_parameter else _INPUT)
+                lows.append(low)
+                highs.append(high)
+        plan = _SetPlan(tuple(names), bytes(kinds), tuple(lows), tuple(highs))
         self._set_plans[key] = plan
         return plan
-
-    def _check_each(self, plan: _SetPlan, values: list) -> None:
-        """Check every checked value in order; at the first bad one, set the values before it
-        (as a set one by one would have) and raise naming it."""
-        for position, name, low, high in plan.checked:
-            value = values[position]
-            if (value - value) or not low <= value <= high:
-                before = plan.names[:position]
-                self.__dict__.update(zip(before, values[:position]))  # noqa: B905
-                self.parameter_version += sum(1 for p, n, *_ in plan.checked
-                                              if p < position and self._meta[n].causality == "parameter")
-                self._reject(name, value, low, high)
 
     def _reject(self, name: str, value: float, low: float, high: float) -> None:
         meta = self._meta[name]
@@ -498,30 +557,33 @@ class UnitSlave(Fmi2Slave):
     def get_real(self, vrs: Iterable[int]) -> list[float]:
         if self._dirty and (self._has_feedthrough or self._initializing):
             self._refresh()
-        key = vrs if type(vrs) is tuple else tuple(vrs)
-        getter = self._real_getters.get(key)
-        if getter is None:
-            getter = self._prepare_get(key)
-        return getter(self.__dict__)
+        last_vrs, plan = self._last_get
+        if type(vrs) is not list or vrs != last_vrs:
+            key = vrs if type(vrs) is tuple else tuple(vrs)
+            plan = self._real_getters.get(key)
+            if plan is None:
+                plan = self._prepare_get(key)
+            self._last_get = (list(key), plan)
+        return plan.values(self.__dict__)
 
-    def _prepare_get(self, key: tuple[int, ...]) -> Callable[[dict], list]:
+    def _prepare_get(self, key: tuple[int, ...]) -> _GetPlan:
         names = self._real_names
         unknown = [vr for vr in key if vr not in names]
         if unknown:
             raise UnitInputError(f"{self.unit_name}: value reference {unknown[0]} is not a Real variable")
-        getter = self._real_getters[key] = _getter([names[vr] for vr in key])
-        return getter
+        plan = self._real_getters[key] = _GetPlan(tuple(names[vr] for vr in key))
+        return plan
 
     def get_integer(self, vrs: Iterable[int]) -> list[int]:
         if self._dirty and (self._has_feedthrough or self._initializing):
             self._refresh()
-        key = tuple(vrs)
-        getter = self._int_getters.get(key)
-        if getter is None:
+        key = vrs if type(vrs) is tuple else tuple(vrs)
+        plan = self._int_getters.get(key)
+        if plan is None:
             if not all(vr in self._int_names for vr in key):
                 return super().get_integer(key)  # declared elsewhere (or not Integer: TypeError)
-            getter = self._int_getters[key] = _getter([self._int_names[vr] for vr in key])
-        return [int(v) for v in getter(self.__dict__)]
+            plan = self._int_getters[key] = _GetPlan(tuple(self._int_names[vr] for vr in key))
+        return [int(v) for v in plan.values(self.__dict__)]
 
     def evaluate(self) -> None:
         """Recompute direct-feedthrough outputs from the current inputs (override)."""

@@ -1,0 +1,31 @@
+# Cython declarations augmenting facade.py when upset build compiles it (pure-Python mode: the .py
+# runs unchanged without them). The prepared get and set plans become extension types with typed
+# fields, and their loops over the values run in C: one dict access per value, a C comparison per
+# checked bound, no intermediate tuple or list.
+
+cimport cython
+
+cdef bint _COMPILED
+cdef int _OUTPUT, _INPUT, _PARAMETER
+
+
+cdef class _GetPlan:
+    cdef public tuple names
+    cdef public Py_ssize_t n
+    cdef public object pick
+    cpdef list values(self, dict attributes)
+    @cython.locals(i=Py_ssize_t, value=double)
+    cpdef Py_ssize_t first_not_finite(self, dict attributes) except? -2
+
+
+cdef class _SetPlan:
+    cdef public tuple names
+    cdef public bytes kinds
+    cdef public tuple lows
+    cdef public tuple highs
+    cdef public Py_ssize_t n
+    cdef public Py_ssize_t parameters
+    cdef public tuple checked
+    cdef public tuple ranged
+    @cython.locals(i=Py_ssize_t, item=object, value=double, low=double, high=double, position=Py_ssize_t)
+    cpdef Py_ssize_t apply(self, dict attributes, list values) except? -2
