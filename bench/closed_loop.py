@@ -140,7 +140,7 @@ def breakdown(stats: pstats.Stats, steps: int) -> list[tuple[str, float]]:
             if key is not None:
                 per_unit[unit][key] = per_unit[unit].get(key, 0.0) + cumtime
         if filename.endswith(os.path.join("master", "runner.py")):
-            if function in ("_loop", "gather_and_set", "get"):
+            if function in ("_loop", "_get_all", "_set_all"):
                 master_own += tottime
             if function == "_loop":
                 loop_total = cumtime

@@ -740,7 +740,9 @@ class Simulation:
         unit.log_descriptions = [variables[n].description for n in unit.log_columns]
         unit.log_types = (["Real"] * unit.n_out + [variables[n].type for n in unit.int_out_names]
                           + ["Boolean"] * unit.n_bool_out + ["Real"] * len(logged))
-        unit.log_row = np.zeros(len(unit.log_columns))
+        #: a unit that logs only its Real outputs logs the view of them in the shared buffer
+        unit.log_copy = len(unit.log_columns) != unit.n_out
+        unit.log_row = np.zeros(len(unit.log_columns)) if unit.log_copy else unit.out_view
         discrete = unit.n_out + unit.n_int_out
         unit.bool_log_row = unit.log_row[discrete:discrete + unit.n_bool_out]
         unit.log_in_row = unit.log_row[discrete + unit.n_bool_out:]
@@ -922,47 +924,66 @@ class Simulation:
         raise RunError(unit.name, t, f"{unit.function(operation)} returned {label}",
                        self._fmu_message(unit.name))
 
-    def _transfer_functions(self):
-        """The two hot-path operations on one unit: gather+set its inputs, get its outputs.
+    @staticmethod
+    def _get_plan(units: list[_Unit]) -> list[tuple]:
+        """Per unit, what getting its outputs takes, bound once: ``(unit, getReal, handle, vrs,
+        count, buffer, rest)``; ``rest`` is True for a unit with Integer, Boolean or String outputs
+        (:meth:`_get_rest`)."""
+        return [(u, u.get_real, u.handle, u.p_out_vr, u.n_out, u.p_out,
+                 bool(u.n_int_out or u.discrete_out)) for u in units]
 
-        Reals (and Integers) take one call each per unit; Booleans and Strings are handled by
-        :meth:`_set_discrete` / :meth:`_get_discrete`, only for units that have them."""
-        values, ints = self.values, self.ints
-        take = np.take
-        fail = self._fail
-        set_discrete, get_discrete = self._set_discrete, self._get_discrete
+    @staticmethod
+    def _set_plan(units: list[_Unit]) -> list[tuple]:
+        """Per unit, what gathering and setting its inputs takes, bound once: ``(unit, source
+        indexes, staging buffer, scale, offset, setReal, handle, vrs, count, buffer, rest)``;
+        ``rest`` is True for a unit with Integer, Boolean or String inputs (:meth:`_set_rest`)."""
+        return [(u, u.in_idx, u.in_vals, u.in_scale, u.in_offset, u.set_real, u.handle, u.p_in_vr,
+                 u.n_in, u.p_in, bool(u.n_int_in or u.discrete_in)) for u in units]
 
-        def gather_and_set(u: _Unit, t: float) -> None:
-            if u.n_in:
-                take(values, u.in_idx, out=u.in_vals)
-                if u.in_scale is not None:
-                    u.in_vals *= u.in_scale
-                if u.in_offset is not None:
-                    u.in_vals += u.in_offset
-                status = u.set_real(u.handle, u.p_in_vr, u.n_in, u.p_in)
+    def _get_all(self, plan: list[tuple], t: float) -> None:
+        """Get the outputs of every unit of ``plan`` (of :meth:`_get_plan`) into the shared buffers."""
+        for u, get_real, handle, vrs, n, buffer, rest in plan:
+            if n:
+                status = get_real(handle, vrs, n, buffer)
                 if status > _WARNING:
-                    fail(u, "SetReal", status, t)
-            if u.n_int_in:
-                take(ints, u.int_in_idx, out=u.int_in_vals)
-                status = u.set_int(u.handle, u.p_int_in_vr, u.n_int_in, u.p_int_in)
-                if status > _WARNING:
-                    fail(u, "SetInteger", status, t)
-            if u.discrete_in:
-                set_discrete(u, t)
+                    self._fail(u, "GetReal", status, t)
+            if rest:
+                self._get_rest(u, t)
 
-        def get(u: _Unit, t: float) -> None:
-            if u.n_out:
-                status = u.get_real(u.handle, u.p_out_vr, u.n_out, u.p_out)
+    def _set_all(self, plan: list[tuple], t: float) -> None:
+        """Gather and set the inputs of every unit of ``plan`` (of :meth:`_set_plan`)."""
+        values, take = self.values, np.take
+        for u, idx, staged, scale, offset, set_real, handle, vrs, n, buffer, rest in plan:
+            if n:
+                take(values, idx, out=staged)
+                if scale is not None:
+                    staged *= scale
+                if offset is not None:
+                    staged += offset
+                status = set_real(handle, vrs, n, buffer)
                 if status > _WARNING:
-                    fail(u, "GetReal", status, t)
-            if u.n_int_out:
-                status = u.get_int(u.handle, u.p_int_out_vr, u.n_int_out, u.p_int_out)
-                if status > _WARNING:
-                    fail(u, "GetInteger", status, t)
-            if u.discrete_out:
-                get_discrete(u, t)
+                    self._fail(u, "SetReal", status, t)
+            if rest:
+                self._set_rest(u, t)
 
-        return gather_and_set, get
+    def _get_rest(self, u: _Unit, t: float) -> None:
+        """Get the Integer, Boolean and String outputs of ``u``."""
+        if u.n_int_out:
+            status = u.get_int(u.handle, u.p_int_out_vr, u.n_int_out, u.p_int_out)
+            if status > _WARNING:
+                self._fail(u, "GetInteger", status, t)
+        if u.discrete_out:
+            self._get_discrete(u, t)
+
+    def _set_rest(self, u: _Unit, t: float) -> None:
+        """Gather and set the Integer, Boolean and String inputs of ``u``."""
+        if u.n_int_in:
+            np.take(self.ints, u.int_in_idx, out=u.int_in_vals)
+            status = u.set_int(u.handle, u.p_int_in_vr, u.n_int_in, u.p_int_in)
+            if status > _WARNING:
+                self._fail(u, "SetInteger", status, t)
+        if u.discrete_in:
+            self._set_discrete(u, t)
 
     def _set_discrete(self, u: _Unit, t: float) -> None:
         """Set the connected Boolean and String inputs of ``u`` from their sources."""
@@ -995,38 +1016,40 @@ class Simulation:
 
     def _propagate(self, units: dict[str, _Unit], t: float) -> None:
         """One Gauss-Seidel sweep of every connection at time ``t`` (no stepping)."""
-        gather_and_set, get = self._transfer_functions()
         state = [units[n] for n in self.schedule.state_units]
-        feed = [units[n] for n in self.schedule.feedthrough_units]
         for slot, table in self._tables:
             self.values[slot] = table.value_at(t)
-        for u in state:
-            get(u, t)
-        for u in feed:
-            gather_and_set(u, t)
-            get(u, t)
-        for u in state:
-            gather_and_set(u, t)
+        self._get_all(self._get_plan(state), t)
+        for u in (units[n] for n in self.schedule.feedthrough_units):
+            self._set_all(self._set_plan([u]), t)
+            self._get_all(self._get_plan([u]), t)
+        self._set_all(self._set_plan(state), t)
 
     def _loop(self, units: dict[str, _Unit], steps: int, logger, progress, step_hook=None) -> int:
-        """The per-step loop (allocation-free apart from ctypes call frames)."""
+        """The per-step loop: every call's arguments bound once (:meth:`_get_plan`,
+        :meth:`_set_plan`), allocation-free apart from ctypes call frames."""
         state = [units[n] for n in self.schedule.state_units]
-        feed = [units[n] for n in self.schedule.feedthrough_units]
         every = list(units.values())
+        state_get, state_set = self._get_plan(state), self._set_plan(state)
+        feed = [(self._set_plan([units[n]]), self._get_plan([units[n]]))
+                for n in self.schedule.feedthrough_units]
+        get_all, set_all = self._get_all, self._set_all
         values = self.values
         take = np.take
         t0, h = self.system.start_time, self.step
         tables = self._tables
         events = list(self._event_plan)
         next_event = events[0][0].time if events else math.inf
-        channels = getattr(self, "_channels", {})
+        channels = getattr(self, "_channels", {}) if logger is not None else {}
         write = logger.write if logger is not None else None
         record = self._record
         report_every = max(1, steps // 100)
         stops = self._stop_plan(units)
         with_strings = [u for u in every if u.n_str_out]
-
-        gather_and_set, get = self._transfer_functions()
+        #: per unit: its log row, whether the row is copied together, its record, its log channel
+        rows = [(u, u.log_row, u.log_copy, u.record, channels.get(u.name)) for u in every]
+        fill_rows = bool(record or write is not None or stops)
+        steps_of = [(u, u.do_step, u.handle) for u in every]
 
         k = 0
         t = t0
@@ -1037,26 +1060,25 @@ class Simulation:
                 next_event = events[0][0].time if events else math.inf
             for slot, table in tables:
                 values[slot] = table.value_at(t)
-            for u in state:
-                get(u, t)
-            for u in feed:
-                gather_and_set(u, t)
-                get(u, t)
-            for u in state:
-                gather_and_set(u, t)
-            for u in every:
-                row = u.log_row
-                row[:u.n_out] = u.out_view
-                if u.n_int_out:
-                    row[u.n_out:u.n_out + u.n_int_out] = u.int_out_view
-                if u.n_bool_out:
-                    u.bool_log_row[:] = u.bool_out_view
-                if u.log_in_pos.size:
-                    take(u.in_vals, u.log_in_pos, out=u.log_in_row)
-                if record:
-                    u.record[k] = row
-                if write is not None:
-                    write(channels[u.name], t, row)
+            get_all(state_get, t)
+            for set_one, get_one in feed:
+                set_all(set_one, t)
+                get_all(get_one, t)
+            set_all(state_set, t)
+            if fill_rows:
+                for u, row, copy, recorded, channel in rows:
+                    if copy:
+                        row[:u.n_out] = u.out_view
+                        if u.n_int_out:
+                            row[u.n_out:u.n_out + u.n_int_out] = u.int_out_view
+                        if u.n_bool_out:
+                            u.bool_log_row[:] = u.bool_out_view
+                        if u.log_in_pos.size:
+                            take(u.in_vals, u.log_in_pos, out=u.log_in_row)
+                    if record:
+                        recorded[k] = row
+                    if write is not None:
+                        write(channel, t, row)
             for u in with_strings:
                 self._log_strings(u, t, logger)
             if progress is not None and k % report_every == 0:
@@ -1075,8 +1097,8 @@ class Simulation:
                 return k
             if k == steps:
                 break
-            for u in every:
-                status = u.do_step(u.handle, t, h, 1)
+            for u, do_step, handle in steps_of:
+                status = do_step(handle, t, h, 1)
                 if status > _WARNING and self._step_ends_run(u, status, t, h):
                     if progress is not None:
                         progress(t, t)
