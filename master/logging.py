@@ -189,6 +189,10 @@ def json_schema(unit: str, names: list[str], units: list[str], descriptions: lis
 
 
 _MESSAGE_HEADER = struct.Struct("<BQHIQQ")  # opcode, record length, channel, sequence, log, publish time
+#: the same header followed by the first float64 field of a unit's ros1 message (its time)
+_TIMED_MESSAGE_HEADER = struct.Struct("<BQHIQQd")
+_OPCODE_MESSAGE = int(Opcode.MESSAGE)
+_FLOAT64 = np.dtype("<f8")
 _MESSAGE_FIXED = 2 + 4 + 8 + 8
 _INDEX_HEADER = struct.Struct("<BQHI")  # opcode, record length, channel, byte length of the entries
 
@@ -252,6 +256,13 @@ class _McapFileWriter:
 
     def add_message(self, channel_id: int, stamp: int, data: bytes, sequence: int) -> int:
         """Append one message to the chunk in memory; returns the chunk size in bytes."""
+        return self.append(channel_id, stamp, _MESSAGE_HEADER.pack(
+            _OPCODE_MESSAGE, _MESSAGE_FIXED + len(data), channel_id, sequence, stamp, stamp), data)
+
+    def append(self, channel_id: int, stamp: int, head: bytes, tail: bytes) -> int:
+        """Append a packed message record, ``head`` + ``tail`` (the record header, then its
+        data, split anywhere), of channel ``channel_id`` at ``stamp`` [ns] to the chunk in memory
+        and index it; returns the chunk size in bytes."""
         chunk = self._chunk
         times = self._chunk_times.get(channel_id)
         if times is None:
@@ -259,9 +270,8 @@ class _McapFileWriter:
             self._chunk_offsets[channel_id] = []
         self._chunk_offsets[channel_id].append(len(chunk))
         times.append(stamp)
-        chunk += _MESSAGE_HEADER.pack(Opcode.MESSAGE, _MESSAGE_FIXED + len(data), channel_id,
-                                      sequence, stamp, stamp)
-        chunk += data
+        chunk += head
+        chunk += tail
         if self._message_count == 0:
             self._start_time = self._end_time = stamp
         elif stamp > self._end_time:
@@ -372,6 +382,9 @@ class _Channel:
         self.unit = unit
         self.names = names
         self.buffer = np.zeros(len(names) + 1, dtype="<f8")
+        self.count = len(names)
+        #: MCAP record length of one of this channel's ros1 messages (time + one float64 per name)
+        self.record_length = _MESSAGE_FIXED + 8 * (len(names) + 1)
         self.sequence = 0
 
 
@@ -405,6 +418,7 @@ class RunLogger:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.encoding = encoding
+        self._ros1 = encoding == ENCODING_ROS1
         self._chunk_size = int(chunk_size)
         self._channels: list[_Channel] = []
         self._raw_channels: list[_RawChannel] = []
@@ -513,19 +527,26 @@ class RunLogger:
             raise LogError(f"unknown log channel {channel!r}") from None
         if self._closed:
             raise LogError(f"run log {self.path} is closed")
-        buffer = state.buffer
-        if len(values) != len(buffer) - 1:
-            raise LogError(f"unit {state.unit!r}: {len(values)} values for {len(buffer) - 1} names")
+        if len(values) != state.count:
+            raise LogError(f"unit {state.unit!r}: {len(values)} values for {state.count} names")
         if not time >= 0.0:
             raise LogError(f"unit {state.unit!r}: log time must be >= 0, got {time!r}")
-        buffer[0] = time
-        buffer[1:] = values
-        if self.encoding == ENCODING_ROS1:
-            data = buffer.tobytes()
+        stamp = round(time * _NS_PER_S)
+        if self._ros1 and type(values) is np.ndarray and values.dtype is _FLOAT64 and values.ndim == 1:
+            # the message bytes of the buffer path below, without staging the row in the buffer
+            head = _TIMED_MESSAGE_HEADER.pack(_OPCODE_MESSAGE, state.record_length, state.mcap_id,
+                                              state.sequence, stamp, stamp, time)
+            size = self._writer.append(state.mcap_id, stamp, head, values.tobytes())
         else:
-            row = buffer.tolist()
-            data = json.dumps(dict(zip((TIME_FIELD, *state.names), row, strict=True))).encode()
-        size = self._writer.add_message(state.mcap_id, round(time * _NS_PER_S), data, state.sequence)
+            buffer = state.buffer
+            buffer[0] = time
+            buffer[1:] = values
+            if self._ros1:
+                data = buffer.tobytes()
+            else:
+                row = buffer.tolist()
+                data = json.dumps(dict(zip((TIME_FIELD, *state.names), row, strict=True))).encode()
+            size = self._writer.add_message(state.mcap_id, stamp, data, state.sequence)
         state.sequence += 1
         self._message_count += 1
         self._last_time = time
