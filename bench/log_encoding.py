@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import struct
 import sys
 import tempfile
 import time
@@ -56,18 +57,22 @@ def time_logger(encoding: str, folder: Path) -> tuple[float, int]:
 
 
 def time_encode_only(encoding: str) -> float:
-    """Microseconds to turn one row into message bytes, without MCAP."""
+    """Microseconds to turn one row into message bytes, without the chunk and its indexes: for
+    ros1 as ``RunLogger.write`` does it for a float64 row (the record header and the time in one
+    ``struct`` pack, then the row's bytes), for json the row as a JSON object."""
     values = _signals(STEPS)
     names = ["time", *(f"signal_{i}" for i in range(SIGNALS))]
-    buffer = np.zeros(SIGNALS + 1)
+    header = struct.Struct("<BQHIQQd")
     start = time.perf_counter()
     for step in range(STEPS):
-        buffer[0] = step * DT
-        buffer[1:] = values[step]
+        t = step * DT
+        row = values[step]
         if encoding == ENCODING_ROS1:
-            buffer.tobytes()
+            stamp = round(t * 1e9)
+            header.pack(5, 22 + 8 * (SIGNALS + 1), 1, step, stamp, stamp, t)
+            row.tobytes()
         else:
-            json.dumps(dict(zip(names, buffer.tolist(), strict=True))).encode()
+            json.dumps(dict(zip(names, [t, *row.tolist()], strict=True))).encode()
     return (time.perf_counter() - start) / STEPS * 1e6
 
 
