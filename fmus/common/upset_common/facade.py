@@ -146,7 +146,7 @@ class _GetPlan:
                 if value - value != 0.0:     # NaN for NaN and infinities
                     return i
             return -1
-        values = self.values(attributes)
+        values = list(self.pick(attributes)) if self.pick is not None else self.values(attributes)
         total = sum(values)
         if not (total - total):   # finite only when every value is (or the sum overflowed)
             return -1
