@@ -955,7 +955,7 @@ class Simulation:
         values, take = self.values, np.take
         for u, idx, staged, scale, offset, set_real, handle, vrs, n, buffer, rest in plan:
             if n:
-                take(values, idx, out=staged)
+                take(values, idx, out=staged, mode="clip")  # indexes valid by construction: no check
                 if scale is not None:
                     staged *= scale
                 if offset is not None:
