@@ -18,6 +18,7 @@ from pathlib import Path
 
 from upset_aero.model import GROUPS, VARIANTS, AeroModel
 from upset_aero.state import COEFFICIENTS, AeroState
+from upset_aero.variants import BODY_AT, BREAKDOWN_AT, COEFFICIENTS_AT, FORCES_AT, MOMENTS_AT
 from upset_common.facade import UnitSlave
 
 #: name, description (ICD Aero inputs; unit, range and start value from upset_common.signals).
@@ -51,8 +52,14 @@ FORCES = ("fx", "fy", "fz")
 MOMENTS = ("mx", "my", "mz")
 #: Breakdown output names, e.g. CL_basic, Cn_aileron (rows of upset_aero.model.GROUPS).
 BREAKDOWN = tuple((f"{c}_{g}", gi, ci) for gi, g in enumerate(GROUPS) for ci, c in enumerate(COEFFICIENTS))
-#: Real outputs in the order evaluate() fills them.
+#: Real outputs in the order evaluate() fills them: the layout of AeroResult.values
+#: (upset_aero.variants: coefficients, forces, moments, breakdown rows).
 OUTPUT_NAMES = COEFFICIENTS + FORCES + MOMENTS + tuple(name for name, _, _ in BREAKDOWN)
+N_REAL_OUTPUTS = len(OUTPUT_NAMES)
+if (COEFFICIENTS_AT, FORCES_AT, MOMENTS_AT, BREAKDOWN_AT, BODY_AT) != (0, 6, 9, 12, N_REAL_OUTPUTS):
+    raise ImportError("aero facade: OUTPUT_NAMES do not follow the layout of AeroResult.values")
+#: AeroState fields read from the input of the same name (mach and spoilers are formed from inputs).
+STATE_INPUTS = tuple(name for name in INPUT_NAMES if name not in SPOILERS and name != "speed_of_sound")
 DEFAULT_VARIANT = "enhanced"  # the ICD default (thesis 3.4; docs/aero_enhanced.md)
 
 
@@ -125,30 +132,22 @@ class Aero(UnitSlave):
             self.fail(f"input 'V_tas' = {self.V_tas} m/s must be > 0")
         if not self.rho > 0.0:
             self.fail(f"input 'rho' = {self.rho} kg/m3 must be > 0")
-        state = AeroState(
-            alpha=self.alpha, beta=self.beta, V_tas=self.V_tas, p=self.p, q=self.q, r=self.r,
-            alpha_dot=self.alpha_dot, beta_dot=self.beta_dot, rho=self.rho,
-            mach=self.V_tas / self.speed_of_sound, altitude=self.altitude, nz=self.nz,
-            elevator=self.elevator, stabilizer=self.stabilizer,
-            aileron_left_inboard=self.aileron_left_inboard, aileron_left_outboard=self.aileron_left_outboard,
-            aileron_right_inboard=self.aileron_right_inboard,
-            aileron_right_outboard=self.aileron_right_outboard,
-            spoilers=(self.spoiler_1, self.spoiler_2, self.spoiler_3, self.spoiler_4, self.spoiler_5,
-                      self.spoiler_6, self.spoiler_7, self.spoiler_8, self.spoiler_9, self.spoiler_10,
-                      self.spoiler_11, self.spoiler_12), rudder=self.rudder, flaps=self.flaps,
-            gear=self.gear)
+        d = self.__dict__
+        fields = {name: d[name] for name in STATE_INPUTS}
+        fields["mach"] = d["V_tas"] / d["speed_of_sound"]
+        fields["spoilers"] = tuple([d[name] for name in SPOILERS])
+        state = AeroState.from_fields(fields)
         try:
             res = model.evaluate(state)
         except ValueError as error:
             self.fail(str(error))
-        values = res.coefficients.tolist()
-        total = sum(values)
+        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer (one list)
+        values = res.values[:N_REAL_OUTPUTS].tolist()
+        total = sum(values[:6])
         # total - total is NaN when a coefficient is NaN or infinite (or the sum overflows: then look)
-        if total - total and not all(map(math.isfinite, values)):
-            self.fail(f"non-finite coefficients {values} for variant '{self.variant}'")
-        # one dict update instead of ~80 setattr calls (hot path)
-        self.__dict__.update(zip(OUTPUT_NAMES, values + res.forces.tolist() + res.moments.tolist()
-                                 + res.breakdown.ravel().tolist(), strict=True))
+        if total - total and not all(map(math.isfinite, values[:6])):
+            self.fail(f"non-finite coefficients {values[:6]} for variant '{self.variant}'")
+        d.update(zip(OUTPUT_NAMES, values))  # noqa: B905 (N_REAL_OUTPUTS names, checked at import)
         self.out_of_database = res.flags
 
     def step(self, current_time: float, step_size: float) -> None:

@@ -25,7 +25,8 @@ applies the nondimensional T2 coefficients to the B-747 with it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from array import array
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +37,17 @@ from upset_common.physics import FOOT
 # Every variant's module is imported here, eagerly: pythonfmu may delete an FMU's extraction
 # folder while its modules stay cached in the interpreter, so nothing may be imported lazily.
 from .state import COEFFICIENTS, AeroState
-from .variants import GROUPS, VARIANTS, make_variant
+from .variants import (
+    BODY_AT,
+    BREAKDOWN_AT,
+    COEFFICIENTS_AT,
+    FORCES_AT,
+    GROUPS,
+    MOMENTS_AT,
+    RESULT_SIZE,
+    VARIANTS,
+    make_variant,
+)
 
 _G = {g: i for i, g in enumerate(GROUPS)}
 
@@ -60,16 +71,24 @@ class AeroModelError(ValueError):
     """A variant or parameter cannot be used; the message names it."""
 
 
-@dataclass
 class AeroResult:
-    """Outputs of one evaluation (see module doc); arrays are reused between calls."""
+    """Outputs of one evaluation (see module doc), reused between calls.
 
-    coefficients: np.ndarray = field(default_factory=lambda: np.zeros(6))   # CL CD CY Cl Cm Cn
-    breakdown: np.ndarray = field(default_factory=lambda: np.zeros((len(GROUPS), 6)))
-    body: np.ndarray = field(default_factory=lambda: np.zeros(6))           # CX CY CZ Cl Cm Cn
-    forces: np.ndarray = field(default_factory=lambda: np.zeros(3))         # [N] body axes
-    moments: np.ndarray = field(default_factory=lambda: np.zeros(3))        # [N.m] body, about CG
-    flags: int = 0
+    ``values`` holds them all as one float64 buffer (layout of :mod:`.variants`:
+    ``COEFFICIENTS_AT`` ...), which the variants write; the arrays are views of it:
+    ``coefficients`` (CL CD CY Cl Cm Cn), ``breakdown`` (:data:`GROUPS` x 6), ``body``
+    (CX CY CZ Cl Cm Cn), ``forces`` [N] body axes, ``moments`` [N.m] body axes about the CG.
+    """
+
+    def __init__(self) -> None:
+        self.values = array("d", bytes(8 * RESULT_SIZE))
+        view = np.frombuffer(self.values, dtype=np.float64)
+        self.coefficients = view[COEFFICIENTS_AT:COEFFICIENTS_AT + 6]
+        self.forces = view[FORCES_AT:FORCES_AT + 3]
+        self.moments = view[MOMENTS_AT:MOMENTS_AT + 3]
+        self.breakdown = view[BREAKDOWN_AT:BREAKDOWN_AT + 6 * len(GROUPS)].reshape(len(GROUPS), 6)
+        self.body = view[BODY_AT:BODY_AT + 6]
+        self.flags = 0
 
     def coefficient(self, name: str) -> float:
         return float(self.coefficients[COEFFICIENTS.index(name)])
@@ -120,9 +139,18 @@ class AeroModel:
     def _forces(self, state: AeroState, res: AeroResult) -> None:
         """Body coefficients, forces [N] and moments [N.m] about the CG (module doc)."""
         ca, sa = math.cos(state.alpha), math.sin(state.alpha)
-        res.body[:] = body = stability_to_body_coefficients(res.coefficients.tolist(), ca, sa)
+        v = res.values
+        c = COEFFICIENTS_AT
+        body = stability_to_body_coefficients((v[c], v[c + 1], v[c + 2], v[c + 3], v[c + 4], v[c + 5]),
+                                              ca, sa)
         cx, cy, cz, cl_b, cm, cn_b = body
+        for i in range(6):
+            v[BODY_AT + i] = body[i]
         g = self.geometry
         qs = 0.5 * state.rho * state.V_tas * state.V_tas * g.area
-        res.forces[:] = (qs * cx, qs * cy, qs * cz)
-        res.moments[:] = (qs * g.span * cl_b, qs * g.chord * cm, qs * g.span * cn_b)
+        v[FORCES_AT] = qs * cx
+        v[FORCES_AT + 1] = qs * cy
+        v[FORCES_AT + 2] = qs * cz
+        v[MOMENTS_AT] = qs * g.span * cl_b
+        v[MOMENTS_AT + 1] = qs * g.chord * cm
+        v[MOMENTS_AT + 2] = qs * g.span * cn_b

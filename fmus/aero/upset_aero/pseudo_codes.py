@@ -1,7 +1,10 @@
 """Thesis Pseudo Codes #1-#3 (section 3.4.1): how the B-747 and NASA T2 data are blended.
 
-Every function takes floats (the run time, :mod:`.variants`) or numpy arrays that broadcast (the
-offline grids, ``upset_aero_build.extension_grids``): the same arithmetic either way.
+Every function takes floats or numpy arrays that broadcast (the offline grids,
+``upset_aero_build.extension_grids``): the same arithmetic either way. The run time
+(:mod:`.variants`, :mod:`.dynamic`) calls their float forms ``*_scalar``, the same operations in
+the same order, C functions of doubles when compiled (``pseudo_codes.pxd``; called at C level from
+the compiled modules that cimport it).
 
 * :func:`blend_weight`: the weight FF (alpha) or fb (sideslip) of the B-747 data, 1 below a
   band, 0 above, linear inside.
@@ -71,18 +74,28 @@ def blend_weight(x, band: tuple[float, float]):
     A float for a float ``x``, an array for an array."""
     lo, hi = band
     if isinstance(x, float | int):
-        if x <= lo:
-            return 1.0
-        if x >= hi:
-            return 0.0
-        return (hi - x) / (hi - lo)
+        return blend_weight_scalar(x, lo, hi)
     if not hi > lo:
         raise ValueError(f"blend band {band}: upper edge must exceed the lower")
     return np.clip((hi - np.asarray(x, dtype=float)) / (hi - lo), 0.0, 1.0)
 
 
+def blend_weight_scalar(x: float, lo: float, hi: float) -> float:
+    """:func:`blend_weight` of a float ``x`` in the band ``(lo, hi)`` [deg]."""
+    if x <= lo:
+        return 1.0
+    if x >= hi:
+        return 0.0
+    return (hi - x) / (hi - lo)
+
+
 def pseudo_code_1(ff, c_b747, c_t2):
     """Pseudo Code #1: ``FF C_B747 + (1 - FF) C_T2`` (C_B747 below the band, C_T2 above)."""
+    return ff * c_b747 + (1.0 - ff) * c_t2
+
+
+def pseudo_code_1_scalar(ff: float, c_b747: float, c_t2: float) -> float:
+    """:func:`pseudo_code_1` of floats."""
     return ff * c_b747 + (1.0 - ff) * c_t2
 
 
@@ -101,6 +114,12 @@ def pseudo_code_2(ff, fb, c_b747, dc_b747, c_t2, dc_t2):
     return ff * (c_b747 + (1.0 - fb) * (dc_t2 - dc_b747)) + (1.0 - ff) * c_t2
 
 
+def pseudo_code_2_scalar(ff: float, fb: float, c_b747: float, dc_b747: float, c_t2: float,
+                         dc_t2: float) -> float:
+    """:func:`pseudo_code_2` of floats."""
+    return ff * (c_b747 + (1.0 - fb) * (dc_t2 - dc_b747)) + (1.0 - ff) * c_t2
+
+
 def pseudo_code_3(slope_b747, slope_t2, c_t2, c_b747, ratio_band: tuple[float, float] = LATERAL_RATIO_BAND):
     """Pseudo Code #3 (``ScaleNASA-T2``): a T2 lateral curve CY, Cl or Cn scaled to the B-747 slope.
 
@@ -112,12 +131,18 @@ def pseudo_code_3(slope_b747, slope_t2, c_t2, c_b747, ratio_band: tuple[float, f
     in alpha with the raw T2 curve.
     """
     if isinstance(slope_t2, float | int):
-        ratio = slope_b747 / slope_t2 if slope_t2 != 0.0 else math.inf
-        lam = blend_weight(abs(ratio), ratio_band)               # 1: scaled T2, 0: B-747 data
-        return c_b747 if lam == 0.0 else lam * c_t2 * ratio + (1.0 - lam) * c_b747
+        return pseudo_code_3_scalar(slope_b747, slope_t2, c_t2, c_b747, ratio_band[0], ratio_band[1])
     slope_t2 = np.asarray(slope_t2, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(slope_t2 != 0.0, slope_b747 / np.where(slope_t2 != 0.0, slope_t2, 1.0), np.inf)
         lam = blend_weight(np.abs(ratio), ratio_band)
         scaled = lam * c_t2 * ratio + (1.0 - lam) * c_b747
     return np.where(lam == 0.0, c_b747, scaled)
+
+
+def pseudo_code_3_scalar(slope_b747: float, slope_t2: float, c_t2: float, c_b747: float, lo: float,
+                         hi: float) -> float:
+    """:func:`pseudo_code_3` of floats, the ratio band ``(lo, hi)``."""
+    ratio = slope_b747 / slope_t2 if slope_t2 != 0.0 else math.inf
+    lam = blend_weight_scalar(abs(ratio), lo, hi)               # 1: scaled T2, 0: B-747 data
+    return c_b747 if lam == 0.0 else lam * c_t2 * ratio + (1.0 - lam) * c_b747

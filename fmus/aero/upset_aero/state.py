@@ -74,6 +74,15 @@ class AeroState:
     flaps: float = 0.0
     gear: float = 0.0
 
+    @classmethod
+    def from_fields(cls, values: dict) -> AeroState:
+        """A state from a dict holding every field by name (the aero facade's hot path): the dict
+        copied into the new state's ``__dict__`` in one update instead of the frozen dataclass
+        ``__init__``'s setattr per field. Nothing is checked here: :meth:`validate` does."""
+        state = cls.__new__(cls)
+        state.__dict__.update(values)
+        return state
+
     def validate(self) -> None:
         """Raise ValueError naming the first field that is NaN/inf or physically impossible."""
         sp = self.spoilers

@@ -1,3 +1,4 @@
+# cython: boundscheck=False, wraparound=False
 """NASA T2 (GTM) aerodynamic model applied to the B-747: variant ``"t2"``.
 
 The build-up is GTM_DesignSim's, as described in ``gtm/INVENTORY.md``
@@ -35,6 +36,7 @@ Angles inside this module are in degrees (the tables' unit); the public
 
 from __future__ import annotations
 
+from array import array
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,7 +73,7 @@ _LAT_SLOTS = (1, 3, 5)
 
 def embed(data: np.ndarray, slots: tuple[int, ...]) -> np.ndarray:
     """Place a 3-output table ([CX CZ Cm] or [CY Cl Cn]) into the 6-vector slots."""
-    out = np.zeros(data.shape[:-1] + (6,))
+    out = np.zeros(data.shape[:data.ndim - 1] + (6,))
     out[..., list(slots)] = data
     return out
 
@@ -168,6 +170,7 @@ _ALPHA_LOW, _ALPHA_HIGH, _BETA, _CONTROL, _FLAPS, _RATE = (
 #: Row order of the term array returned by the T2 models (body axes, [CX CY CZ Cl Cm Cn] each).
 TERM_ROWS = ("basic", "dynamic", "elevator", "stabilizer", "aileron", "spoiler", "rudder", "flaps",
              "gear", "other")
+N_TERMS = len(TERM_ROWS)
 
 
 class _Slab:
@@ -181,7 +184,7 @@ class _Slab:
 
     def add(self, name: str, data: np.ndarray, lead: int) -> None:
         """``data`` has ``lead`` grid axes (interpolated by the slab table) then block axes, then 6."""
-        block_shape = data.shape[lead:-1]
+        block_shape = data.shape[lead:data.ndim - 1]
         self.blocks[name] = data.reshape(data.shape[:lead] + (-1,))
         self.base[name] = self.rows
         self.shape[name] = block_shape
@@ -258,7 +261,9 @@ class T2Model:
         self.pl_what = PreLookup(self.t_w.axes[1])
         self.pl_beta_w = PreLookup(self.t_w.axes[2])
         self._surfaces = T2Surfaces()
-        self.rows = np.zeros((10, 6))
+        #: term rows of the last evaluation (:data:`TERM_ROWS` x [CX CY CZ Cl Cm Cn], row-major)
+        self.flat = array("d", bytes(8 * N_TERMS * 6))
+        self._flap_derivatives = array("d", self.flap_derivatives.reshape(-1).tolist())
         self.flags = 0
         self.last_split: KalvisteSplit | None = None
         self._build_slabs()
@@ -312,11 +317,14 @@ class T2Model:
         self._b = {f"m.{k}": v for k, v in main.base.items()}
         self._b.update({f"x.{k}": off_mirror + v for k, v in mirror.base.items()})
         self._b.update({f"d.{k}": off_dyn + v for k, v in dyn.base.items()})
-        self._values = np.zeros(6 * self._n_rows)  # slab outputs, filled in place
-        self._values6 = self._values.reshape(self._n_rows, 6)
-        self._out_main = self._values[:6 * off_mirror]
-        self._out_mirror = self._values[6 * off_mirror:6 * off_dyn]
-        self._out_dyn = self._values[6 * off_dyn:]
+        # the slab data flat (grid point, output; row-major) for the term sums of _sum_terms
+        self._main_data = _flat_array(self.t_main.data)
+        self._mirror_data = _flat_array(self.t_mirror.data)
+        self._dyn_data = _flat_array(self.t_dyn.data)
+        self._stride_main_alpha = n_b * 6 * main.rows
+        self._stride_mirror_alpha = n_b * 6 * mirror.rows
+        self._keys: list[int] = []
+        self._wts: list[float] = []
         self._stride_elev = len(self.t_ele.axes[3])
         self._stride_beta_w = len(self.t_w.axes[2])
         # ranges for the out-of-database bits
@@ -341,12 +349,24 @@ class T2Model:
         surfaces = map_b747_surfaces(state, self.mapping, self._surfaces)
         return self.evaluate_t2(state.alpha, state.beta, state.V_tas, state.p, state.q, state.r, surfaces)
 
+    def evaluate_flat(self, state) -> int:
+        """:meth:`evaluate` into :attr:`flat` (the hot path: no array made); the OutOfDatabase bits."""
+        surfaces = map_b747_surfaces(state, self.mapping, self._surfaces)
+        return self.build_up(state.alpha, state.beta, state.V_tas, state.p, state.q, state.r, surfaces)
+
     def evaluate_t2(self, alpha: float, beta: float, V: float, p: float, q: float, r: float,
                     s: T2Surfaces) -> tuple[np.ndarray, int]:
-        """Build-up for T2 surface deflections [deg]; alpha, beta [rad], V [m/s], p q r [rad/s].
+        """Build-up for T2 surface deflections [deg]; alpha, beta [rad], V [m/s], p q r [rad/s]:
+        the term rows (a new (10, 6) array) and the OutOfDatabase bits."""
+        flags = self.build_up(alpha, beta, V, p, q, r, s)
+        return np.array(self.flat).reshape(N_TERMS, 6), flags
 
-        Collects (term, slab row, weight) triples for every interpolation,
-        then forms all term rows with one weighted sum of slab rows.
+    def build_up(self, alpha: float, beta: float, V: float, p: float, q: float, r: float,
+                 s: T2Surfaces) -> int:
+        """:meth:`evaluate_t2` into :attr:`flat`; the OutOfDatabase bits.
+
+        Collects (term, slab row, weight) triples for every interpolation, then sums each term row
+        over its slab rows, each interpolated at this alpha/beta (:func:`_sum_terms`).
         """
         a_deg = alpha * DEG_PER_RAD
         b_deg = beta * DEG_PER_RAD
@@ -465,17 +485,16 @@ class T2Model:
         lo, hi = self._dyn_alpha_range
         if dyn_out or pbw.below or pbw.above or a_deg < lo or a_deg > hi:
             flags |= _RATE
-        # slab values at this alpha/beta, then every term as one weighted sum
-        self.t_main(pa, self.pl_beta, out=self._out_main)
-        self.t_mirror(pa, pbm, out=self._out_mirror)
-        self.t_dyn(pu, out=self._out_dyn)
-        weights = np.bincount(np.array(keys), weights=np.array(wts), minlength=10 * n).reshape(10, n)
-        rows = np.dot(weights, self._values6)
-        rows[7] = np.dot(s.flaps, self.flap_derivatives)
-        self._weights = weights
-        self.rows = rows
+        self._keys = keys
+        self._wts = wts
+        self._sum(pa, self.pl_beta, pbm, pu, True)
+        flat = self.flat
+        fd = self._flap_derivatives
+        f0, f1, f2, f3 = s.flaps
+        for j in range(6):
+            flat[42 + j] = f0 * fd[j] + f1 * fd[6 + j] + f2 * fd[12 + j] + f3 * fd[18 + j]
         self.flags = flags
-        return rows, flags
+        return flags
 
     def nondimensional_rates(self, split: KalvisteSplit, V: float) -> tuple[float, float, float, float]:
         """(Omega^, p^, q^, r^) of a split at TAS ``V`` [m/s] with this model's span and chord."""
@@ -512,14 +531,85 @@ class T2Model:
         Shares that call's work: its slab-row weights (they do not depend on beta, except the
         rotary term's, which only the dynamic row reads) and its dynamic slab (the same alpha);
         only the two (alpha, beta) slabs are interpolated again, at beta 0. Bit-identical to the
-        full evaluation (tests/aero/test_aero_fast_path.py).
+        full evaluation (tests/aero/test_aero_fast_path.py). :meth:`zero_sideslip_flat` writes
+        them into a buffer.
         """
+        out = array("d", bytes(8 * N_TERMS * 6))
+        self.zero_sideslip_flat(out)
+        rows = np.array(out).reshape(N_TERMS, 6)
+        rows[1] = np.nan
+        return rows
+
+    def zero_sideslip_flat(self, out: array) -> None:
+        """:meth:`zero_sideslip_rows` into ``out`` (60 floats, row-major; the dynamic row 0 there)."""
         pb, pbm = self.pl_beta, self.pl_beta_mirror
         pb.locate(0.0)
         pbm.locate(-0.0)
-        self.t_main(self.pl_alpha, pb, out=self._out_main)
-        self.t_mirror(self.pl_alpha, pbm, out=self._out_mirror)
-        rows = np.dot(self._weights, self._values6)
-        rows[7] = self.rows[7]
-        rows[1] = np.nan
-        return rows
+        flat = self.flat
+        self._sum(self.pl_alpha, pb, pbm, self.pl_alpha_dyn, False, out)
+        for j in range(42, 48):
+            out[j] = flat[j]
+
+    def _sum(self, pa: PreLookup, pb: PreLookup, pbm: PreLookup, pu: PreLookup, dynamic: bool,
+             out: array | None = None) -> None:
+        """The term rows of the collected triples into ``out`` (default :attr:`flat`): the slabs
+        interpolated at the located alpha and beta (mirrored: -beta) and the dynamic slab's alpha;
+        without the dynamic row (left 0) unless ``dynamic``."""
+        ma = self._stride_main_alpha
+        xa = self._stride_mirror_alpha
+        _sum_terms(self.flat if out is None else out, self._keys, self._wts, self._n_rows, self._n_main,
+                   self._n_main + self._n_mirror, dynamic,
+                   self._main_data, pa.index * ma + pb.index * 6 * self._n_main, ma, 6 * self._n_main,
+                   pa.fraction, pb.fraction,
+                   self._mirror_data, pa.index * xa + pbm.index * 6 * self._n_mirror, xa,
+                   6 * self._n_mirror, pbm.fraction,
+                   self._dyn_data, pu.index * 6 * self._n_dyn, 6 * self._n_dyn, pu.fraction)
+
+
+def _flat_array(data: np.ndarray) -> array:
+    """A table's data as one flat float64 array (grid point, output; row-major)."""
+    return array("d", np.ascontiguousarray(data, dtype=np.float64).reshape(-1).tolist())
+
+
+def _sum_terms(out, keys, wts, n, n_main, end_mirror, dynamic,
+               main, main_cell, main_alpha, main_beta, fa: float, fb: float,
+               mirror, mirror_cell, mirror_alpha, mirror_beta, fbm: float,
+               dyn, dyn_cell, dyn_alpha, fu: float) -> None:
+    """``out[term, :] = sum of weight x slab row`` over the (``term * n + slab row``, weight) pairs
+    in order (term 1, the dynamic row, only if ``dynamic``), each slab row interpolated in its cell:
+    ``main``/``mirror`` bilinearly in (alpha, beta) (corner weights and order of
+    :class:`~.tables.KeptLookup`: (1-a)(1-b), (1-a)b, a(1-b), ab), ``dyn`` linearly in alpha.
+    ``*_cell`` the flat offset of the cell's lower corner, ``*_alpha``/``*_beta`` the strides of
+    one alpha/beta step, ``fa``, ``fb``, ``fbm``, ``fu`` the located fractions. Types (C when
+    compiled, ``t2_build_up.pxd``): ``out``, ``main``, ``mirror``, ``dyn`` float64 buffers
+    (``array("d")``), ``keys`` a list of ints, ``wts`` of floats, the offsets and counts ints."""
+    for i in range(6 * N_TERMS):
+        out[i] = 0.0
+    ga = 1.0 - fa
+    w00, w01, w10, w11 = ga * (1.0 - fb), ga * fb, fa * (1.0 - fb), fa * fb
+    x00, x01, x10, x11 = ga * (1.0 - fbm), ga * fbm, fa * (1.0 - fbm), fa * fbm
+    gu = 1.0 - fu
+    for k in range(len(keys)):
+        key = keys[k]
+        w = wts[k]
+        term = key // n
+        row = key - term * n
+        if term == 1 and not dynamic:
+            continue
+        o = 6 * term
+        if row < n_main:
+            c = main_cell + 6 * row
+            for j in range(6):
+                out[o + j] += w * (w00 * main[c + j] + w01 * main[c + main_beta + j]
+                                   + w10 * main[c + main_alpha + j]
+                                   + w11 * main[c + main_alpha + main_beta + j])
+        elif row < end_mirror:
+            c = mirror_cell + 6 * (row - n_main)
+            for j in range(6):
+                out[o + j] += w * (x00 * mirror[c + j] + x01 * mirror[c + mirror_beta + j]
+                                   + x10 * mirror[c + mirror_alpha + j]
+                                   + x11 * mirror[c + mirror_alpha + mirror_beta + j])
+        else:
+            c = dyn_cell + 6 * (row - end_mirror)
+            for j in range(6):
+                out[o + j] += w * (gu * dyn[c + j] + fu * dyn[c + dyn_alpha + j])

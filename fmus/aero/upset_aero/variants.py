@@ -1,3 +1,4 @@
+# cython: boundscheck=False, wraparound=False
 """The aero unit's five variants (thesis 3.4): how each forms its breakdown rows.
 
 :func:`make_variant` returns, for a variant name of :data:`VARIANTS`, an object whose
@@ -46,28 +47,22 @@ asymmetry Cl(alpha) in the basic term.
 from __future__ import annotations
 
 import math
+from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from upset_common.frames import body_to_stability_coefficients, body_to_stability_matrix
 from upset_common.physics import RAD_PER_DEG
 
+from . import pseudo_codes
 from .b747_build_up import B_REF, CBAR_REF, CG_REF_FRAC, B747Original
 from .b747_build_up import TERM_GROUPS as B747_TERM_GROUPS
 from .database import B747_DATABASE, ENHANCED_DATABASE, T2_DATABASE, AeroDatabase
 from .dynamic import EnhancedDynamic
-from .pseudo_codes import (
-    LATERAL_RATIO_BAND,
-    Bands,
-    blend_weight,
-    pseudo_code_1,
-    pseudo_code_2,
-    pseudo_code_3,
-)
+from .pseudo_codes import LATERAL_RATIO_BAND, Bands
 from .state import AeroState, AeroTerms, OutOfDatabase
-from .t2_build_up import BODY, T2Model, T2Options, T2SurfaceMap
+from .t2_build_up import BODY, N_TERMS, T2Model, T2Options, T2SurfaceMap
 from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table, resample_linear, stack_tables
 
 VARIANTS = ("t2", "original_hold", "original_extrapolate", "enhanced", "roll")
@@ -88,23 +83,60 @@ _B_BASIC, _B_AEROELASTIC, _B_NZ, _B_GROUND_EFFECT = (B747_TERM_GROUPS.index(g) f
                                                      ("basic", "aeroelastic", "nz", "ground_effect"))
 _ZEROS = (0.0,) * 6
 
-#: T2 term rows (t2_build_up.TERM_ROWS) -> GROUPS rows 0..10 and the total (row 11).
-_T2_GROUPING = np.zeros((len(GROUPS), 10))
-_T2_GROUPING[0, 0] = _T2_GROUPING[1, 1] = 1.0                   # basic, dynamic
-_T2_GROUPING[2, 2:9] = 1.0                                      # controls
-_T2_GROUPING[3:10, 2:9] = np.eye(7)                             # elevator .. gear
-_T2_GROUPING[10, 9] = 1.0                                       # other
-_T2_GROUPING[11, :] = 1.0                                       # total (the cg row is filled apart)
+#: Layout of ``AeroResult.values`` (:class:`upset_aero.model.AeroResult`), the order of the aero
+#: unit's Real outputs: coefficients (6), forces (3), moments (3), breakdown (GROUPS x 6, row-major),
+#: then the body-axis coefficients (6).
+COEFFICIENTS_AT = 0
+FORCES_AT = 6
+MOMENTS_AT = 9
+BREAKDOWN_AT = 12
+BODY_AT = BREAKDOWN_AT + 6 * len(GROUPS)
+RESULT_SIZE = BODY_AT + 6
+#: Offsets in ``AeroResult.values`` of the coefficients, the breakdown and its rows (GROUPS order;
+#: C integers when compiled, variants.pxd).
+_COEF = COEFFICIENTS_AT
+_BD = BREAKDOWN_AT
+_BASIC, _DYNAMIC, _CONTROLS, _ELEVATOR = (BREAKDOWN_AT + 6 * GROUPS.index(g) for g in
+                                          ("basic", "dynamic", "controls", "elevator"))
+_FLAPS, _OTHER, _CG = (BREAKDOWN_AT + 6 * GROUPS.index(g) for g in ("flaps", "other", "cg"))
+#: Offsets of the CONTROL_ROWS groups' rows in ``AeroResult.values``.
+_CONTROL_AT = tuple(BREAKDOWN_AT + 6 * GROUPS.index(name) for name, _ in CONTROL_ROWS)
 
 
 def write_rows(res, rows: list[list[float]], total: list[float], flags: int) -> None:
     """Rows in :data:`GROUPS` order, their total and flags (plain floats) into an AeroResult."""
-    flat: list[float] = []
-    for row in rows:
-        flat += row
-    res.breakdown.reshape(-1)[:] = flat     # one flat list converts twice as fast as nested
-    res.coefficients[:] = total
+    _write_rows(res.values, rows, total)
     res.flags = flags
+
+
+def _write_rows(out, rows, total) -> None:
+    """``rows`` (lists of 6 floats, GROUPS order) and ``total`` into ``out`` (AeroResult.values)."""
+    k = _BD
+    for row in rows:
+        for j in range(6):
+            out[k + j] = row[j]
+        k += 6
+    for j in range(6):
+        out[_COEF + j] = total[j]
+
+
+def to_stability_rows(src, s, dst, d, n, ca: float, sa: float) -> None:
+    """``n`` rows of 6 from ``src[s:]`` turned from body to stability axes into ``dst[d:]`` (thesis
+    eqs 3.15-3.20: the operations of ``upset_common.frames.body_to_stability_coefficients``, on
+    float64 buffers, not the same one; ``s``, ``d``, ``n`` ints)."""
+    for _ in range(n):
+        cx = src[s]
+        cz = src[s + 2]
+        cl = src[s + 3]
+        cn = src[s + 5]
+        dst[d] = cx * sa - cz * ca
+        dst[d + 1] = -cx * ca - cz * sa
+        dst[d + 2] = src[s + 1]
+        dst[d + 3] = cl * ca + cn * sa
+        dst[d + 4] = src[s + 4]
+        dst[d + 5] = -cl * sa + cn * ca
+        s += 6
+        d += 6
 
 
 def with_controls_row(rows: list[list[float]]) -> list[list[float]]:
@@ -124,28 +156,47 @@ class T2Variant:
         options = options or T2Options(subtract_fo_zero_rate=bool(subtract_fo_zero_rate), span=span,
                                        chord=chord)
         self.t2 = T2Model(AeroDatabase.load(data_dir, T2_DATABASE), options, mapping)
-        self._grouped = np.zeros((len(GROUPS), 6))
+        self._grouped = array("d", bytes(8 * 6 * 12))   # GROUPS rows 0..10 and the total, body axes
         self._chord_over_span = chord / span
         self._dcg = cg_frac_mac - reference_frac_mac
 
     def evaluate_into(self, state: AeroState, res) -> None:
         """Breakdown, coefficients and flags of ``state`` into ``res``."""
-        rows, flags = self.t2.evaluate(state)
-        to_stability = body_to_stability_matrix(state.alpha).T.copy()   # eqs 3.15-3.20, transposed
-        bd = res.breakdown
-        # groups and total from the T2 term rows in one product, then to stability axes
-        np.dot(np.dot(_T2_GROUPING, rows), to_stability, out=self._grouped)
-        bd[:11] = self._grouped[:11]
-        total = self._grouped[11]
+        flags = self.t2.evaluate_flat(state)
+        _t2_groups(self.t2.flat, self._grouped)
+        ca, sa = math.cos(state.alpha), math.sin(state.alpha)
+        v = res.values
+        g = self._grouped
+        to_stability_rows(g, 0, v, _BD, 11, ca, sa)     # eqs 3.15-3.20
+        to_stability_rows(g, 66, v, _COEF, 1, ca, sa)
         # CG transfer: eq 3.9 CL (x_cg - 0.25) on Cm; side force on Cn (as the D6-30643 build-up)
         dcg = self._dcg
-        cg = bd[11]
-        cg[4] = total[0] * dcg
-        cg[5] = total[2] * dcg * self._chord_over_span
-        res.coefficients[:] = total
-        res.coefficients[4] += cg[4]
-        res.coefficients[5] += cg[5]
+        for i in range(6):
+            v[_CG + i] = 0.0
+        v[_CG + 4] = v[_COEF] * dcg
+        v[_CG + 5] = v[_COEF + 2] * dcg * self._chord_over_span
+        v[_COEF + 4] += v[_CG + 4]
+        v[_COEF + 5] += v[_CG + 5]
         res.flags = int(flags)
+
+
+def _t2_groups(rows, out) -> None:
+    """T2 term rows (t2_build_up.TERM_ROWS, 10 x 6 flat) -> GROUPS rows 0..10 and the total (row 11):
+    basic, dynamic, controls (the sum of rows 2..8), elevator .. gear, other; total: all ten."""
+    for j in range(6):
+        out[j] = rows[j]
+        out[6 + j] = rows[6 + j]
+        acc = rows[12 + j]
+        for t in range(3, 9):
+            acc += rows[6 * t + j]
+        out[12 + j] = acc
+        for t in range(2, 9):
+            out[6 * (t + 1) + j] = rows[6 * t + j]
+        out[60 + j] = rows[54 + j]
+        acc = rows[j]
+        for t in range(1, 10):
+            acc += rows[6 * t + j]
+        out[66 + j] = acc
 
 
 class OriginalB747:
@@ -204,10 +255,20 @@ class EnhancedB747:
         self._static_lookups(db, t2db)
         #: factor on a T2 control term (the "fitted NASA data" of fig 3.11a), by group
         self.control_scale = {"rudder": rudder_fit}
-        #: (T2 term row, b747_build_up.TERM_GROUPS row, T2 scale) of each CONTROL_ROWS group
-        self._control_rows = tuple((row, B747_TERM_GROUPS.index(name), self.control_scale.get(name, 1.0))
-                                   for name, row in CONTROL_ROWS)
+        #: (T2 term row, b747_build_up.TERM_GROUPS row, T2 scale, offset in AeroResult.values) of each
+        #: CONTROL_ROWS group
+        self._control_rows = tuple((row, B747_TERM_GROUPS.index(name), self.control_scale.get(name, 1.0), at)
+                                   for (name, row), at in zip(CONTROL_ROWS, _CONTROL_AT, strict=True))
+        #: B-747 term rows of zeros (where its build-up has no weight)
+        self._zero_terms = [[0.0] * 6 for _ in B747_TERM_GROUPS]
         self._t2_rows_used = (0,) + tuple(row for _, row in CONTROL_ROWS)   # basic and controls
+        #: scratch buffers (10 x 6 flat): T2 term rows in stability axes, at beta 0 in body and
+        #: stability axes
+        self._t2s = array("d", bytes(8 * 60))
+        self._t2_zero_body = array("d", bytes(8 * 60))
+        self._t2_zero = array("d", bytes(8 * 60))
+        #: where the rows are written (AeroResult.values layout; evaluate_into points it at its result)
+        self._own_out = self._out = array("d", bytes(8 * RESULT_SIZE))
         self.dynamic = EnhancedDynamic(self._pl, db, self.t2, self.b747.source_tables, self.roll,
                                        self.options.pitch_fo_hold)
         clb4 = self.b747.source_tables["Clb#4"]
@@ -252,30 +313,41 @@ class EnhancedB747:
         terms = {g: np.array(r) for g, r in zip(ENHANCED_ROWS, rows, strict=True)}
         return AeroTerms(total=np.array(total), terms=terms, flags=flags)
 
+    def build_up(self, state: AeroState) -> tuple[list[list[float]], list[float], int]:
+        """The :data:`ENHANCED_ROWS` rows (stability axes), their total and the flags (lists of floats;
+        the slower path of figures and tests: :meth:`evaluate_into` is the hot one)."""
+        self._out = v = self._own_out
+        flags = self._evaluate_flat(state)
+        rows = [v[_BD + 6 * GROUPS.index(g):_BD + 6 * GROUPS.index(g) + 6].tolist()
+                for g in ENHANCED_ROWS]
+        return rows, v[_COEF:_COEF + 6].tolist(), flags
+
     def evaluate_into(self, state: AeroState, res) -> None:
         """Breakdown (:data:`GROUPS` rows), coefficients and flags of ``state`` into ``res``."""
-        rows, total, flags = self.build_up(state)
-        write_rows(res, with_controls_row(rows), total, flags)
+        self._out = res.values
+        res.flags = self._evaluate_flat(state)
 
-    def build_up(self, state: AeroState) -> tuple[list[list[float]], list[float], int]:
-        """The :data:`ENHANCED_ROWS` rows (stability axes), their total and the flags, in float math."""
+    def _evaluate_flat(self, state: AeroState) -> int:
+        """The breakdown rows (:data:`GROUPS`) and the total into ``self._out`` (the AeroResult
+        layout of this module, stability axes, float math); the flags."""
         state.validate()
         bands = self.options.bands
         a_deg = state.alpha / RAD_PER_DEG
         b_deg = state.beta / RAD_PER_DEG
-        ff = blend_weight(bands.band_alpha(a_deg), bands.alpha)
-        fb = blend_weight(abs(b_deg), bands.beta)
+        lo, hi = bands.alpha
+        ff = pseudo_codes.blend_weight_scalar(bands.band_alpha(a_deg), lo, hi)
+        lo, hi = bands.beta
+        fb = pseudo_codes.blend_weight_scalar(abs(b_deg), lo, hi)
         self.last_weights = (ff, fb)
         ca, sa = math.cos(state.alpha), math.sin(state.alpha)
         if ff == 1.0 and fb == 1.0 and self.b747_regime_shortcut:
             return self._b747_regime(state, a_deg, ca, sa)
-        t2_rows, t2_flags = self.t2.evaluate(state)
-        t2_body = t2_rows.tolist()
-        _, p_hat_osc, q_hat_osc, _ = self.t2.nondimensional_rates(self.t2.last_split, state.V_tas)
-        flags = int(t2_flags)
-        t2 = [None] * len(t2_body)                             # eqs 3.15-3.20, the rows read below
-        for row in self._t2_rows_used:
-            t2[row] = body_to_stability_coefficients(t2_body[row], ca, sa)
+        t2 = self.t2
+        flags = int(t2.evaluate_flat(state))
+        t2_body = t2.flat
+        t2s = self._t2s
+        to_stability_rows(t2_body, 0, t2s, 0, N_TERMS, ca, sa)           # eqs 3.15-3.20
+        _, p_hat_osc, q_hat_osc, _ = t2.nondimensional_rates(t2.last_split, state.V_tas)
         use_b747 = ff > 0.0
         bterm, v = None, None
         if use_b747:
@@ -287,21 +359,35 @@ class EnhancedB747:
         pl.set("flaps", state.flaps / RAD_PER_DEG)
         pl.set("mach", state.mach)
         pl.set("beta", b_deg)
-        basic = self._basic(ff, fb, a_deg, ca, sa, t2[0], bterm, v, state.gear)
-        controls = self._controls(ff, fb, ca, sa, t2, bterm)
+        out = self._out
+        self._basic(out, ff, fb, a_deg, ca, sa, t2s, bterm, v, state.gear)
+        zero = t2s                                               # fb = 1: no T2 sideslip part
+        if use_b747 and fb < 1.0:
+            # the control rows of the T2 call at beta 0 (its surfaces and weights re-used)
+            z_body = self._t2_zero_body
+            t2.zero_sideslip_flat(z_body)
+            zero = self._t2_zero
+            to_stability_rows(z_body, 0, zero, 0, N_TERMS, ca, sa)
+        _controls(out, t2s, zero, bterm if use_b747 else self._zero_terms, self._control_rows, ff, fb)
         k_clp = self._alpha_1d.get()[5]
-        dyn = self.dynamic.term(ff, state, a_deg, ca, sa, v, t2_body[1], p_hat_osc, q_hat_osc, k_clp)
+        dyn = self.dynamic.term(ff, state, a_deg, ca, sa, v, t2_body[6:12], p_hat_osc, q_hat_osc, k_clp)
+        for j in range(6):
+            out[_DYNAMIC + j] = dyn[j]
         if use_b747:
-            other = [pseudo_code_1(ff, a + n + g, 0.0) for a, n, g in
-                     zip(bterm[_B_AEROELASTIC], bterm[_B_NZ], bterm[_B_GROUND_EFFECT], strict=True)]
+            aeroelastic, nz, ground = bterm[_B_AEROELASTIC], bterm[_B_NZ], bterm[_B_GROUND_EFFECT]
+            for j in range(6):
+                out[_OTHER + j] = pseudo_codes.pseudo_code_1_scalar(ff, aeroelastic[j] + nz[j] + ground[j],
+                                                                    0.0)
         else:
-            other = [0.0] * 6
-        rows, total = self._with_cg_term(basic, dyn, controls, other)
-        return rows, total, flags
+            for j in range(6):
+                out[_OTHER + j] = 0.0
+        self._with_cg_term(out)
+        return flags
 
-    def _basic(self, ff: float, fb: float, a_deg: float, ca: float, sa: float, t2_basic: list[float],
-               bterm: list[list[float]] | None, v: dict[str, float] | None, gear: float) -> list[float]:
-        """The basic static row (thesis 3.4.1; module doc): alpha, flaps, Mach and beta located."""
+    def _basic(self, out, ff: float, fb: float, a_deg: float, ca: float, sa: float, t2s,
+               bterm: list[list[float]] | None, v: dict[str, float] | None, gear: float) -> None:
+        """The basic static row (thesis 3.4.1; module doc) into ``out``: alpha, flaps, Mach and beta
+        located; ``t2s`` the T2 term rows in stability axes (row 0: basic)."""
         dn, up = self._switch.get()
         fit_dn, fit_cm = self._fit_flaps.get()
         fit_cl = dn * fit_dn + up * self._fit_up.get()[0]
@@ -310,11 +396,10 @@ class EnhancedB747:
         cl_max = dn * st_dn[1] + up * st_up[1]
         slope_t2_cy, slope_t2_cl, slope_t2_cn, k_clb, k_cnb, _, asym = self._alpha_1d.get()
         b0 = self._t2_beta0.get()                                # T2 basic at beta 0, body axes
-        t2_b0_cd = body_to_stability_coefficients(b0, ca, sa)[1]  # eq 3.16
+        t2_b0_cd = -b0[0] * ca - b0[2] * sa                      # eq 3.16
         b_basic = bterm[_B_BASIC] if bterm is not None else _ZEROS
         d_cd_b747, d_cm_b747 = (v["dCDbeta"], v["dCmsideslip"]) if v is not None else (0.0, 0.0)
-        basic = [0.0] * 6
-        cl0 = pseudo_code_1(ff, b_basic[0], fit_cl)
+        cl0 = pseudo_codes.pseudo_code_1_scalar(ff, b_basic[0], fit_cl)
         x = cl0 / cl_max
         if a_deg < alpha_stall:
             self._pl.set("x_pre", x)
@@ -322,45 +407,32 @@ class EnhancedB747:
         else:
             self._pl.set("x_post", x)
             d_cl_t2 = cl_max * self._clb_post.get()[0]
-        basic[0] = pseudo_code_2(ff, fb, b_basic[0], 0.0, fit_cl + d_cl_t2, d_cl_t2)
-        d_cd_t2 = t2_basic[1] - t2_b0_cd
-        basic[1] = pseudo_code_2(ff, fb, b_basic[1], d_cd_b747, t2_basic[1], d_cd_t2)
-        d_cm_t2 = t2_basic[4] - b0[4]
-        basic[4] = pseudo_code_2(ff, fb, b_basic[4], d_cm_b747, fit_cm + d_cm_t2, d_cm_t2)
-        lat_raw = (t2_basic[2], t2_basic[3], t2_basic[5])        # CY Cl Cn, raw T2
-        lat_t2 = (lat_raw[0], lat_raw[1] * k_clb, lat_raw[2] * k_cnb) if self.roll else lat_raw
+        o = _BASIC
+        out[o] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_basic[0], 0.0, fit_cl + d_cl_t2, d_cl_t2)
+        d_cd_t2 = t2s[1] - t2_b0_cd
+        out[o + 1] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_basic[1], d_cd_b747, t2s[1], d_cd_t2)
+        d_cm_t2 = t2s[4] - b0[4]
+        out[o + 4] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_basic[4], d_cm_b747, fit_cm + d_cm_t2,
+                                                       d_cm_t2)
+        raw_cy, raw_cl, raw_cn = t2s[2], t2s[3], t2s[5]          # CY Cl Cn, raw T2
+        t2_cy, t2_cl, t2_cn = raw_cy, raw_cl, raw_cn
+        if self.roll:
+            t2_cl = raw_cl * k_clb
+            t2_cn = raw_cn * k_cnb
         if v is not None:
-            scaled = self._scaled_lateral(lat_raw, (slope_t2_cy, slope_t2_cl, slope_t2_cn), v, gear, b_basic)
+            cy, cl, cn = self._scaled_lateral(raw_cy, raw_cl, raw_cn, slope_t2_cy, slope_t2_cl, slope_t2_cn,
+                                              v, gear, b_basic)
         else:
-            scaled = (0.0, 0.0, 0.0)
-        basic[2], basic[3], basic[5] = (pseudo_code_1(ff, s, t) for s, t in zip(scaled, lat_t2, strict=True))
+            cy, cl, cn = 0.0, 0.0, 0.0
+        out[o + 2] = pseudo_codes.pseudo_code_1_scalar(ff, cy, t2_cy)
+        out[o + 3] = pseudo_codes.pseudo_code_1_scalar(ff, cl, t2_cl)
+        out[o + 5] = pseudo_codes.pseudo_code_1_scalar(ff, cn, t2_cn)
         if self.roll and self.aero_asym:
-            basic[3] += self.aero_asym * asym
-        return basic
+            out[o + 3] += self.aero_asym * asym
 
-    def _controls(self, ff: float, fb: float, ca: float, sa: float, t2: list,
-                  bterm: list[list[float]] | None) -> list[list[float]]:
-        """The control rows of :data:`CONTROL_ROWS` (thesis 3.4.2; module doc)."""
-        t2_zero = None
-        if bterm is not None and fb < 1.0:
-            # the control rows of the T2 call at beta 0 (its surfaces and weights re-used)
-            rows0 = self.t2.zero_sideslip_rows().tolist()
-            t2_zero = [None] * len(rows0)
-            for row, _, _ in self._control_rows:
-                t2_zero[row] = body_to_stability_coefficients(rows0[row], ca, sa)
-        controls = []
-        for row, b_row, scale in self._control_rows:
-            t2_row = t2[row]
-            b747 = bterm[b_row] if bterm is not None else _ZEROS
-            zero = t2_zero[row] if t2_zero is not None else t2_row   # fb = 1: no T2 sideslip part
-            controls.append([pseudo_code_2(ff, fb, b, 0.0, scale * x, scale * (x - z))
-                             for x, b, z in zip(t2_row, b747, zero, strict=True)])
-        return controls
-
-    def _b747_regime(self, state: AeroState, a_deg: float, ca: float,
-                     sa: float) -> tuple[list[list[float]], list[float], int]:
-        """:meth:`build_up` where the B-747 data carry all the weight (FF = fb = 1: alpha below the
-        band, |beta| below 5 deg).
+    def _b747_regime(self, state: AeroState, a_deg: float, ca: float, sa: float) -> int:
+        """:meth:`_evaluate_flat` where the B-747 data carry all the weight (FF = fb = 1: alpha below
+        the band, |beta| below 5 deg).
 
         Every T2 term but the basic lateral curves of Pseudo Code #3 has weight zero here, so only
         those are looked up; the rows equal the general path's, whose T2 parts are multiplied by
@@ -376,45 +448,48 @@ class EnhancedB747:
         self._pl.set("alpha", a_deg)
         slope_t2_cy, slope_t2_cl, slope_t2_cn, _, _, _, asym = self._alpha_1d.get()
         b_basic = bterm[_B_BASIC]
-        t2_stability = body_to_stability_coefficients(t2_b, ca, sa)          # eqs 3.15-3.20
-        lat_raw = (t2_stability[2], t2_stability[3], t2_stability[5])
-        basic = list(b_basic)                        # CL, CD, Cm: the B-747 data (no T2 sideslip part)
-        basic[2], basic[3], basic[5] = self._scaled_lateral(lat_raw, (slope_t2_cy, slope_t2_cl, slope_t2_cn),
-                                                            v, state.gear, b_basic)
+        t2s = self._t2s
+        body = self._t2_zero_body                                # scratch: the row as a buffer
+        for j in range(6):
+            body[j] = t2_b[j]
+        to_stability_rows(body, 0, t2s, 0, 1, ca, sa)             # eqs 3.15-3.20
+        out = self._out
+        o = _BASIC
+        for j in range(6):                       # CL, CD, Cm: the B-747 data (no T2 sideslip part)
+            out[o + j] = b_basic[j]
+        out[o + 2], out[o + 3], out[o + 5] = self._scaled_lateral(t2s[2], t2s[3], t2s[5], slope_t2_cy,
+                                                                  slope_t2_cl, slope_t2_cn, v, state.gear,
+                                                                  b_basic)
         if self.roll and self.aero_asym:
-            basic[3] += self.aero_asym * asym
-        controls = [list(bterm[b_row]) for _, b_row, _ in self._control_rows]
+            out[o + 3] += self.aero_asym * asym
+        for _, b_row, _, o in self._control_rows:
+            b747 = bterm[b_row]
+            for j in range(6):
+                out[o + j] = b747[j]
         dyn = self.dynamic.b747_term(v, state, ca, sa)
         if self.dynamic.rate_beyond_shapes():
             flags |= _RATE
-        other = [a + n + g for a, n, g in zip(bterm[_B_AEROELASTIC], bterm[_B_NZ], bterm[_B_GROUND_EFFECT],
-                                              strict=True)]
-        rows, total = self._with_cg_term(basic, dyn, controls, other)
-        return rows, total, flags
+        aeroelastic, nz, ground = bterm[_B_AEROELASTIC], bterm[_B_NZ], bterm[_B_GROUND_EFFECT]
+        for j in range(6):
+            out[_DYNAMIC + j] = dyn[j]
+            out[_OTHER + j] = aeroelastic[j] + nz[j] + ground[j]
+        self._with_cg_term(out)
+        return flags
 
-    def _scaled_lateral(self, lat_raw: tuple[float, float, float], slope_t2: tuple[float, float, float],
-                        v: dict[str, float], gear: float, b_basic: list[float]) -> list[float]:
-        """Pseudo Code #3 for CY, Cl, Cn (stability axes) with this state's B-747 slopes."""
-        slope_b = self._b747_beta_slopes(v, gear)
-        band = self.options.lateral_ratio_band
-        return [pseudo_code_3(slope_b[i], slope_t2[i], lat_raw[i], b_basic[key], band)
-                for i, key in enumerate((2, 3, 5))]
+    def _scaled_lateral(self, raw_cy: float, raw_cl: float, raw_cn: float, slope_cy: float, slope_cl: float,
+                        slope_cn: float, v: dict[str, float], gear: float,
+                        b_basic: list[float]) -> tuple[float, float, float]:
+        """Pseudo Code #3 for CY, Cl, Cn (stability axes; ``raw_*`` the T2 values, ``slope_*`` the T2
+        slopes) with this state's B-747 slopes."""
+        b_cy, b_cl, b_cn = self._b747_beta_slopes(v, gear)
+        lo, hi = self.options.lateral_ratio_band
+        return (pseudo_codes.pseudo_code_3_scalar(b_cy, slope_cy, raw_cy, b_basic[2], lo, hi),
+                pseudo_codes.pseudo_code_3_scalar(b_cl, slope_cl, raw_cl, b_basic[3], lo, hi),
+                pseudo_codes.pseudo_code_3_scalar(b_cn, slope_cn, raw_cn, b_basic[5], lo, hi))
 
-    def _with_cg_term(self, basic: list[float], dyn: list[float], controls: list[list[float]],
-                      other: list[float]) -> tuple[list[list[float]], list[float]]:
-        """The :data:`ENHANCED_ROWS` rows and their total, with the eq 3.9 CG term (module doc)."""
-        flaps = [0.0] * 6
-        cg = [0.0] * 6
-        elevator, stabilizer, aileron, spoiler, rudder, gear = controls
-        rows = [basic, dyn, elevator, stabilizer, aileron, spoiler, rudder, flaps, gear, other, cg]
-        total = [sum(col) for col in zip(*rows, strict=True)]
-        dcg = self.cg_frac_mac - CG_REF_FRAC
-        if dcg != 0.0:
-            cg[4] = total[0] * dcg
-            cg[5] = total[2] * dcg * CBAR_REF / B_REF
-            total[4] += cg[4]
-            total[5] += cg[5]
-        return rows, total
+    def _with_cg_term(self, out) -> None:
+        """The flaps (0), controls and cg rows and the total with the eq 3.9 CG term, in ``out``."""
+        _sum_rows(out, self.cg_frac_mac - CG_REF_FRAC, CBAR_REF, B_REF)
 
     @staticmethod
     def _b747_beta_slopes(v: dict[str, float], gear: float) -> tuple[float, float, float]:
@@ -426,6 +501,43 @@ class EnhancedB747:
         cl = ((dn * v["Clb#1"] + up * v["Clb#3"]) * v["Clb#5"] - 0.0003 * gear) * (1.0 + v["Fbeta"] * kb)
         cn = v["Cnb_alpha"] * v["Cnb_aeroelastic"] * (1.0 + kb * v["Fnbeta"])
         return cy, cl, cn
+
+
+def _controls(out, t2s, zero, bterm, control_rows, ff: float, fb: float) -> None:
+    """The control rows of :data:`CONTROL_ROWS` (thesis 3.4.2; module doc), Pseudo Code #2 with the
+    B-747 sideslip effect zero, into ``out``: ``t2s`` and ``zero`` the T2 term rows in stability
+    axes at (alpha, beta) and at beta 0, ``bterm`` the B-747 term rows, ``control_rows`` the
+    groups' (T2 row, B-747 row, T2 scale, offset in ``out``)."""
+    for row, b_row, scale, o in control_rows:
+        b747 = bterm[b_row]
+        t = 6 * row
+        for j in range(6):
+            x = t2s[t + j]
+            out[o + j] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b747[j], 0.0, scale * x,
+                                                           scale * (x - zero[t + j]))
+
+
+def _sum_rows(out, dcg: float, chord: float, span: float) -> None:
+    """In ``out`` (AeroResult.values): the flaps row (0), the controls row (the sum of the seven
+    control groups), the total (the rows summed in :data:`ENHANCED_ROWS` order) and the cg row with
+    the eq 3.9 CG term CL (x_cg - 0.25) on Cm and CY (x_cg - 0.25) c/b on Cn (``dcg`` = x_cg - 0.25,
+    ``chord``, ``span`` [m])."""
+    for j in range(6):
+        out[_FLAPS + j] = 0.0
+        out[_CG + j] = 0.0
+        e = _ELEVATOR + j
+        # controls: elevator + stabilizer + aileron + spoiler + rudder + flaps + gear (GROUPS 3..9)
+        out[_CONTROLS + j] = (out[e] + out[e + 6] + out[e + 12] + out[e + 18] + out[e + 24] + out[e + 30]
+                              + out[e + 36])
+        # total: basic, dynamic, the seven control groups, other, cg
+        out[_COEF + j] = (out[_BASIC + j] + out[_DYNAMIC + j] + out[e] + out[e + 6] + out[e + 12]
+                                    + out[e + 18] + out[e + 24] + out[e + 30] + out[e + 36] + out[_OTHER + j]
+                                    + 0.0)
+    if dcg != 0.0:
+        out[_CG + 4] = out[_COEF] * dcg
+        out[_CG + 5] = out[_COEF + 2] * dcg * chord / span
+        out[_COEF + 4] += out[_CG + 4]
+        out[_COEF + 5] += out[_CG + 5]
 
 
 def make_variant(variant: str, data_dir: Path, *, cg_frac_mac: float = CG_REF_FRAC, aero_asym: int = 0,
