@@ -17,6 +17,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 from upset_common.frames import body_to_stability_coefficients, body_to_stability_rates
@@ -128,7 +129,8 @@ class EnhancedDynamic:
         return any(pl.below or pl.above for pl in self._shape_rate_pls)
 
     def term(self, ff: float, st: AeroState, a_deg: float, ca: float, sa: float, v: dict[str, float] | None,
-             t2_dynamic_body: list[float], p_hat_osc: float, q_hat_osc: float, k_clp: float) -> list[float]:
+             t2_dynamic_body: Sequence[float], p_hat_osc: float, q_hat_osc: float,
+             k_clp: float) -> list[float]:
         """``FF D_B747 + (1 - FF) D_T2`` (Pseudo Code #1); ``v`` the B-747 table values of this state
         (None where the B-747 build-up was skipped: FF = 0), ``t2_dynamic_body`` the T2 Hybrid
         Kalviste row in body axes, ``k_clp`` the roll variant's Cl_p multiplier."""
@@ -144,7 +146,7 @@ class EnhancedDynamic:
         t = self.b747_q
         return self._clq_cg * t["dCLqdot#1"].get()[0], t["Cmq"].get()[0]
 
-    def t2_term(self, t2_dynamic_body: list[float], a_deg: float, ca: float, sa: float, clq_b: float,
+    def t2_term(self, t2_dynamic_body: Sequence[float], a_deg: float, ca: float, sa: float, clq_b: float,
                 cmq_b: float, p_hat_osc: float, q_hat_osc: float, k_clp: float) -> list[float]:
         """D_T2: the T2 Kalviste term with its pitch forced-oscillation part scaled by the B-747
         CL_q, Cm_q over T2's at 25 deg (fig 3.13), and the roll variant's Cl_p multiplier."""
