@@ -5,14 +5,19 @@ inputs from four flown scenarios (deep stall to alpha 59 deg, rudder hardover to
 roll, pilot-induced stall) plus random states to alpha 90 deg and beta 30 deg, and every output of
 each variant there as the core computed them before it was reorganised by physical job.
 
-The T2 build-up and the t2 variant keep their order of operations: bit-identical. The other
-variants agree to the last digits, ``REORDERED_RTOL`` of each output's largest value, because two
-sums changed order: the B-747 tables stacked on the same variables (and the enhanced tables) are
-interpolated by ``upset_aero.tables.KeptLookup``, which sums each output over its cell's corners left
-to right, where the recording used numpy's dot product (its summation order, and whether it fuses
-multiply-adds, is the BLAS kernel's); and the enhanced and roll variants evaluate Pseudo Code #2 in
-one form for every coefficient (``upset_aero.pseudo_codes.pseudo_code_2``) where the old run time
-wrote it out in three orders.
+Every variant agrees with the recording to the last digits, ``REORDERED_RTOL`` of each output's
+largest value (the flags exactly), because sums changed order: the B-747 tables stacked on the same
+variables (and the enhanced tables) are interpolated by ``upset_aero.tables.KeptLookup``, which sums
+each output over its cell's corners left to right, and the T2 build-up sums each term row over its
+slab rows, each interpolated over its cell's corners, in a plain loop
+(``upset_aero.t2_build_up._sum_terms``), where the recording used numpy's dot product and bincount
+(their summation order, and whether they fuse multiply-adds, is the BLAS kernel's); the enhanced and
+roll variants evaluate Pseudo Code #2 in one form for every coefficient
+(``upset_aero.pseudo_codes.pseudo_code_2``) where the old run time wrote it out in three orders.
+The tolerance of a breakdown row is relative to its largest value over all six coefficients: a
+group's coefficient sums terms of that size (the T2 flap segments' rolling and yawing moments cancel
+to rounding noise of their own size). Compiled and pure-Python cores run the same operations in the
+same order: bit-identical.
 """
 
 from __future__ import annotations
@@ -36,9 +41,10 @@ DATA_DIR = default_data_dir()
 have_data = ((DATA_DIR / "b747" / "raw").is_dir()
              and (DATA_DIR / "gtm" / "T2_polynomial_aerodatabase.mat").is_file())
 pytestmark = pytest.mark.skipif(not have_data, reason=f"B-747 or T2 source data not found under {DATA_DIR}")
-#: Cases whose order of operations is kept (module doc): outputs bit-identical.
-EXACT_CASES = ("t2",)
-#: Largest difference of any other case's output, relative to that output's largest magnitude
+#: Cases whose order of operations is the recording's (module doc): outputs bit-identical. None:
+#: every case sums in another order than the BLAS kernel the recording used.
+EXACT_CASES: tuple[str, ...] = ()
+#: Largest difference of a case's output, relative to that output's largest magnitude
 #: (module doc: sums in another order, a few units in the last place).
 REORDERED_RTOL = 1e-14
 #: Environment variable naming a folder with a compiled copy of upset_aero and upset_aero_common
@@ -68,7 +74,10 @@ def assert_same_outputs(case: str, got: dict[str, np.ndarray], recorded: dict[st
         if case in EXACT_CASES or key == "flags":
             np.testing.assert_array_equal(got[key], want, err_msg=f"{case} {key}")
         else:
-            bound = REORDERED_RTOL * np.abs(want).max(axis=0)
+            scale = np.abs(want).max(axis=0)
+            if key == "breakdown":   # a group's terms are of the size of its largest coefficient
+                scale = np.broadcast_to(scale.max(axis=-1, keepdims=True), scale.shape)
+            bound = REORDERED_RTOL * scale
             diff = np.abs(got[key] - want)
             with np.errstate(divide="ignore", invalid="ignore"):
                 worst = float(np.where(bound > 0.0, diff / bound, np.where(diff > 0.0, np.inf, 0.0)).max())
