@@ -1,3 +1,4 @@
+# cython: boundscheck=False, wraparound=False
 """Baseline ("original") Boeing 747-100 aerodynamic model: thesis eqs 3.7-3.12.
 
 The build-up is that of Boeing D6-30643 (Hanke & Nordwall, NASA CR-114494) as
@@ -27,8 +28,7 @@ the data raise :class:`~.state.OutOfDatabase` bits.
 from __future__ import annotations
 
 import math
-import operator
-from bisect import bisect_right
+from array import array
 from pathlib import Path
 
 import numpy as np
@@ -44,8 +44,8 @@ from upset_common.physics import (
 )
 
 from .database import load_b747_tables
-from .state import COEFFICIENTS, AeroState, AeroTerms, OutOfDatabase
-from .tables import Axis, OutOfRange, PreLookup, Table
+from .state import AeroState, AeroTerms, OutOfDatabase
+from .tables import Axis, OutOfRange, SlotValues, Table, TablePlan
 
 # ---------------------------------------------------------------- constants (SI unless named)
 FT = FOOT                        #: m per ft
@@ -99,16 +99,49 @@ GROUP_SHARE = 0.33
 ENVELOPE_VARIABLES = ("alpha_wing_deg", "beta_deg")
 #: Variables known only after the lift build-up (second evaluation phase).
 LATE_VARIABLES = ("CL_star",)
-#: Tables looked up per side with a state-dependent variable (not pre-located).
-PER_SIDE_TABLES = ("KdAI", "dCloutboardailerons#0", "dCloutboardailerons#1")
-
 TERM_GROUPS: tuple[str, ...] = (
     "basic", "aeroelastic", "cg", "dynamic", "nz", "stabilizer", "elevator", "aileron",
     "spoiler", "rudder", "gear", "ground_effect",
 )
 
-_C = {name: i for i, name in enumerate(COEFFICIENTS)}
-_SPOILER_VARIABLES = tuple(f"spoiler_{i + 1}_deg" for i in range(12))
+
+# Typed copies of the constants the evaluation reads (C doubles when compiled, b747_build_up.pxd).
+_DEG = RAD_PER_DEG
+_FT = FT
+_KNOT = KNOT
+_RHO_SL = RHO_SL
+_CBAR = CBAR_REF
+_SPAN = B_REF
+_CG_REF = CG_REF_FRAC
+_GEAR_BELOW_CG_FT = GEAR_BELOW_CG_FT
+_RUDDER_FULL_DEG = RUDDER_FULL_DEG
+_GROUP_SHARE = GROUP_SHARE
+_SPOILER_CD_FULL = FLIGHT_SPOILER_CD_FULL
+_ALPHA_MIN, _ALPHA_MAX = ALPHA_WING_RANGE_DEG
+_BETA_MAX = BETA_MAX_DEG
+_MACH_MAX = MACH_MAX
+_H_MIN, _H_MAX = DENSITY_ALTITUDE_RANGE_FT
+_FLAPS_MIN, _FLAPS_MAX = LIMITS_DEG["flaps"]
+_ELEVATOR_MIN, _ELEVATOR_MAX = LIMITS_DEG["elevator"]
+_STABILIZER_MIN, _STABILIZER_MAX = LIMITS_DEG["stabilizer"]
+_RUDDER_MIN, _RUDDER_MAX = LIMITS_DEG["rudder"]
+_INBOARD_MIN, _INBOARD_MAX = LIMITS_DEG["aileron_inboard"]
+_OUTBOARD_MIN, _OUTBOARD_MAX = LIMITS_DEG["aileron_outboard"]
+_SPOILER_MAX = array("d", SPOILER_MAX_DEG)     #: per panel (0-based) [deg]
+_CN_DA_FLAPS = array("d", CN_DA_FLAPS_DEG)
+_CN_DA = array("d", CN_DA_PER_RAD)
+
+#: Row offsets of the TERM_GROUPS rows in the term buffer (6 coefficients a row, COEFFICIENTS order).
+(_BASIC, _AEROELASTIC, _CG, _DYNAMIC, _NZ, _STABILIZER, _ELEVATOR, _AILERON, _SPOILER, _RUDDER, _GEAR,
+ _GROUND_EFFECT) = range(0, 6 * len(TERM_GROUPS), 6)
+_N_TERMS = 6 * len(TERM_GROUPS)
+#: Plan phases: everything known from the state, then the tables on CL* (the lift build-up's result).
+EARLY, LATE = 0, 1
+
+_ALPHA_LOW, _ALPHA_HIGH, _BETA, _MACH, _ALTITUDE, _FLAPS, _CONTROL = (
+    int(OutOfDatabase.ALPHA_LOW), int(OutOfDatabase.ALPHA_HIGH), int(OutOfDatabase.BETA),
+    int(OutOfDatabase.MACH), int(OutOfDatabase.ALTITUDE), int(OutOfDatabase.FLAPS),
+    int(OutOfDatabase.CONTROL))
 
 
 def density_altitude_ft(rho: float) -> float:
@@ -121,99 +154,18 @@ def density_altitude_ft(rho: float) -> float:
     return h / FT
 
 
-def _interp(x: float, xs: tuple[float, ...], ys: tuple[float, ...]) -> float:
+def _interp(x: float, xs: array, ys: array) -> float:
     """Piecewise-linear interpolation held at the ends (``np.interp`` in float math)."""
-    if x <= xs[0]:
-        return float(ys[0])
     n = len(xs) - 1
+    if x <= xs[0]:
+        return ys[0]
     if x >= xs[n]:
-        return float(ys[n])
-    j = bisect_right(xs, x) - 1
+        return ys[n]
+    j = 0
+    while xs[j + 1] <= x:     # bisect_right - 1 on the breakpoints
+        j += 1
     slope = (ys[j + 1] - ys[j]) / (xs[j + 1] - xs[j])
     return slope * (x - xs[j]) + ys[j]
-
-
-#: Spoiler panels as (0-based index, side sign, single-panel curve?), graphs 5.0-17 and 6.0-11/12.
-_PANEL_SIDES = tuple((n - 1, -1.0 if n in LEFT_PANELS else 1.0, n in SINGLE_PANELS)
-                     for n in LEFT_PANELS + RIGHT_PANELS)
-_CNSP_KEYS = tuple(f"dCnsp[{n - 1}]" for n in LEFT_PANELS + RIGHT_PANELS)
-_CLSP_KEYS = tuple(f"dCLspoilers#{i}" for i in range(12))
-_FLIGHT_PANELS = tuple((i - 1, SPOILER_MAX_DEG[i - 1]) for i in LEFT_PANELS + RIGHT_PANELS)
-#: Deflection limits of the CONTROL flag, in the order B747Original._flags reads the surfaces.
-_CONTROL_LIMITS = tuple(LIMITS_DEG[n] for n in ("elevator", "stabilizer", "rudder", "aileron_inboard",
-                                               "aileron_inboard", "aileron_outboard", "aileron_outboard"))
-_ALPHA_LOW, _ALPHA_HIGH, _BETA, _MACH, _ALTITUDE, _FLAPS, _CONTROL = (
-    int(OutOfDatabase.ALPHA_LOW), int(OutOfDatabase.ALPHA_HIGH), int(OutOfDatabase.BETA),
-    int(OutOfDatabase.MACH), int(OutOfDatabase.ALTITUDE), int(OutOfDatabase.FLAPS),
-    int(OutOfDatabase.CONTROL))
-_mul = operator.mul
-
-
-def _fraction(pl: PreLookup, extrapolate: bool) -> float:
-    """The located fraction after the axis policy (as :meth:`Table._fraction`, flags not kept)."""
-    f = pl.fraction
-    if (pl.below or pl.above) and not extrapolate:
-        f = 0.0 if f < 0.0 else 1.0
-    return f
-
-
-def _group_function(table: Table, pls: list[PreLookup], keys: list[str], vals: dict[str, float]):
-    """A function that writes the group's outputs into ``vals`` if its located values changed
-    (:meth:`Table.kept_lookup`: the same arithmetic as ``table(*pls)``, bit-identical)."""
-    lookup = table.kept_lookup(pls)
-    names = tuple(keys)
-    last: list = [None]
-
-    def run() -> None:
-        out = lookup()
-        if out is not last[0]:
-            vals.update(zip(names, out, strict=True))
-            last[0] = out
-    return run
-
-
-class _SideLookup:
-    """A per-side single-output table with its own pre-lookups, kept for unchanged inputs.
-
-    Same arithmetic as :meth:`Table.value` (1-D and 3-D weights of :meth:`Table._cell_weights`).
-    """
-
-    __slots__ = ("table", "pls", "last", "value", "_scalar", "_ext", "_strides")
-
-    def __init__(self, table: Table) -> None:
-        self.table = table
-        self.pls = [PreLookup(a) for a in table.axes]
-        self.last: tuple[float, ...] | None = None
-        self.value = 0.0
-        self._scalar = table._scalar_corners
-        self._ext = table._extrapolate
-        self._strides = table._strides
-
-    def value1(self, x: float) -> float:
-        if (x,) != self.last:
-            p0, = self.pls
-            p0.locate(x)
-            a = _fraction(p0, self._ext[0])
-            self.value = sum(map(_mul, (1.0 - a, a), self._scalar[p0.index]))
-            self.last = (x,)
-        return self.value
-
-    def value3(self, x0: float, x1: float, x2: float) -> float:
-        values = (x0, x1, x2)
-        if values != self.last:
-            p0, p1, p2 = self.pls
-            p0.locate(x0)
-            p1.locate(x1)
-            p2.locate(x2)
-            ext = self._ext
-            a, b, c = _fraction(p0, ext[0]), _fraction(p1, ext[1]), _fraction(p2, ext[2])
-            st = self._strides
-            ga, gb, gc = 1.0 - a, 1.0 - b, 1.0 - c
-            gg, gf, fg, ff = ga * gb, ga * b, a * gb, a * b
-            w = (gg * gc, gg * c, gf * gc, gf * c, fg * gc, fg * c, ff * gc, ff * c)
-            self.value = sum(map(_mul, w, self._scalar[p0.index * st[0] + p1.index * st[1] + p2.index]))
-            self.last = values
-        return self.value
 
 
 class B747Original:
@@ -224,6 +176,11 @@ class B747Original:
     fraction of the MAC (eq. 3.9 term CL (x_cg - 0.25)); it can be changed later.
     ``alpha_offset_deg`` is alpha_wing - alpha_FRL for the table index (2 deg, see module
     doc); ``rudder_drag_scale`` multiplies the doubtful graph 3.0-19 rudder drag.
+
+    The tables are one :class:`~.tables.TablePlan`: each table key has a fixed slot of its value
+    buffer (:data:`TABLE_KEYS`, constants ``S_<key>``), each axis variable a slot of its variable
+    buffer (:data:`VARIABLES`, ``V_<variable>``); :attr:`values` and :attr:`variables` are
+    read-only name views of the two buffers (figures, tests).
     """
 
     def __init__(self, database_path: Path, policy: OutOfRange = OutOfRange.HOLD, *,
@@ -236,15 +193,16 @@ class B747Original:
         self.cg_frac_mac = float(cg_frac_mac)
         self.alpha_offset_deg = float(alpha_offset_deg)
         tables, self.metadata = load_b747_tables(database_path)
+        missing = [k for k in _REQUIRED_TABLES if k not in tables]
+        if missing:
+            raise ValueError(f"B-747 database ({self.metadata.get('database')}) lacks tables {missing}")
         #: the digitised tables as loaded (key -> table with its variables and breakpoints)
         self.source_tables = tables
         self.graphs = {k: t.graph for k, t in tables.items()}
-        self._axes: dict[tuple[str, tuple[float, ...]], tuple[Axis, PreLookup]] = {}
-        self._groups: list[tuple[Table, list[PreLookup], list[str], str]] = []
-        self._single: dict[str, Table] = {}
-        self.values: dict[str, float] = {}        #: last evaluation: table key -> value
+        self._groups: list[tuple[Table, list[str], list[str], int]] = []
         self._build(tables)
-        self.variables: dict[str, float] = {}     #: last evaluation: axis variable -> value
+        self._terms = array("d", bytes(8 * _N_TERMS))    # TERM_GROUPS rows, 6 coefficients each
+        self._spoilers_deg = array("d", bytes(8 * 12))
 
     # ------------------------------------------------------------------ setup
 
@@ -252,43 +210,48 @@ class B747Original:
         """Per-panel spoiler tables read their own panel's deflection."""
         if var != "spoiler_deg":
             return var
-        index = int(key.split("#")[1]) if key.startswith("dCLspoilers#") else int(key[key.index("[") + 1:-1])
+        index = int(key.split("#")[1]) if key.startswith("dCLspoilers#") else int(key[key.index("[") + 1:
+                                                                                      len(key) - 1])
         return f"spoiler_{index + 1}_deg"
-
-    def _axis(self, var: str, bp: np.ndarray) -> tuple[Axis, PreLookup]:
-        k = (var, tuple(float(v) for v in bp))
-        if k not in self._axes:
-            axis = Axis(var, bp)
-            self._axes[k] = (axis, PreLookup(axis))
-        return self._axes[k]
 
     def _policy_of(self, var: str) -> OutOfRange:
         return self.policy if var in ENVELOPE_VARIABLES else OutOfRange.HOLD
 
     def _build(self, tables) -> None:
-        """Stack the tables on the same variables into one table per variable set.
+        """Stack the tables on the same variables into one table per variable set, into one plan.
 
         Tables on the same variables are resampled onto the union of their breakpoints. This is
         exact: a multilinear interpolant restricted to a refined grid is reproduced by multilinear
         interpolation on that grid, and points outside a table's own range are filled with its own
         out-of-range rule (hold, or the linear continuation of its edge cell, which the union
-        table's edge cell then continues). One pre-lookup per variable then serves every table.
+        table's edge cell then continues). One located axis per variable and breakpoint vector
+        then serves every table.
         """
         by_variables: dict[tuple[str, ...], list[tuple[str, Table, list[int]]]] = {}
+        single: dict[str, Table] = {}
         for key, t in tables.items():
             own_axes = [Axis(v, bp) for v, bp in zip(t.variables, t.breakpoints, strict=True)]
             pol = [self._policy_of(v) for v in t.variables]
             own = Table(key, own_axes, t.data[..., None], pol, (key,))
             if key in PER_SIDE_TABLES:
-                self._single[key] = own
+                single[key] = own
                 continue
             variables = [self._variable_of(key, v) for v in t.variables]
+            unknown = [v for v in variables if v not in VARIABLES]
+            if unknown:
+                raise ValueError(f"B-747 database ({self.metadata.get('database')}): table '{key}' reads "
+                                 f"unknown variables {unknown}")
             order = sorted(range(len(variables)), key=lambda k: variables[k])
             by_variables.setdefault(tuple(variables[k] for k in order), []).append((key, own, order))
+        slot_of = {k: i for i, k in enumerate(TABLE_KEYS + SIDE_KEYS)}
+        extra = [k for members in by_variables.values() for k, _, _ in members if k not in slot_of]
+        slot_of.update({k: len(slot_of) + i for i, k in enumerate(extra)})   # stored, not read here
+        plan = TablePlan(VARIABLES, len(slot_of))
+        var_of = {v: i for i, v in enumerate(VARIABLES)}
         for variables, members in by_variables.items():
             union = [np.unique(np.concatenate([own.axes[order[d]].breakpoints for _, own, order in members]))
                      for d in range(len(variables))]
-            pairs = [self._axis(v, bp) for v, bp in zip(variables, union, strict=True)]
+            axes = [Axis(v, bp) for v, bp in zip(variables, union, strict=True)]
             mesh = np.meshgrid(*union, indexing="ij")
             stacked = []
             for _, own, order in members:
@@ -296,49 +259,33 @@ class B747Original:
                 stacked.append(own.lookup_points(*[mesh[inverse[k]] for k in range(len(order))]))
             keys = [key for key, _, _ in members]
             pol = [self._policy_of(v) for v in variables]
-            table = Table("+".join(keys), [a for a, _ in pairs], np.stack(stacked, axis=-1), pol, keys)
-            phase = "late" if any(v in LATE_VARIABLES for v in variables) else "early"
-            self._groups.append((table, [pl for _, pl in pairs], keys, phase))
-        self._prelookups = {ph: list({id(pl): pl for _, pls, _, p in self._groups if p == ph
-                                      for pl in pls}.values()) for ph in ("early", "late")}
-        #: per phase: (variable, pre-lookup) pairs, and one function per table group that looks the
-        #: group up again only when the values located on its axes changed since its last lookup
-        #: Groups on slow variables only (flaps, spoilers, CG: fixed over most of a run) form the
-        #: phase "slow", located and looked up only when one of those inputs changed.
-        slow = {"flaps_deg", "cg_percent_mac", *_SPOILER_VARIABLES}
-        phase_of = {id(table): ("slow" if all(pl.axis.name in slow for pl in pls) else p)
-                    for table, pls, _, p in self._groups}
-        self._located = {ph: [(pl.axis.name, pl) for pl in pls] for ph, pls in self._prelookups.items()}
-        self._located["early"] = [(n, pl) for n, pl in self._located["early"] if n not in _SPOILER_VARIABLES]
-        self._located["slow"] = [(n, pl) for n, pl in self._prelookups_named("early") if n in slow]
-        self._run = {ph: [_group_function(table, pls, keys, self.values)
-                          for table, pls, keys, _ in self._groups if phase_of[id(table)] == ph]
-                     for ph in ("early", "late", "slow")}
-        self._slow_inputs: tuple | None = None   # (flaps, cg, spoilers) of the last slow lookup
-        self._sides = {(key, slot): _SideLookup(self._single[key])
-                       for key in PER_SIDE_TABLES for slot in ("left", "right")}
-        missing = [k for k in _REQUIRED_TABLES if k not in tables]
-        if missing:
-            raise ValueError(f"B-747 database ({self.metadata.get('database')}) lacks tables {missing}")
+            table = Table("+".join(keys), axes, np.stack(stacked, axis=-1), pol, keys)
+            phase = LATE if any(v in LATE_VARIABLES for v in variables) else EARLY
+            plan.add_group(table, [var_of[v] for v in variables], [slot_of[k] for k in keys], phase)
+            self._groups.append((table, list(variables), keys, phase))
+        sides = (("KdAI", "left", ("aileron_left_inboard_deg",)),
+                 ("KdAI", "right", ("aileron_right_inboard_deg",)),
+                 ("dCloutboardailerons#1", "left", ("alpha_wing_deg", "flaps_deg",
+                                                    "aileron_left_outboard_deg")),
+                 ("dCloutboardailerons#0", "right", ("alpha_wing_deg", "flaps_deg",
+                                                     "aileron_right_outboard_deg")))
+        for key, side, variables in sides:
+            plan.add_group(single[key], [var_of[v] for v in variables], [slot_of[f"{key}:{side}"]], EARLY)
+        plan.finish()
+        self._plan = plan
+        #: last evaluation: table key -> value (read-only view of the value buffer; the per-side
+        #: tables are under SIDE_KEYS in :attr:`side_values`)
+        self.values = SlotValues(plan.values, {k: slot_of[k] for _, _, keys, _ in self._groups for k in keys})
+        self.side_values = SlotValues(plan.values, {k: slot_of[k] for k in SIDE_KEYS})
+        #: last evaluation: axis variable -> value (read-only view of the variable buffer)
+        self.variables = SlotValues(plan.variables, var_of)
 
-    def _prelookups_named(self, phase: str) -> list[tuple[str, PreLookup]]:
-        return [(pl.axis.name, pl) for pl in self._prelookups[phase]]
+    @property
+    def value_buffer(self) -> array:
+        """The value buffer of the last evaluation (float64; slot ``S_<key>`` holds table ``key``)."""
+        return self._plan.values
 
     # ------------------------------------------------------------------ evaluation
-
-    def _locate_and_lookup(self, variables: dict[str, float], phase: str) -> None:
-        """Locate the phase's variables, then look up each group whose located values changed.
-
-        A group's values depend only on the values located on its axes, so a group whose
-        pre-lookups hold the same values as at its last lookup keeps its entries in
-        :attr:`values` (flaps-, gear- or spoiler-only groups change rarely).
-        """
-        for name, pl in self._located[phase]:
-            x = variables[name]
-            if x != pl.value:
-                pl.locate(x)
-        for run in self._run[phase]:
-            run()
 
     def coefficients(self, state: AeroState) -> AeroTerms:
         """Stability-axis CL CD CY Cl Cm Cn of eqs 3.7-3.12 with their breakdown and flags."""
@@ -350,259 +297,396 @@ class B747Original:
         """The breakdown rows of :data:`upset_aero.variants.GROUPS` (basic,
         dynamic, controls, elevator, stabilizer, aileron, spoiler, rudder, flaps, gear, other, cg),
         the total and the flags, as plain floats (the fast path of the model's hot loop)."""
-        (basic, aeroelastic, cg, dynamic, nz, stabilizer, elevator, aileron, spoiler, rudder, gear,
-         ground_effect), total, flags = self.build_up(state)
-        other = [a + b + c for a, b, c in zip(aeroelastic, nz, ground_effect, strict=True)]
-        controls = [e + s + a + p + r + 0.0 + g for e, s, a, p, r, g
-                    in zip(elevator, stabilizer, aileron, spoiler, rudder, gear, strict=True)]
-        return ([basic, dynamic, controls, elevator, stabilizer, aileron, spoiler, rudder, [0.0] * 6,
-                 gear, other, cg], total, flags)
+        state.validate()
+        flags = self._evaluate(state)
+        return _breakdown_rows(self._terms), _total(self._terms), flags
 
     def build_up(self, state: AeroState, validate: bool = True) -> tuple[list[list[float]], list[float], int]:
         """Eqs 3.7-3.12 in float math: the :data:`TERM_GROUPS` rows, the total and the flags
         (``validate=False``: the caller has checked the state already)."""
         if validate:
             state.validate()
-        st = state
-        alpha_w = st.alpha / RAD_PER_DEG + self.alpha_offset_deg
-        beta_deg = st.beta / RAD_PER_DEG
-        flaps_deg = st.flaps / RAD_PER_DEG
-        rho_alt = density_altitude_ft(st.rho)
-        variables = self.variables
-        slow_inputs = (flaps_deg, self.cg_frac_mac, st.spoilers)
-        slow_changed = slow_inputs != self._slow_inputs
-        if slow_changed:
-            variables.update(zip(_SPOILER_VARIABLES, [sp / RAD_PER_DEG for sp in st.spoilers], strict=True))
-        variables.update(
-            alpha_wing_deg=alpha_w, beta_deg=beta_deg, flaps_deg=flaps_deg, mach=st.mach,
-            density_altitude_ft=rho_alt, ve_kts=st.V_tas * math.sqrt(st.rho / RHO_SL) / KNOT,
-            cg_percent_mac=100.0 * self.cg_frac_mac, h_gear_ft=st.altitude / FT - GEAR_BELOW_CG_FT,
-            rudder_deg=st.rudder / RAD_PER_DEG)
-        # alpha and beta as multipliers (aeroelastic slope terms, beta derivatives): held at the
-        # envelope with the tables in the hold variant, so the whole coefficient holds its value
-        if self.policy == OutOfRange.EXTRAPOLATE:
-            alpha_m, beta_m = alpha_w, beta_deg
-        else:
-            alpha_m = min(max(alpha_w, ALPHA_WING_RANGE_DEG[0]), ALPHA_WING_RANGE_DEG[1])
-            beta_m = min(max(beta_deg, -BETA_MAX_DEG), BETA_MAX_DEG)
-        if slow_changed:     # flaps-, CG- and spoiler-only groups (flaps located again below: free)
-            self._locate_and_lookup(variables, "slow")
-            self._slow_inputs = slow_inputs
-        self._locate_and_lookup(variables, "early")
-        v = self.values
+        flags = self._evaluate(state)
+        return _term_rows(self._terms), _total(self._terms), flags
 
-        ci2v = CBAR_REF / (2.0 * st.V_tas)          # [s]
-        bi2v = B_REF / (2.0 * st.V_tas)             # [s]
-        ca, sa = math.cos(st.alpha), math.sin(st.alpha)
-        p_s, r_s = body_to_stability_rates(st.p, st.r, ca, sa)   # stability-axis rates
-        stab_deg, elev_deg = st.stabilizer / RAD_PER_DEG, st.elevator / RAD_PER_DEG
-        gear = st.gear
-        dn, up = v["CLalpha#0"], v["CLalpha#2"]     # flaps-down / flaps-up switches
-        k_rudder = (st.rudder / RAD_PER_DEG) / RUDDER_FULL_DEG
-        ge_kb, ge_ka = v["KBge"], v["KAge"]
-        f_cl_sp_ge = 1.0 + v["FspoilersGE"] * ge_kb          # graph 5.0-29
-        dcg = self.cg_frac_mac - CG_REF_FRAC
-        # one list of plain floats per TERM_GROUPS entry while building (speed)
-        terms = [[0.0] * 6 for _ in TERM_GROUPS]
-        (t_basic, t_aeroelastic, t_cg, t_dynamic, t_nz, t_stabilizer, t_elevator, t_aileron,
-         t_spoiler, t_rudder, t_gear, t_ground_effect) = terms
-
-        # ---------------- lift, eq 3.7
-        t_basic[0] += (dn * v["CLalpha#1"] + up * v["CLalpha#3"])                 # 2.0-7 / 2.0-8
-        t_aeroelastic[0] += (dn * v["dCLae#1"] + up * v["dCLae#3"]                # 2.0-9 / 2.0-10
-            + (dn * v["dCLalphaae#1"] + up * v["dCLalphaae#3"]) * alpha_m)           # 2.0-11 / 2.0-12
-        t_dynamic[0] += (v["dCLalphadot"] * ci2v * st.alpha_dot                  # 2.0-13
-            + v["dCLqdot#0"] * v["dCLqdot#1"] * ci2v * st.q)                         # 2.0-14
-        t_nz[0] += ((dn * v["dCLnz#1"] + up * v["dCLnz#3"]) * st.nz)             # 2.0-15 / 2.0-16
-        cl_star = t_basic[0] + t_aeroelastic[0] + t_dynamic[0] + t_nz[0]
-        t_stabilizer[0] += (v["k_stab"] * v["dCL_stabilizer"] * stab_deg)         # 4.0-19, 2.0-17
-        t_elevator[0] += ((v["CLde_inboard"] + v["CLde_outboard"]) * v["k_stab"] * elev_deg)  # 2.0-18/19
-        t_ground_effect[0] += (ge_kb * v["dCLge"])                                # 19.0-3, 2.0-32
-        t_gear[0] += (gear * v["dCLgear#0"] * v["dCLgear#1"])                     # 2.0-29, 2.0-30
-        t_spoiler[0] += (self._spoiler_lift(v) * v["dCLspoilers#12"] * f_cl_sp_ge)  # 2.0-20..26
-
-        # ---------------- drag, eq 3.8 (K = 0 flaps up, 1 flaps extended)
-        variables["CL_star"] = cl_star
-        self._locate_and_lookup(variables, "late")
-        k_flap = v["kCD"]
-        t_basic[1] += (k_flap * v["CD0"] + (1.0 - k_flap) * v["CDmach"])          # 3.0-5 / 3.0-8,9
-        t_basic[1] += (v["dCDbeta"])                                              # 3.0-19
-        t_stabilizer[1] += (k_flap * v["dCD_stabilizer"] * stab_deg)              # 3.0-6, 3.0-7
-        t_spoiler[1] += (self._spoiler_drag(v, st, alpha_m))                      # 3.0-12, 3.0-14
-        t_gear[1] += (gear * v["dCDgear#0"] * v["dCDgear#1"])                     # 3.0-15, 3.0-16
-        t_ground_effect[1] += (ge_ka * v["dCDge"])                                # 3.0-17, 3.0-18
-        t_rudder[1] += (self.rudder_drag_scale * v["dCDrudder"])                  # 3.0-19
-
-        # ---------------- side force, eq 3.12
-        f_cy_ge = 1.0 + ge_kb * v["FyB"]                                              # 7.0-6
-        cy_beta_per_deg = (v["dCybsideslip"] * v["dCybaeroelastic"] - 0.002 * gear) * f_cy_ge  # 7.0-5
-        t_basic[2] += (cy_beta_per_deg * beta_m)
-        t_dynamic[2] += (bi2v * p_s * (v["Cyp#0"] * v["Cyp#1"] + v["Cyp#2"] * v["Cyp#3"])  # 7.0-7
-            + bi2v * r_s * v["Cyr#0"] * v["Cyr#1"])                                  # 7.0-8, 7.0-9
-        cy_rudder = k_rudder * (v["CyRu"] * v["CyRuaeroelastic"] + v["CyRl"] * v["CyRlaeroelastic"])
-        t_rudder[2] += (cy_rudder)                                                # 7.0-13..15
-
-        # ---------------- rolling moment, eq 3.10
-        f_beta_ge = 1.0 + v["Fbeta"] * ge_kb                                          # 5.0-11
-        cl_beta_per_deg = ((dn * v["Clb#1"] + up * v["Clb#3"]) * v["Clb#4"] * v["Clb#5"]  # 5.0-7..10
-                           - 0.0003 * gear) * f_beta_ge
-        t_basic[3] += (cl_beta_per_deg * beta_m)
-        t_dynamic[3] += (v["Clp#0"] * v["Clp#1"] * p_s * bi2v                     # 5.0-12, 5.0-13
-            + v["Clr"] * v["dClraeroelastic"] * r_s * bi2v)                          # 5.0-14, 5.0-15
-        t_spoiler[3] += (self._spoiler_roll(v, st) * v["ClspM"] * f_cl_sp_ge)     # 5.0-17, 18, 29
-        t_aileron[3] += (self._aileron_roll(v, st, alpha_w, flaps_deg) * f_cl_sp_ge)  # 5.0-22..27
-        t_rudder[3] += (k_rudder * (v["dClRu"] * v["dClRu_aeroelastic"]
-                                        + v["dClRl"] * v["dClRl_aeroelastic"]))
-
-        # ---------------- pitching moment, eq 3.9 (D6-30643 data about 25 % MAC)
-        t_basic[4] += (v["Cmalpha"] + v["dCmsideslip"])                           # 4.0-8,9 / 4.0-36
-        t_aeroelastic[4] += (dn * v["dCm_aeroelasticity#1"] + up * v["dCm_aeroelasticity#3"]  # 4.0-11/12
-            + (dn * v["dCm_alphaae#1"] + up * v["dCm_alphaae#3"]) * alpha_m)         # 4.0-13/14
-        t_dynamic[4] += (v["dCmrateaoa#0"] * v["dCmrateaoa#1"] * ci2v * st.alpha_dot  # 4.0-15
-            + v["Cmq"] * ci2v * st.q)                                                # 4.0-16
-        t_nz[4] += ((dn * v["dCmdnz#1"] + up * v["dCmdnz#3"]) * st.nz)           # 4.0-17 / 4.0-18
-        t_stabilizer[4] += (stab_deg * v["dCm_stabilizer#0"] * v["dCm_stabilizer#1"])  # 4.0-20, 4.0-19
-        t_elevator[4] += (elev_deg * v["k_stab"] * (v["Cmde_inboard"] + v["Cmde_outboard"]))  # 4.0-21/22
-        t_gear[4] += (gear * v["dCmgear#0"] * v["dCmgear#1"])                     # 4.0-33, 4.0-34
-        t_ground_effect[4] += (ge_kb * v["dCmge"])                                # 19.0-9
-
-        # ---------------- yawing moment, eq 3.11
-        f_cn_ge = 1.0 + ge_kb * v["Fnbeta"]                                           # 6.0-7
-        arm_lat = dcg * CBAR_REF / B_REF          # CG shift of the side force, as in the D6 build-up
-        t_basic[5] += (beta_m * (v["Cnb_alpha"] * v["Cnb_aeroelastic"] * f_cn_ge  # 6.0-6
-                                       + cy_beta_per_deg * arm_lat))
-        t_dynamic[5] += (v["Cnb_rate#0"] * v["Cnb_rate#1"] * st.beta_dot * bi2v   # 6.0-8
-            + (v["Cnp#0"] * v["Cnp#1"] + v["Cnp#2"] * v["Cnp#3"]
-               + v["Cnp#4"] * v["Cnp#5"]) * p_s * bi2v                                 # 6.0-9
-            + v["Cnr#0"] * v["Cnr#1"] * v["Cnr#2"] * r_s * bi2v)                    # 6.0-10
-        t_spoiler[5] += (self._spoiler_yaw(v, st) * v["CnspM"] * (1.0 + v["FCnspoilersGE"] * ge_kb))
-        t_aileron[5] += (_interp(flaps_deg, CN_DA_FLAPS_DEG, CN_DA_PER_RAD)       # CR-2144 (missing)
-            * (st.aileron_left_inboard - st.aileron_right_inboard))
-        t_rudder[5] += (k_rudder * (v["CnRu"] * v["CnRuaeroelastic"] + v["CnRl"] * v["CnRlaeroelastic"])
-            + cy_rudder * arm_lat)                                                   # 6.0-19..21
-
-        # ---------------- CG term of eq 3.9: CL (x_cg - 0.25)
-        cl_total = 0.0
-        for t in terms:
-            cl_total += t[0]
-        t_cg[4] += (cl_total * dcg)
-
-        return terms, [sum(col) for col in zip(*terms, strict=True)], self._flags(st, alpha_w, beta_deg,
-                                                                                  rho_alt)
-
-    # ------------------------------------------------------------------ spoilers and ailerons
-
-    @staticmethod
-    def _spoiler_lift(v: dict[str, float]) -> float:
-        """Sum of the panel lift increments before the Mach and ground factors (graphs 2.0-20..26)."""
-        t = [v[k] for k in _CLSP_KEYS]                      # deflection fraction of each panel
-        tip = 0.5 * v["dCLsp45[0]"] * v["dCLsp_aeroelastic[2]"]
-        mid = v["dCLsp45[1]"] * v["dCLsp_aeroelastic[1]"]
-        single = v["dCLsp45[0]"] * v["dCLsp_aeroelastic[0]"]
-        ground = v["dCLsp45[2]"] * v["dCLsp_aeroelastic[0]"]
-        return ((t[0] + t[11]) * tip + (t[1] + t[2] + t[3] + t[8] + t[9] + t[10]) / 3.0 * mid
-                + (t[4] + t[7]) * single + (t[5] + t[6]) / 2.0 * ground)
-
-    @staticmethod
-    def _spoiler_drag(v: dict[str, float], st: AeroState, alpha_w: float) -> float:
-        """Ground-spoiler drag (graph 3.0-12, 3.0-14) plus the flight-spoiler peer value."""
-        if not any(st.spoilers):     # all panels at 0: every term below is exactly 0.0
-            return 0.0
-        sp_deg = [s / RAD_PER_DEG for s in st.spoilers]
-        ground = (v["dCDsp#0"] + v["dCDsp#1"] * (alpha_w - 4.0)) * (sp_deg[5] + sp_deg[6]) / 40.0
-        fd_kb = v["FD"] * v["KBge"]
-        cd = ground * (1.0 + fd_kb) + 0.05 * fd_kb * sum(sp_deg) / (45.0 * 12.0)
-        frac = sum(min(max(sp_deg[i], 0.0), m) / m for i, m in _FLIGHT_PANELS)
-        return cd + FLIGHT_SPOILER_CD_FULL * frac / len(_FLIGHT_PANELS)
-
-    @staticmethod
-    def _spoiler_roll(v: dict[str, float], st: AeroState) -> float:
-        """Panel rolling moments (graph 5.0-17: per 45 deg, left panels negative)."""
-        sp = st.spoilers
-        if not any(sp):              # all panels at 0: the sum is exactly 0.0
-            return 0.0
-        single, group = v["dClsp1"], GROUP_SHARE * v["dClsp2"]
-        total = 0.0
-        for i, side, is_single in _PANEL_SIDES:
-            total += side * (single if is_single else group) * (sp[i] / RAD_PER_DEG) / 45.0
-        return total
-
-    @staticmethod
-    def _spoiler_yaw(v: dict[str, float], st: AeroState) -> float:
-        """Panel yawing moments (graphs 6.0-11, 6.0-12: left panels negative)."""
-        single, group = v["dCnsp1"], GROUP_SHARE * v["dCnsp2"]
-        total = 0.0
-        for (_, side, is_single), key in zip(_PANEL_SIDES, _CNSP_KEYS, strict=True):
-            total += side * (single if is_single else group) * v[key]
-        return total
-
-    def _aileron_roll(self, v: dict[str, float], st: AeroState, alpha_w: float, flaps_deg: float) -> float:
-        """Inboard (graphs 5.0-22..25) plus outboard (5.0-26, 27) aileron rolling moment.
-
-        Signs (ICD, TE down positive): a left aileron down rolls right (Cl > 0). The inboard
-        effectiveness KdAI is odd, so the pair gives (KdAI(dL) - KdAI(dR)) times the per-aileron
-        effect; the D6 build-up's factor 2 is that sum for antisymmetric deflection. Graph 5.0-27
-        gives |Cl| 0.015 at 25 deg TE up and 0.008 at 15 deg TE down per outboard aileron
-        (thesis Table 3.1 range -25/+15); the digitisation lists the curves with the left/right
-        labels of its own sign convention, so table #1 is the left and #0 the right aileron here.
-        """
-        left_in, right_in = st.aileron_left_inboard / RAD_PER_DEG, st.aileron_right_inboard / RAD_PER_DEG
-        sides = self._sides
-        inboard = ((sides["KdAI", "left"].value1(left_in) - sides["KdAI", "right"].value1(right_in))
-                   * v["Clinboardeffect"] * v["dClinboardaeroelastic"] * v["dCl_rera_inboard_aeroelastic"])
-        left_out, right_out = st.aileron_left_outboard / RAD_PER_DEG, st.aileron_right_outboard / RAD_PER_DEG
-        outboard = (sides["dCloutboardailerons#1", "left"].value3(alpha_w, flaps_deg, left_out)
-                    + sides["dCloutboardailerons#0", "right"].value3(alpha_w, flaps_deg, right_out))
-        return inboard + outboard
-
-    # ------------------------------------------------------------------ flags
-
-    @staticmethod
-    def _flags(st: AeroState, alpha_w: float, beta_deg: float, rho_alt: float) -> int:
-        """The :class:`OutOfDatabase` bits (as an int) of this state."""
-        f = 0
-        if alpha_w < ALPHA_WING_RANGE_DEG[0]:
-            f |= _ALPHA_LOW
-        if alpha_w > ALPHA_WING_RANGE_DEG[1]:
-            f |= _ALPHA_HIGH
-        if abs(beta_deg) > BETA_MAX_DEG:
-            f |= _BETA
-        if st.mach > MACH_MAX:
-            f |= _MACH
-        if not DENSITY_ALTITUDE_RANGE_FT[0] <= rho_alt <= DENSITY_ALTITUDE_RANGE_FT[1]:
-            f |= _ALTITUDE
-        lo, hi = LIMITS_DEG["flaps"]
-        if not lo <= st.flaps / RAD_PER_DEG <= hi:
-            f |= _FLAPS
-        surfaces = (st.elevator, st.stabilizer, st.rudder, st.aileron_left_inboard, st.aileron_right_inboard,
-                    st.aileron_left_outboard, st.aileron_right_outboard)
-        for x, (lo, hi) in zip(surfaces, _CONTROL_LIMITS, strict=True):
-            if not lo <= x / RAD_PER_DEG <= hi:
-                return f | _CONTROL
-        for s, m in zip(st.spoilers, SPOILER_MAX_DEG, strict=True):
-            if not 0.0 <= s / RAD_PER_DEG <= m:
-                return f | _CONTROL
-        return f
+    def _evaluate(self, state: AeroState) -> int:
+        """The TERM_GROUPS rows of ``state`` into the term buffer; returns the flags."""
+        return _evaluate(self._plan, self._terms, self._spoilers_deg, state, self.alpha_offset_deg,
+                         self.cg_frac_mac, self.rudder_drag_scale, self.policy == OutOfRange.EXTRAPOLATE)
 
 
-#: Tables the build-up reads (a database lacking any is rejected at load).
-_REQUIRED_TABLES = (
+def _term_rows(t: array) -> list[list[float]]:
+    """The TERM_GROUPS rows of the term buffer as lists of floats."""
+    return [[t[r], t[r + 1], t[r + 2], t[r + 3], t[r + 4], t[r + 5]] for r in range(0, _N_TERMS, 6)]
+
+
+def _total(t: array) -> list[float]:
+    """Each coefficient summed over the TERM_GROUPS rows, from 0.0, in row order."""
+    total = []
+    for c in range(6):
+        acc = 0.0
+        for r in range(0, _N_TERMS, 6):
+            acc += t[r + c]
+        total.append(acc)
+    return total
+
+
+def _breakdown_rows(t: array) -> list[list[float]]:
+    """The rows of ``variants.GROUPS`` from the term buffer: other = aeroelastic + nz + ground effect,
+    controls = elevator + stabilizer + aileron + spoiler + rudder + 0.0 (flaps) + gear."""
+    basic, dynamic, elevator, stabilizer, aileron, spoiler, rudder, gear, other, controls, cg = (
+        [], [], [], [], [], [], [], [], [], [], [])
+    for c in range(6):
+        basic.append(t[_BASIC + c])
+        dynamic.append(t[_DYNAMIC + c])
+        elevator.append(t[_ELEVATOR + c])
+        stabilizer.append(t[_STABILIZER + c])
+        aileron.append(t[_AILERON + c])
+        spoiler.append(t[_SPOILER + c])
+        rudder.append(t[_RUDDER + c])
+        gear.append(t[_GEAR + c])
+        cg.append(t[_CG + c])
+        other.append(t[_AEROELASTIC + c] + t[_NZ + c] + t[_GROUND_EFFECT + c])
+        controls.append(t[_ELEVATOR + c] + t[_STABILIZER + c] + t[_AILERON + c] + t[_SPOILER + c]
+                        + t[_RUDDER + c] + 0.0 + t[_GEAR + c])
+    return [basic, dynamic, controls, elevator, stabilizer, aileron, spoiler, rudder, [0.0] * 6, gear, other,
+            cg]
+
+
+def _evaluate(plan: TablePlan, t: array, sp: array, st: AeroState, alpha_offset_deg: float,
+              cg_frac_mac: float, rudder_drag_scale: float, extrapolate: bool) -> int:
+    """Eqs 3.7-3.12 of state ``st`` into the term buffer ``t`` (TERM_GROUPS rows, zeroed here):
+    the plan's variables from the state, its two phases, the equations on the value buffer; ``sp``
+    receives the spoiler deflections [deg]. Returns the :class:`OutOfDatabase` bits."""
+    alpha = st.alpha
+    v_tas = st.V_tas
+    rho = st.rho
+    mach = st.mach
+    gear = st.gear
+    spoilers = st.spoilers
+    alpha_w = alpha / _DEG + alpha_offset_deg
+    beta_deg = st.beta / _DEG
+    flaps_deg = st.flaps / _DEG
+    rho_alt = density_altitude_ft(rho)
+    left_in = st.aileron_left_inboard / _DEG
+    right_in = st.aileron_right_inboard / _DEG
+    left_out = st.aileron_left_outboard / _DEG
+    right_out = st.aileron_right_outboard / _DEG
+    x = plan.variables
+    any_spoiler = False
+    for i in range(12):
+        s = spoilers[i]
+        if s != 0.0:
+            any_spoiler = True
+        sp[i] = s / _DEG
+        x[V_spoiler_1_deg + i] = sp[i]
+    x[V_alpha_wing_deg] = alpha_w
+    x[V_beta_deg] = beta_deg
+    x[V_flaps_deg] = flaps_deg
+    x[V_mach] = mach
+    x[V_density_altitude_ft] = rho_alt
+    x[V_ve_kts] = v_tas * math.sqrt(rho / _RHO_SL) / _KNOT
+    x[V_cg_percent_mac] = 100.0 * cg_frac_mac
+    x[V_h_gear_ft] = st.altitude / _FT - _GEAR_BELOW_CG_FT
+    x[V_rudder_deg] = st.rudder / _DEG
+    x[V_aileron_left_inboard_deg] = left_in
+    x[V_aileron_right_inboard_deg] = right_in
+    x[V_aileron_left_outboard_deg] = left_out
+    x[V_aileron_right_outboard_deg] = right_out
+    # alpha and beta as multipliers (aeroelastic slope terms, beta derivatives): held at the
+    # envelope with the tables in the hold variant, so the whole coefficient holds its value
+    if extrapolate:
+        alpha_m = alpha_w
+        beta_m = beta_deg
+    else:
+        alpha_m = min(max(alpha_w, _ALPHA_MIN), _ALPHA_MAX)
+        beta_m = min(max(beta_deg, -_BETA_MAX), _BETA_MAX)
+    plan.run(EARLY)
+    v = plan.values
+    for i in range(_N_TERMS):
+        t[i] = 0.0
+
+    ci2v = _CBAR / (2.0 * v_tas)          # [s]
+    bi2v = _SPAN / (2.0 * v_tas)          # [s]
+    ca = math.cos(alpha)
+    sa = math.sin(alpha)
+    p_s, r_s = body_to_stability_rates(st.p, st.r, ca, sa)   # stability-axis rates
+    q = st.q
+    nz = st.nz
+    alpha_dot = st.alpha_dot
+    stab_deg = st.stabilizer / _DEG
+    elev_deg = st.elevator / _DEG
+    dn = v[S_CLalpha_0]                    # flaps-down / flaps-up switches
+    up = v[S_CLalpha_2]
+    k_rudder = (st.rudder / _DEG) / _RUDDER_FULL_DEG
+    ge_kb = v[S_KBge]
+    ge_ka = v[S_KAge]
+    f_cl_sp_ge = 1.0 + v[S_FspoilersGE] * ge_kb          # graph 5.0-29
+    dcg = cg_frac_mac - _CG_REF
+
+    # ---------------- lift, eq 3.7
+    t[_BASIC] += (dn * v[S_CLalpha_1] + up * v[S_CLalpha_3])                  # 2.0-7 / 2.0-8
+    t[_AEROELASTIC] += (dn * v[S_dCLae_1] + up * v[S_dCLae_3]                 # 2.0-9 / 2.0-10
+                        + (dn * v[S_dCLalphaae_1] + up * v[S_dCLalphaae_3]) * alpha_m)  # 2.0-11 / 2.0-12
+    t[_DYNAMIC] += (v[S_dCLalphadot] * ci2v * alpha_dot                       # 2.0-13
+                    + v[S_dCLqdot_0] * v[S_dCLqdot_1] * ci2v * q)               # 2.0-14
+    t[_NZ] += ((dn * v[S_dCLnz_1] + up * v[S_dCLnz_3]) * nz)                  # 2.0-15 / 2.0-16
+    cl_star = t[_BASIC] + t[_AEROELASTIC] + t[_DYNAMIC] + t[_NZ]
+    t[_STABILIZER] += (v[S_k_stab] * v[S_dCL_stabilizer] * stab_deg)          # 4.0-19, 2.0-17
+    t[_ELEVATOR] += ((v[S_CLde_inboard] + v[S_CLde_outboard]) * v[S_k_stab] * elev_deg)  # 2.0-18/19
+    t[_GROUND_EFFECT] += (ge_kb * v[S_dCLge])                                 # 19.0-3, 2.0-32
+    t[_GEAR] += (gear * v[S_dCLgear_0] * v[S_dCLgear_1])                      # 2.0-29, 2.0-30
+    t[_SPOILER] += (_spoiler_lift(v) * v[S_dCLspoilers_12] * f_cl_sp_ge)      # 2.0-20..26
+
+    # ---------------- drag, eq 3.8 (K = 0 flaps up, 1 flaps extended)
+    x[V_CL_star] = cl_star
+    plan.run(LATE)
+    k_flap = v[S_kCD]
+    t[_BASIC + 1] += (k_flap * v[S_CD0] + (1.0 - k_flap) * v[S_CDmach])       # 3.0-5 / 3.0-8,9
+    t[_BASIC + 1] += (v[S_dCDbeta])                                           # 3.0-19
+    t[_STABILIZER + 1] += (k_flap * v[S_dCD_stabilizer] * stab_deg)           # 3.0-6, 3.0-7
+    t[_SPOILER + 1] += (_spoiler_drag(v, sp, any_spoiler, alpha_m))           # 3.0-12, 3.0-14
+    t[_GEAR + 1] += (gear * v[S_dCDgear_0] * v[S_dCDgear_1])                  # 3.0-15, 3.0-16
+    t[_GROUND_EFFECT + 1] += (ge_ka * v[S_dCDge])                             # 3.0-17, 3.0-18
+    t[_RUDDER + 1] += (rudder_drag_scale * v[S_dCDrudder])                    # 3.0-19
+
+    # ---------------- side force, eq 3.12
+    f_cy_ge = 1.0 + ge_kb * v[S_FyB]                                              # 7.0-6
+    cy_beta_per_deg = (v[S_dCybsideslip] * v[S_dCybaeroelastic] - 0.002 * gear) * f_cy_ge  # 7.0-5
+    t[_BASIC + 2] += (cy_beta_per_deg * beta_m)
+    t[_DYNAMIC + 2] += (bi2v * p_s * (v[S_Cyp_0] * v[S_Cyp_1] + v[S_Cyp_2] * v[S_Cyp_3])  # 7.0-7
+                        + bi2v * r_s * v[S_Cyr_0] * v[S_Cyr_1])                  # 7.0-8, 7.0-9
+    cy_rudder = k_rudder * (v[S_CyRu] * v[S_CyRuaeroelastic] + v[S_CyRl] * v[S_CyRlaeroelastic])
+    t[_RUDDER + 2] += (cy_rudder)                                             # 7.0-13..15
+
+    # ---------------- rolling moment, eq 3.10
+    f_beta_ge = 1.0 + v[S_Fbeta] * ge_kb                                          # 5.0-11
+    cl_beta_per_deg = ((dn * v[S_Clb_1] + up * v[S_Clb_3]) * v[S_Clb_4] * v[S_Clb_5]  # 5.0-7..10
+                       - 0.0003 * gear) * f_beta_ge
+    t[_BASIC + 3] += (cl_beta_per_deg * beta_m)
+    t[_DYNAMIC + 3] += (v[S_Clp_0] * v[S_Clp_1] * p_s * bi2v                  # 5.0-12, 5.0-13
+                        + v[S_Clr] * v[S_dClraeroelastic] * r_s * bi2v)          # 5.0-14, 5.0-15
+    t[_SPOILER + 3] += (_spoiler_roll(v, sp, any_spoiler) * v[S_ClspM] * f_cl_sp_ge)  # 5.0-17, 18, 29
+    t[_AILERON + 3] += (_aileron_roll(v) * f_cl_sp_ge)                        # 5.0-22..27
+    t[_RUDDER + 3] += (k_rudder * (v[S_dClRu] * v[S_dClRu_aeroelastic]
+                                   + v[S_dClRl] * v[S_dClRl_aeroelastic]))
+
+    # ---------------- pitching moment, eq 3.9 (D6-30643 data about 25 % MAC)
+    t[_BASIC + 4] += (v[S_Cmalpha] + v[S_dCmsideslip])                        # 4.0-8,9 / 4.0-36
+    t[_AEROELASTIC + 4] += (dn * v[S_dCm_aeroelasticity_1] + up * v[S_dCm_aeroelasticity_3]  # 4.0-11/12
+                            + (dn * v[S_dCm_alphaae_1] + up * v[S_dCm_alphaae_3]) * alpha_m)  # 4.0-13/14
+    t[_DYNAMIC + 4] += (v[S_dCmrateaoa_0] * v[S_dCmrateaoa_1] * ci2v * alpha_dot  # 4.0-15
+                        + v[S_Cmq] * ci2v * q)                                   # 4.0-16
+    t[_NZ + 4] += ((dn * v[S_dCmdnz_1] + up * v[S_dCmdnz_3]) * nz)            # 4.0-17 / 4.0-18
+    t[_STABILIZER + 4] += (stab_deg * v[S_dCm_stabilizer_0] * v[S_dCm_stabilizer_1])  # 4.0-20, 4.0-19
+    t[_ELEVATOR + 4] += (elev_deg * v[S_k_stab] * (v[S_Cmde_inboard] + v[S_Cmde_outboard]))  # 4.0-21/22
+    t[_GEAR + 4] += (gear * v[S_dCmgear_0] * v[S_dCmgear_1])                  # 4.0-33, 4.0-34
+    t[_GROUND_EFFECT + 4] += (ge_kb * v[S_dCmge])                             # 19.0-9
+
+    # ---------------- yawing moment, eq 3.11
+    f_cn_ge = 1.0 + ge_kb * v[S_Fnbeta]                                           # 6.0-7
+    arm_lat = dcg * _CBAR / _SPAN          # CG shift of the side force, as in the D6 build-up
+    t[_BASIC + 5] += (beta_m * (v[S_Cnb_alpha] * v[S_Cnb_aeroelastic] * f_cn_ge  # 6.0-6
+                                + cy_beta_per_deg * arm_lat))
+    t[_DYNAMIC + 5] += (v[S_Cnb_rate_0] * v[S_Cnb_rate_1] * st.beta_dot * bi2v  # 6.0-8
+                        + (v[S_Cnp_0] * v[S_Cnp_1] + v[S_Cnp_2] * v[S_Cnp_3]
+                           + v[S_Cnp_4] * v[S_Cnp_5]) * p_s * bi2v              # 6.0-9
+                        + v[S_Cnr_0] * v[S_Cnr_1] * v[S_Cnr_2] * r_s * bi2v)    # 6.0-10
+    t[_SPOILER + 5] += (_spoiler_yaw(v) * v[S_CnspM] * (1.0 + v[S_FCnspoilersGE] * ge_kb))
+    t[_AILERON + 5] += (_interp(flaps_deg, _CN_DA_FLAPS, _CN_DA)              # CR-2144 (missing)
+                        * (st.aileron_left_inboard - st.aileron_right_inboard))
+    t[_RUDDER + 5] += (k_rudder * (v[S_CnRu] * v[S_CnRuaeroelastic] + v[S_CnRl] * v[S_CnRlaeroelastic])
+                       + cy_rudder * arm_lat)                                    # 6.0-19..21
+
+    # ---------------- CG term of eq 3.9: CL (x_cg - 0.25)
+    cl_total = 0.0
+    for i in range(0, _N_TERMS, 6):
+        cl_total += t[i]
+    t[_CG + 4] += (cl_total * dcg)
+    return _flags(st, alpha_w, beta_deg, rho_alt, sp)
+
+
+# ------------------------------------------------------------------ spoilers and ailerons
+
+def _spoiler_lift(v: array) -> float:
+    """Sum of the panel lift increments before the Mach and ground factors (graphs 2.0-20..26);
+    ``v`` is the value buffer (``dCLspoilers#k``: deflection fraction of panel k + 1)."""
+    tip = 0.5 * v[S_dCLsp45_0] * v[S_dCLsp_aeroelastic_2]
+    mid = v[S_dCLsp45_1] * v[S_dCLsp_aeroelastic_1]
+    single = v[S_dCLsp45_0] * v[S_dCLsp_aeroelastic_0]
+    ground = v[S_dCLsp45_2] * v[S_dCLsp_aeroelastic_0]
+    t0 = S_dCLspoilers_0
+    return ((v[t0] + v[t0 + 11]) * tip + (v[t0 + 1] + v[t0 + 2] + v[t0 + 3] + v[t0 + 8] + v[t0 + 9]
+                                          + v[t0 + 10]) / 3.0 * mid
+            + (v[t0 + 4] + v[t0 + 7]) * single + (v[t0 + 5] + v[t0 + 6]) / 2.0 * ground)
+
+
+def _spoiler_drag(v: array, sp_deg: array, any_spoiler: bool, alpha_w: float) -> float:
+    """Ground-spoiler drag (graph 3.0-12, 3.0-14) plus the flight-spoiler peer value (``sp_deg``: the
+    twelve panel deflections [deg]; ``alpha_w`` [deg]: the wing angle of attack as the multiplier)."""
+    if not any_spoiler:     # all panels at 0: every term below is exactly 0.0
+        return 0.0
+    ground = (v[S_dCDsp_0] + v[S_dCDsp_1] * (alpha_w - 4.0)) * (sp_deg[5] + sp_deg[6]) / 40.0
+    fd_kb = v[S_FD] * v[S_KBge]
+    total = 0.0
+    for i in range(12):
+        total += sp_deg[i]
+    cd = ground * (1.0 + fd_kb) + 0.05 * fd_kb * total / (45.0 * 12.0)
+    frac = 0.0
+    for i in range(12):
+        if i != 5 and i != 6:      # the flight panels 1-5, 8-12
+            m = _SPOILER_MAX[i]
+            frac += min(max(sp_deg[i], 0.0), m) / m
+    return cd + _SPOILER_CD_FULL * frac / 10.0
+
+
+def _spoiler_roll(v: array, sp_deg: array, any_spoiler: bool) -> float:
+    """Panel rolling moments (graph 5.0-17: per 45 deg, left panels negative; panels 1, 5, 8, 12
+    on the single-panel curve, the others a third of the group curve)."""
+    if not any_spoiler:              # all panels at 0: the sum is exactly 0.0
+        return 0.0
+    single = v[S_dClsp1]
+    group = _GROUP_SHARE * v[S_dClsp2]
+    total = 0.0
+    for i in range(12):
+        if i != 5 and i != 6:
+            side = -1.0 if i < 5 else 1.0
+            total += side * (single if (i == 0 or i == 4 or i == 7 or i == 11) else group) * sp_deg[i] / 45.0
+    return total
+
+
+def _spoiler_yaw(v: array) -> float:
+    """Panel yawing moments (graphs 6.0-11, 6.0-12: left panels negative); the ten ``dCnsp`` slots
+    are panels 1-5, 8-12 in order, 1, 5, 8, 12 on the single-panel curve."""
+    single = v[S_dCnsp1]
+    group = _GROUP_SHARE * v[S_dCnsp2]
+    total = 0.0
+    for k in range(10):
+        side = -1.0 if k < 5 else 1.0
+        total += side * (single if (k == 0 or k == 4 or k == 5 or k == 9) else group) * v[S_dCnsp_0 + k]
+    return total
+
+
+def _aileron_roll(v: array) -> float:
+    """Inboard (graphs 5.0-22..25) plus outboard (5.0-26, 27) aileron rolling moment.
+
+    Signs (ICD, TE down positive): a left aileron down rolls right (Cl > 0). The inboard
+    effectiveness KdAI is odd, so the pair gives (KdAI(dL) - KdAI(dR)) times the per-aileron
+    effect; the D6 build-up's factor 2 is that sum for antisymmetric deflection. Graph 5.0-27
+    gives |Cl| 0.015 at 25 deg TE up and 0.008 at 15 deg TE down per outboard aileron
+    (thesis Table 3.1 range -25/+15); the digitisation lists the curves with the left/right
+    labels of its own sign convention, so table #1 is the left and #0 the right aileron here.
+    """
+    inboard = ((v[S_KdAI_left] - v[S_KdAI_right])
+               * v[S_Clinboardeffect] * v[S_dClinboardaeroelastic] * v[S_dCl_rera_inboard_aeroelastic])
+    outboard = v[S_dCloutboardailerons_1_left] + v[S_dCloutboardailerons_0_right]
+    return inboard + outboard
+
+
+# ------------------------------------------------------------------ flags
+
+def _outside(x_deg: float, lo: float, hi: float) -> bool:
+    return not lo <= x_deg <= hi
+
+
+def _flags(st: AeroState, alpha_w: float, beta_deg: float, rho_alt: float, sp_deg: array) -> int:
+    """The :class:`OutOfDatabase` bits (as an int) of this state (``sp_deg``: spoilers [deg])."""
+    f = 0
+    if alpha_w < _ALPHA_MIN:
+        f |= _ALPHA_LOW
+    if alpha_w > _ALPHA_MAX:
+        f |= _ALPHA_HIGH
+    if abs(beta_deg) > _BETA_MAX:
+        f |= _BETA
+    if st.mach > _MACH_MAX:
+        f |= _MACH
+    if _outside(rho_alt, _H_MIN, _H_MAX):
+        f |= _ALTITUDE
+    if _outside(st.flaps / _DEG, _FLAPS_MIN, _FLAPS_MAX):
+        f |= _FLAPS
+    if (_outside(st.elevator / _DEG, _ELEVATOR_MIN, _ELEVATOR_MAX)
+            or _outside(st.stabilizer / _DEG, _STABILIZER_MIN, _STABILIZER_MAX)
+            or _outside(st.rudder / _DEG, _RUDDER_MIN, _RUDDER_MAX)
+            or _outside(st.aileron_left_inboard / _DEG, _INBOARD_MIN, _INBOARD_MAX)
+            or _outside(st.aileron_right_inboard / _DEG, _INBOARD_MIN, _INBOARD_MAX)
+            or _outside(st.aileron_left_outboard / _DEG, _OUTBOARD_MIN, _OUTBOARD_MAX)
+            or _outside(st.aileron_right_outboard / _DEG, _OUTBOARD_MIN, _OUTBOARD_MAX)):
+        return f | _CONTROL
+    for i in range(12):
+        if _outside(sp_deg[i], 0.0, _SPOILER_MAX[i]):
+            return f | _CONTROL
+    return f
+
+
+#: Table keys the build-up reads, in the order of their slots in the value buffer
+#: (``TablePlan.values``); a database lacking any is rejected at load. The spoiler panel tables
+#: (``dCLspoilers#0..11``, ``dCnsp[...]``) take consecutive slots.
+TABLE_KEYS: tuple[str, ...] = (
     "CLalpha#0", "CLalpha#1", "CLalpha#2", "CLalpha#3", "dCLae#1", "dCLae#3", "dCLalphaae#1",
     "dCLalphaae#3", "dCLalphadot", "dCLqdot#0", "dCLqdot#1", "dCLnz#1", "dCLnz#3", "k_stab",
-    "dCL_stabilizer", "CLde_inboard", "CLde_outboard", "dCLge", "dCLgear#0", "dCLgear#1",
-    "dCLspoilers#12", "KBge", "KAge", "FspoilersGE", "kCD", "CD0", "CDmach", "dCDbeta",
-    "dCD_stabilizer", "dCDgear#0", "dCDgear#1", "dCDge", "dCDrudder", "dCDsp#0", "dCDsp#1", "FD",
-    "FyB", "dCybsideslip", "dCybaeroelastic", "Cyp#0", "Cyp#1", "Cyp#2", "Cyp#3", "Cyr#0", "Cyr#1",
-    "CyRu", "CyRl", "CyRuaeroelastic", "CyRlaeroelastic", "Fbeta", "Clb#1", "Clb#3", "Clb#4", "Clb#5",
-    "Clp#0", "Clp#1", "Clr", "dClraeroelastic", "ClspM", "dClsp1", "dClsp2", "KdAI", "Clinboardeffect",
-    "dClinboardaeroelastic", "dCl_rera_inboard_aeroelastic", "dCloutboardailerons#0",
-    "dCloutboardailerons#1", "dClRu", "dClRl", "dClRu_aeroelastic", "dClRl_aeroelastic", "Cmalpha",
-    "dCmsideslip", "dCm_aeroelasticity#1", "dCm_aeroelasticity#3", "dCm_alphaae#1", "dCm_alphaae#3",
-    "dCmrateaoa#0", "dCmrateaoa#1", "Cmq", "dCmdnz#1", "dCmdnz#3", "dCm_stabilizer#0",
-    "dCm_stabilizer#1", "dCmgear#0", "dCmgear#1", "dCmge", "Fnbeta", "Cnb_alpha", "Cnb_aeroelastic",
-    "Cnb_rate#0", "Cnb_rate#1", "Cnp#0", "Cnp#1", "Cnp#2", "Cnp#3", "Cnp#4", "Cnp#5", "Cnr#0", "Cnr#1",
-    "Cnr#2", "CnspM", "FCnspoilersGE", "dCnsp1", "dCnsp2", "CnRu", "CnRl", "CnRuaeroelastic",
-    "CnRlaeroelastic",
-) + tuple(f"dCLspoilers#{i}" for i in range(12)) + tuple(
-    f"dCnsp[{i}]" for i in (0, 1, 2, 3, 4, 7, 8, 9, 10, 11)) + ("dCLsp45[0]", "dCLsp45[1]", "dCLsp45[2]",
-    "dCLsp_aeroelastic[0]", "dCLsp_aeroelastic[1]", "dCLsp_aeroelastic[2]")
+    "dCL_stabilizer", "CLde_inboard", "CLde_outboard", "Cmde_inboard", "Cmde_outboard", "dCLge",
+    "dCLgear#0", "dCLgear#1", "dCLspoilers#12", "KBge", "KAge", "FspoilersGE", "kCD", "CD0", "CDmach",
+    "dCDbeta", "dCD_stabilizer", "dCDgear#0", "dCDgear#1", "dCDge", "dCDrudder", "dCDsp#0", "dCDsp#1", "FD",
+    "FyB", "dCybsideslip", "dCybaeroelastic", "Cyp#0", "Cyp#1", "Cyp#2", "Cyp#3", "Cyr#0", "Cyr#1", "CyRu",
+    "CyRl", "CyRuaeroelastic", "CyRlaeroelastic", "Fbeta", "Clb#1", "Clb#3", "Clb#4", "Clb#5", "Clp#0",
+    "Clp#1", "Clr", "dClraeroelastic", "ClspM", "dClsp1", "dClsp2", "Clinboardeffect",
+    "dClinboardaeroelastic", "dCl_rera_inboard_aeroelastic", "dClRu", "dClRl", "dClRu_aeroelastic",
+    "dClRl_aeroelastic", "Cmalpha", "dCmsideslip", "dCm_aeroelasticity#1", "dCm_aeroelasticity#3",
+    "dCm_alphaae#1", "dCm_alphaae#3", "dCmrateaoa#0", "dCmrateaoa#1", "Cmq", "dCmdnz#1", "dCmdnz#3",
+    "dCm_stabilizer#0", "dCm_stabilizer#1", "dCmgear#0", "dCmgear#1", "dCmge", "Fnbeta", "Cnb_alpha",
+    "Cnb_aeroelastic", "Cnb_rate#0", "Cnb_rate#1", "Cnp#0", "Cnp#1", "Cnp#2", "Cnp#3", "Cnp#4", "Cnp#5",
+    "Cnr#0", "Cnr#1", "Cnr#2", "CnspM", "FCnspoilersGE", "dCnsp1", "dCnsp2", "CnRu", "CnRl",
+    "CnRuaeroelastic", "CnRlaeroelastic", "dCLspoilers#0", "dCLspoilers#1", "dCLspoilers#2",
+    "dCLspoilers#3", "dCLspoilers#4", "dCLspoilers#5", "dCLspoilers#6", "dCLspoilers#7", "dCLspoilers#8",
+    "dCLspoilers#9", "dCLspoilers#10", "dCLspoilers#11", "dCnsp[0]", "dCnsp[1]", "dCnsp[2]", "dCnsp[3]",
+    "dCnsp[4]", "dCnsp[7]", "dCnsp[8]", "dCnsp[9]", "dCnsp[10]", "dCnsp[11]", "dCLsp45[0]", "dCLsp45[1]",
+    "dCLsp45[2]", "dCLsp_aeroelastic[0]", "dCLsp_aeroelastic[1]", "dCLsp_aeroelastic[2]",
+)
+#: Slots after TABLE_KEYS: the per-side tables (key:side), looked up with each side"s deflection.
+SIDE_KEYS: tuple[str, ...] = ("KdAI:left", "KdAI:right", "dCloutboardailerons#1:left",
+                              "dCloutboardailerons#0:right")
+#: Variables the tables are read with, in the order of their slots in ``TablePlan.variables``
+#: (spoiler panels consecutive); the per-panel spoiler tables read ``spoiler_<panel>_deg``.
+VARIABLES: tuple[str, ...] = (
+    "alpha_wing_deg", "beta_deg", "flaps_deg", "mach", "density_altitude_ft", "ve_kts", "cg_percent_mac",
+    "h_gear_ft", "rudder_deg", "CL_star", "aileron_left_inboard_deg", "aileron_right_inboard_deg",
+    "aileron_left_outboard_deg", "aileron_right_outboard_deg", "spoiler_1_deg", "spoiler_2_deg",
+    "spoiler_3_deg", "spoiler_4_deg", "spoiler_5_deg", "spoiler_6_deg", "spoiler_7_deg", "spoiler_8_deg",
+    "spoiler_9_deg", "spoiler_10_deg", "spoiler_11_deg", "spoiler_12_deg",
+)
+#: Tables looked up per side with a state-dependent variable (not pre-located).
+PER_SIDE_TABLES = ("KdAI", "dCloutboardailerons#0", "dCloutboardailerons#1")
+_REQUIRED_TABLES = TABLE_KEYS + PER_SIDE_TABLES
+
+# Slot numbers (generated from TABLE_KEYS, SIDE_KEYS and VARIABLES: "S_" + key with "#" and "[" as
+# "_" and "]" dropped; "V_" + variable; tests/aero/test_aero_b747_plan.py checks each against its
+# key). Compiled, they are C ints (b747_build_up.pxd).
+(
+    S_CLalpha_0, S_CLalpha_1, S_CLalpha_2, S_CLalpha_3, S_dCLae_1, S_dCLae_3, S_dCLalphaae_1,
+    S_dCLalphaae_3, S_dCLalphadot, S_dCLqdot_0, S_dCLqdot_1, S_dCLnz_1, S_dCLnz_3, S_k_stab,
+    S_dCL_stabilizer, S_CLde_inboard, S_CLde_outboard, S_Cmde_inboard, S_Cmde_outboard, S_dCLge,
+    S_dCLgear_0, S_dCLgear_1, S_dCLspoilers_12, S_KBge, S_KAge, S_FspoilersGE, S_kCD, S_CD0, S_CDmach,
+    S_dCDbeta, S_dCD_stabilizer, S_dCDgear_0, S_dCDgear_1, S_dCDge, S_dCDrudder, S_dCDsp_0, S_dCDsp_1, S_FD,
+    S_FyB, S_dCybsideslip, S_dCybaeroelastic, S_Cyp_0, S_Cyp_1, S_Cyp_2, S_Cyp_3, S_Cyr_0, S_Cyr_1, S_CyRu,
+    S_CyRl, S_CyRuaeroelastic, S_CyRlaeroelastic, S_Fbeta, S_Clb_1, S_Clb_3, S_Clb_4, S_Clb_5, S_Clp_0,
+    S_Clp_1, S_Clr, S_dClraeroelastic, S_ClspM, S_dClsp1, S_dClsp2, S_Clinboardeffect,
+    S_dClinboardaeroelastic, S_dCl_rera_inboard_aeroelastic, S_dClRu, S_dClRl, S_dClRu_aeroelastic,
+    S_dClRl_aeroelastic, S_Cmalpha, S_dCmsideslip, S_dCm_aeroelasticity_1, S_dCm_aeroelasticity_3,
+    S_dCm_alphaae_1, S_dCm_alphaae_3, S_dCmrateaoa_0, S_dCmrateaoa_1, S_Cmq, S_dCmdnz_1, S_dCmdnz_3,
+    S_dCm_stabilizer_0, S_dCm_stabilizer_1, S_dCmgear_0, S_dCmgear_1, S_dCmge, S_Fnbeta, S_Cnb_alpha,
+    S_Cnb_aeroelastic, S_Cnb_rate_0, S_Cnb_rate_1, S_Cnp_0, S_Cnp_1, S_Cnp_2, S_Cnp_3, S_Cnp_4, S_Cnp_5,
+    S_Cnr_0, S_Cnr_1, S_Cnr_2, S_CnspM, S_FCnspoilersGE, S_dCnsp1, S_dCnsp2, S_CnRu, S_CnRl,
+    S_CnRuaeroelastic, S_CnRlaeroelastic, S_dCLspoilers_0, S_dCLspoilers_1, S_dCLspoilers_2,
+    S_dCLspoilers_3, S_dCLspoilers_4, S_dCLspoilers_5, S_dCLspoilers_6, S_dCLspoilers_7, S_dCLspoilers_8,
+    S_dCLspoilers_9, S_dCLspoilers_10, S_dCLspoilers_11, S_dCnsp_0, S_dCnsp_1, S_dCnsp_2, S_dCnsp_3,
+    S_dCnsp_4, S_dCnsp_7, S_dCnsp_8, S_dCnsp_9, S_dCnsp_10, S_dCnsp_11, S_dCLsp45_0, S_dCLsp45_1,
+    S_dCLsp45_2, S_dCLsp_aeroelastic_0, S_dCLsp_aeroelastic_1, S_dCLsp_aeroelastic_2, S_KdAI_left,
+    S_KdAI_right, S_dCloutboardailerons_1_left, S_dCloutboardailerons_0_right,
+) = range(len(TABLE_KEYS) + len(SIDE_KEYS))
+(
+    V_alpha_wing_deg, V_beta_deg, V_flaps_deg, V_mach, V_density_altitude_ft, V_ve_kts, V_cg_percent_mac,
+    V_h_gear_ft, V_rudder_deg, V_CL_star, V_aileron_left_inboard_deg, V_aileron_right_inboard_deg,
+    V_aileron_left_outboard_deg, V_aileron_right_outboard_deg, V_spoiler_1_deg, V_spoiler_2_deg,
+    V_spoiler_3_deg, V_spoiler_4_deg, V_spoiler_5_deg, V_spoiler_6_deg, V_spoiler_7_deg, V_spoiler_8_deg,
+    V_spoiler_9_deg, V_spoiler_10_deg, V_spoiler_11_deg, V_spoiler_12_deg,
+) = range(len(VARIABLES))

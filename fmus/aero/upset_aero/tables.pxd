@@ -1,6 +1,7 @@
 # Cython declarations augmenting tables.py when upset build compiles it (pure-Python mode: the .py
-# runs unchanged without them). PreLookup and KeptLookup become extension types with C fields, and
-# KeptLookup's interpolation a typed loop over its flat corner array.
+# runs unchanged without them). PreLookup, KeptLookup and TablePlan become extension types with C
+# fields; KeptLookup's interpolation is a typed loop over its flat corner array, and TablePlan's run
+# locates its axes and sums its tables' corners over C int/double arrays only.
 
 cimport cython
 
@@ -57,3 +58,56 @@ cdef class KeptLookup:
     @cython.locals(n_out=Py_ssize_t, n_corners=Py_ssize_t, w="double[::1]", corners="double[::1]",
                    base=Py_ssize_t, j=Py_ssize_t, i=Py_ssize_t, k=Py_ssize_t, acc=double, out=list)
     cdef list _combine(self, Py_ssize_t cell)
+
+
+@cython.final
+cdef class TablePlan:
+    cdef public tuple variable_names
+    cdef public Py_ssize_t n_values
+    cdef public double[::1] variables
+    cdef public double[::1] values
+    cdef public list axis_names
+    cdef public dict _axis_key
+    cdef public list _bp
+    cdef public list _ax
+    cdef public list _groups
+    cdef public list _corners
+    cdef public int n_phases
+    cdef public bint finished
+    cdef public double[::1] bp
+    cdef public int[::1] ax_start
+    cdef public int[::1] ax_last
+    cdef public int[::1] ax_var
+    cdef public double[::1] ax_value
+    cdef public int[::1] ax_index
+    cdef public double[::1] ax_fraction
+    cdef public int[::1] ax_outside
+    cdef public int[::1] g_ndim
+    cdef public int[::1] g_axis
+    cdef public int[::1] g_ext
+    cdef public int[::1] g_stride
+    cdef public int[::1] g_corner0
+    cdef public int[::1] g_nout
+    cdef public int[::1] g_slot0
+    cdef public int[::1] g_slots
+    cdef public double[::1] g_last
+    cdef public double[::1] corners
+    cdef public double[::1] weights
+    cdef public int[::1] ph_axis0
+    cdef public int[::1] ph_group0
+    cdef public int[::1] ph_axes
+    cdef public int[::1] ph_groups
+    cdef public list columns
+    @cython.locals(k=int)
+    cpdef run(self, int phase)
+    @cython.locals(x=double, start=int, last=int, i=int, lo=int, hi=int, mid=int, lo_value=double)
+    cdef void _locate(self, int a)
+    @cython.locals(f=double)
+    cdef double _held_fraction(self, int a, int extrapolate) noexcept
+    @cython.locals(m3=int, ndim=int, a0=int, a1=int, a2=int, x0=double, x1=double, x2=double, a=double,
+                   b=double, c=double, ga=double, gb=double, gc=double, gg=double, gf=double, fg=double,
+                   ff=double, cell=int, last="double[::1]", w="double[::1]")
+    cdef void _lookup(self, int g)
+    @cython.locals(n_out=int, slot0=int, base=int, j=int, i=int, k=int, acc=double, slots="int[::1]",
+                   values="double[::1]", w="double[::1]", corners="double[::1]")
+    cdef void _combine(self, int g, int cell, int n_corners)

@@ -1,3 +1,4 @@
+# cython: boundscheck=False, wraparound=False
 """Gridded n-D multilinear tables with shared pre-lookups (thesis end of section 3.4.3).
 
 The thesis speeds up the real-time database by computing, once per evaluation,
@@ -12,7 +13,15 @@ module provides exactly that:
   outputs on the same grid, so one interpolation returns e.g. all six
   coefficients. Each axis has an out-of-range policy (:class:`OutOfRange`);
 * :class:`PreLookups` / :class:`SharedLookup` - one pre-lookup per variable and
-  breakpoint vector, shared by every table read with that variable.
+  breakpoint vector, shared by every table read with that variable;
+* :class:`TablePlan` - many tables as one flat evaluation plan: variables and outputs in fixed
+  slots of two float64 buffers, every breakpoint vector located once per call (the hot path of
+  a build-up read with constant slot numbers);
+* :class:`SlotValues` - a read-only name -> value mapping over slots of such a buffer.
+
+Compiled (``upset build``), ``tables.pxd`` makes the hot classes extension types with C fields;
+array indexing in this module is unchecked there (``boundscheck``/``wraparound`` off, header
+line), so the code indexes with non-negative indices only.
 
 Interpolation is the standard multilinear (tensor-product linear) rule, the
 same as MATLAB ``interpn``/Simulink n-D Lookup "Linear" and scipy's
@@ -27,7 +36,7 @@ import itertools
 import operator
 from array import array
 from bisect import bisect_right
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,7 +81,7 @@ class Axis:
 
     @property
     def upper(self) -> float:
-        return float(self.breakpoints[-1])
+        return float(self.breakpoints[self.breakpoints.size - 1])
 
 
 class PreLookup:
@@ -93,7 +102,7 @@ class PreLookup:
         self.n = len(self._bp)
         self._last = self.n - 2
         self._first = self._bp[0]
-        self._end = self._bp[-1]
+        self._end = self._bp[self.n - 1]
         self.index = 0
         self.fraction = 0.0
         self.below = False
@@ -318,7 +327,7 @@ class Table:
                 raise TableError(f"axis '{axis.name}': cannot locate NaN")
             bp = axis.breakpoints
             i = np.searchsorted(bp, x, side="right") - 1
-            outside = (i < 0) | (x > bp[-1])
+            outside = (i < 0) | (x > bp[bp.size - 1])
             i = np.clip(i, 0, len(bp) - 2)
             lo = bp[i]
             f = (x - lo) / (bp[i + 1] - lo)
@@ -622,3 +631,307 @@ def stack_tables(name: str, tables: Sequence[Table], policy: OutOfRange | Sequen
             raise TableError(f"cannot stack {t.name} with {first.name}: different breakpoints")
     return Table(name, first.axes, np.concatenate([t.data for t in tables], axis=-1), policy,
                  sum((t.outputs for t in tables), ()))
+
+
+class TablePlan:
+    """Tables on shared variables as one flat evaluation plan (thesis end of 3.4.3, in C arrays).
+
+    Built once: :meth:`add_group` registers a table, the variable slot read on each of its axes,
+    the value slot each of its outputs is written to, and the phase it is looked up in;
+    :meth:`finish` freezes the plan. Per call, the caller writes the inputs into
+    :attr:`variables` (float64 buffer, one slot per variable) and calls :meth:`run` for a phase:
+    every breakpoint vector of the phase is located once on its variable (as
+    :meth:`PreLookup.locate`), and every table of the phase whose located values changed since its
+    last lookup writes its outputs into :attr:`values` (float64 buffer), with the corner weights
+    of :meth:`Table._cell_weights` (1-3 axes) summed over the corners left to right from 0.0, as
+    :class:`KeptLookup`'s compiled loop. Axes that extrapolate continue the edge cell; every
+    other policy holds (CLIP_FLAG's flag is not kept).
+
+    All tables' corner stacks lie in one contiguous buffer, the axes' breakpoints in another, and
+    the axes' (index, fraction) and the tables' layout in C int/double arrays, so compiled
+    (``tables.pxd``) a call does no Python-object work but the NaN error.
+    """
+
+    #: corner weights of one table (2^3: tables of at most three axes)
+    MAX_AXES = 3
+
+    def __init__(self, variable_names: Sequence[str], n_values: int) -> None:
+        self.variable_names = tuple(variable_names)
+        self.n_values = int(n_values)
+        #: input buffer: one float64 per variable (``variable_names`` order)
+        self.variables = array("d", bytes(8 * len(self.variable_names)))
+        #: output buffer: one float64 per value slot
+        self.values = array("d", bytes(8 * self.n_values))
+        self.axis_names: list[str] = []
+        self._axis_key: dict[tuple[int, bytes], int] = {}
+        self._bp: list[float] = []
+        self._ax: list[list[int]] = []          # per axis: breakpoint offset, count, variable slot
+        self._groups: list[_PlanGroup] = []
+        self._corners: list[float] = []
+        self.n_phases = 0
+        self.finished = False
+
+    # ------------------------------------------------------------------ building
+
+    def _axis_id(self, variable: int, axis: Axis) -> int:
+        key = (variable, axis.breakpoints.tobytes())
+        if key not in self._axis_key:
+            self._axis_key[key] = len(self._ax)
+            self._ax.append([len(self._bp), len(axis), variable])
+            self._bp.extend(float(b) for b in axis.breakpoints)
+            self.axis_names.append(f"{self.variable_names[variable]} ({axis.name})")
+        return self._axis_key[key]
+
+    def add_group(self, table: Table, variables: Sequence[int], slots: Sequence[int], phase: int) -> None:
+        """Look ``table`` up in ``phase`` with axis k on variable slot ``variables[k]``, output j
+        written to value slot ``slots[j]``."""
+        if self.finished:
+            raise TableError(f"table '{table.name}': the plan is finished")
+        if not 1 <= table.ndim <= self.MAX_AXES:
+            raise TableError(f"table '{table.name}': a plan takes 1-{self.MAX_AXES} axes, not {table.ndim}")
+        if len(variables) != table.ndim:
+            raise TableError(f"table '{table.name}': {len(variables)} variables for {table.ndim} axes")
+        if len(slots) != table.n_outputs:
+            raise TableError(f"table '{table.name}': {len(slots)} value slots for {table.n_outputs} outputs")
+        for var in variables:
+            if not 0 <= var < len(self.variable_names):
+                raise TableError(f"table '{table.name}': variable slot {var} is not in the plan")
+        for slot in slots:
+            if not 0 <= slot < self.n_values:
+                raise TableError(f"table '{table.name}': value slot {slot} is not in the plan")
+        axes = [self._axis_id(var, axis) for var, axis in zip(variables, table.axes, strict=True)]
+        self._groups.append(_PlanGroup(table, axes, [int(s) for s in slots], len(self._corners), phase))
+        self._corners.extend(table._corners.reshape(-1).tolist())
+        self.n_phases = max(self.n_phases, phase + 1)
+
+    def finish(self) -> None:
+        """Freeze the plan into its flat arrays (the layout below, read by :meth:`run`)."""
+        m = self.MAX_AXES
+        n_groups = len(self._groups)
+        self.bp = array("d", self._bp)
+        self.ax_start = array("i", [a[0] for a in self._ax])
+        self.ax_last = array("i", [a[1] - 2 for a in self._ax])      # last interval index
+        self.ax_var = array("i", [a[2] for a in self._ax])
+        # located state of each axis, as a fresh PreLookup: at its first breakpoint
+        self.ax_value = array("d", [self._bp[a[0]] for a in self._ax])
+        self.ax_index = array("i", bytes(4 * len(self._ax)))
+        self.ax_fraction = array("d", bytes(8 * len(self._ax)))
+        self.ax_outside = array("i", bytes(4 * len(self._ax)))
+        groups = self._groups
+        self.g_ndim = array("i", [g.ndim for g in groups])
+        self.g_axis = array("i", [a for g in groups for a in _padded(g.axes, m)])
+        self.g_ext = array("i", [e for g in groups for e in _padded(g.extrapolate, m)])
+        self.g_stride = array("i", [s for g in groups for s in _padded(g.strides, m)])
+        self.g_corner0 = array("i", [g.corner0 for g in groups])
+        self.g_nout = array("i", [g.n_out for g in groups])
+        self.g_slot0 = array("i", list(itertools.accumulate((g.n_out for g in groups), initial=0)))
+        self.g_slots = array("i", [s for g in groups for s in g.slots])
+        self.g_last = array("d", [float("nan")] * (m * n_groups))    # located values of the last lookup
+        self.corners = array("d", self._corners)
+        self.weights = array("d", bytes(8 * (1 << m)))
+        # phases: their axes (in order of first use) and groups, as ranges of two index arrays
+        ph_axes: list[int] = []
+        ph_groups: list[int] = []
+        self.ph_axis0 = array("i", [0] * (self.n_phases + 1))
+        self.ph_group0 = array("i", [0] * (self.n_phases + 1))
+        for ph in range(self.n_phases):
+            members = [k for k, g in enumerate(groups) if g.phase == ph]
+            ph_axes.extend(dict.fromkeys(a for k in members for a in groups[k].axes))
+            ph_groups.extend(members)
+            self.ph_axis0[ph + 1] = len(ph_axes)
+            self.ph_group0[ph + 1] = len(ph_groups)
+        self.ph_axes = array("i", ph_axes)
+        self.ph_groups = array("i", ph_groups)
+        #: pure-Python form of the corner sums: per group and cell, per output the tuple of its corners
+        self.columns = [[tuple(tuple(col) for col in cell.T.tolist()) for cell in g.table._corners]
+                        for g in groups]
+        self.finished = True
+    # ------------------------------------------------------------------ evaluation
+
+    def run(self, phase) -> None:
+        """Locate the axes of phase ``phase`` (an int) on :attr:`variables` and look up its tables
+        into :attr:`values` (the private steps take int axis, table and cell numbers)."""
+        ph_axes = self.ph_axes
+        ph_groups = self.ph_groups
+        for k in range(self.ph_axis0[phase], self.ph_axis0[phase + 1]):
+            self._locate(ph_axes[k])
+        for k in range(self.ph_group0[phase], self.ph_group0[phase + 1]):
+            self._lookup(ph_groups[k])
+
+    def _locate(self, a) -> None:
+        """Interval index and unclipped fraction of axis ``a`` at its variable (PreLookup.locate)."""
+        x = self.variables[self.ax_var[a]]
+        if x == self.ax_value[a]:
+            return
+        if not (x == x):  # NaN
+            raise TableError(f"axis '{self.axis_names[a]}': cannot locate NaN")
+        bp = self.bp
+        start = self.ax_start[a]
+        last = self.ax_last[a]
+        i = self.ax_index[a]
+        if x < bp[start + i] or (i < last and x >= bp[start + i + 1]):   # not in the interval located last
+            lo = 0
+            hi = last + 2
+            while lo < hi:           # bisect_right on the axis' breakpoints
+                mid = (lo + hi) // 2
+                if x < bp[start + mid]:
+                    hi = mid
+                else:
+                    lo = mid + 1
+            i = lo - 1
+            if i < 0:
+                i = 0
+            elif i > last:
+                i = last
+        self.ax_outside[a] = 1 if (x < bp[start] or x > bp[start + last + 1]) else 0
+        lo_value = bp[start + i]
+        self.ax_index[a] = i
+        self.ax_fraction[a] = (x - lo_value) / (bp[start + i + 1] - lo_value)
+        self.ax_value[a] = x
+
+    def _held_fraction(self, a, extrapolate) -> float:
+        """The located fraction of axis ``a`` after the axis policy (Table._fraction, flags not kept)."""
+        f = self.ax_fraction[a]
+        if self.ax_outside[a] and not extrapolate:
+            f = 0.0 if f < 0.0 else 1.0
+        return f
+
+    def _lookup(self, g) -> None:
+        """Table ``g``'s outputs into their value slots, if the values located on its axes changed."""
+        m3 = 3 * g
+        ndim = self.g_ndim[g]
+        last = self.g_last
+        a0 = self.g_axis[m3]
+        x0 = self.ax_value[a0]
+        w = self.weights
+        if ndim == 2:
+            a1 = self.g_axis[m3 + 1]
+            x1 = self.ax_value[a1]
+            if x0 == last[m3] and x1 == last[m3 + 1]:
+                return
+            a = self._held_fraction(a0, self.g_ext[m3])
+            b = self._held_fraction(a1, self.g_ext[m3 + 1])
+            ga = 1.0 - a
+            gb = 1.0 - b
+            w[0] = ga * gb
+            w[1] = ga * b
+            w[2] = a * gb
+            w[3] = a * b
+            cell = self.ax_index[a0] * self.g_stride[m3] + self.ax_index[a1]
+            last[m3 + 1] = x1
+        elif ndim == 1:
+            if x0 == last[m3]:
+                return
+            a = self._held_fraction(a0, self.g_ext[m3])
+            w[0] = 1.0 - a
+            w[1] = a
+            cell = self.ax_index[a0]
+        else:
+            a1 = self.g_axis[m3 + 1]
+            a2 = self.g_axis[m3 + 2]
+            x1 = self.ax_value[a1]
+            x2 = self.ax_value[a2]
+            if x0 == last[m3] and x1 == last[m3 + 1] and x2 == last[m3 + 2]:
+                return
+            a = self._held_fraction(a0, self.g_ext[m3])
+            b = self._held_fraction(a1, self.g_ext[m3 + 1])
+            c = self._held_fraction(a2, self.g_ext[m3 + 2])
+            ga = 1.0 - a
+            gb = 1.0 - b
+            gc = 1.0 - c
+            gg = ga * gb
+            gf = ga * b
+            fg = a * gb
+            ff = a * b
+            w[0] = gg * gc
+            w[1] = gg * c
+            w[2] = gf * gc
+            w[3] = gf * c
+            w[4] = fg * gc
+            w[5] = fg * c
+            w[6] = ff * gc
+            w[7] = ff * c
+            cell = (self.ax_index[a0] * self.g_stride[m3] + self.ax_index[a1] * self.g_stride[m3 + 1]
+                    + self.ax_index[a2])
+            last[m3 + 1] = x1
+            last[m3 + 2] = x2
+        last[m3] = x0
+        self._combine(g, cell, 1 << ndim)
+
+    def _combine(self, g, cell, n_corners) -> None:
+        """Each output of table ``g`` at cell ``cell``: 0.0 plus weight x corner value, corner by
+        corner left to right, written to its value slot."""
+        n_out = self.g_nout[g]
+        slot0 = self.g_slot0[g]
+        slots = self.g_slots
+        values = self.values
+        w = self.weights
+        if COMPILED:
+            corners = self.corners
+            base = self.g_corner0[g] + cell * n_corners * n_out
+            for j in range(n_out):
+                acc = 0.0
+                k = base + j
+                for i in range(n_corners):
+                    acc += w[i] * corners[k]
+                    k += n_out
+                values[slots[slot0 + j]] = acc
+            return
+        columns = self.columns[g][cell]
+        if n_corners == 4:
+            w0, w1, w2, w3 = w[0], w[1], w[2], w[3]
+            out = [0.0 + w0 * c0 + w1 * c1 + w2 * c2 + w3 * c3 for c0, c1, c2, c3 in columns]
+        elif n_corners == 2:
+            w0, w1 = w[0], w[1]
+            out = [0.0 + w0 * c0 + w1 * c1 for c0, c1 in columns]
+        else:
+            out = []
+            for col in columns:
+                acc = 0.0
+                for i in range(n_corners):
+                    acc += w[i] * col[i]
+                out.append(acc)
+        for j in range(n_out):
+            values[slots[slot0 + j]] = out[j]
+
+
+def _padded(items: Sequence[int], n: int) -> list[int]:
+    """``items`` as ints, padded with 0 to length ``n``."""
+    return [int(x) for x in items] + [0] * (n - len(items))
+
+
+class _PlanGroup:
+    """One table of a :class:`TablePlan` while it is built: its axis ids, value slots, policies."""
+
+    def __init__(self, table: Table, axes: list[int], slots: list[int], corner0: int, phase: int) -> None:
+        self.table = table
+        self.ndim = table.ndim
+        self.axes = axes
+        self.slots = slots
+        self.corner0 = corner0
+        self.n_out = table.n_outputs
+        self.strides = list(table._strides)
+        self.extrapolate = [int(e) for e in table._extrapolate]
+        self.phase = phase
+
+
+class SlotValues(Mapping):
+    """Read-only mapping name -> current value of a float64 buffer slot (``TablePlan`` buffers):
+    the convenience view of figures, tests and callers that read by name."""
+
+    def __init__(self, buffer: array, slots: dict[str, int]) -> None:
+        self._buffer = buffer
+        self._slots = dict(slots)
+
+    def __getitem__(self, name: str) -> float:
+        return self._buffer[self._slots[name]]
+
+    def __iter__(self):
+        return iter(self._slots)
+
+    def __len__(self) -> int:
+        return len(self._slots)
+
+    def slot(self, name: str) -> int:
+        """The buffer slot of ``name``."""
+        return self._slots[name]
