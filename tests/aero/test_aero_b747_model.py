@@ -485,3 +485,32 @@ def test_stacked_tables_reproduce_every_source_table(db_path, policy):
                         pol, (key,))
             x = [model.variables[model._variable_of(key, v)] for v in t.variables]
             assert value == pytest.approx(float(raw.lookup(*x)[0]), abs=1e-12), key
+
+
+def test_slot_constants_name_their_table_key_and_variable():
+    """Each S_<key> constant is the slot of its table key (TABLE_KEYS, then SIDE_KEYS), each
+    V_<variable> that of its variable; the spoiler panel tables and variables are consecutive."""
+    from upset_aero import b747_build_up as m
+
+    def name(key: str) -> str:
+        return "S_" + key.replace("#", "_").replace("[", "_").replace("]", "").replace(":", "_")
+
+    for slot, key in enumerate(m.TABLE_KEYS + m.SIDE_KEYS):
+        assert getattr(m, name(key)) == slot, key
+    for slot, variable in enumerate(m.VARIABLES):
+        assert getattr(m, f"V_{variable}") == slot, variable
+    assert [m.TABLE_KEYS[m.S_dCLspoilers_0 + i] for i in range(12)] == [f"dCLspoilers#{i}" for i in range(12)]
+    assert [m.TABLE_KEYS[m.S_dCnsp_0 + k] for k in range(10)] == [
+        f"dCnsp[{i}]" for i in (0, 1, 2, 3, 4, 7, 8, 9, 10, 11)]
+    assert [m.VARIABLES[m.V_spoiler_1_deg + i] for i in range(12)] == [f"spoiler_{i + 1}_deg"
+                                                                       for i in range(12)]
+
+
+def test_values_view_reads_the_value_buffer_by_table_key(db_path):
+    model = B747Original(db_path, OutOfRange.HOLD)
+    model.coefficients(BASE)
+    from upset_aero import b747_build_up as m
+
+    assert model.values["CLalpha#1"] == model.value_buffer[m.S_CLalpha_1]
+    assert model.variables["alpha_wing_deg"] == BASE.alpha / RAD_PER_DEG + model.alpha_offset_deg
+    assert set(model.values) >= set(m.TABLE_KEYS)

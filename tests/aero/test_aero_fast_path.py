@@ -249,7 +249,6 @@ def test_all_zero_spoilers_give_exactly_zero_spoiler_drag_and_roll(folder):
                    * (v["dClsp1"] if n in SINGLE_PANELS else GROUP_SHARE * v["dClsp2"]) * sp[n - 1] / 45.0
                    for n in (1, 2, 3, 4, 5, 8, 9, 10, 11, 12))
         assert drag == 0.0 and roll == 0.0
-        assert b747._spoiler_drag(v, st, alpha_w) == 0.0 and b747._spoiler_roll(v, st) == 0.0
         assert model.result.breakdown[6][1] == 0.0 and model.result.breakdown[6][3] == 0.0
 
 

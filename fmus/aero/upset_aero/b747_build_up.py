@@ -273,12 +273,20 @@ class B747Original:
             plan.add_group(single[key], [var_of[v] for v in variables], [slot_of[f"{key}:{side}"]], EARLY)
         plan.finish()
         self._plan = plan
-        #: last evaluation: table key -> value (read-only view of the value buffer; the per-side
-        #: tables are under SIDE_KEYS in :attr:`side_values`)
-        self.values = SlotValues(plan.values, {k: slot_of[k] for _, _, keys, _ in self._groups for k in keys})
+        self._group_keys = [keys for _, _, keys, _ in self._groups]   # the plan's first tables
+        self._values: dict[str, float] = {}
+        #: last evaluation: the per-side tables by SIDE_KEYS (read-only view of the value buffer)
         self.side_values = SlotValues(plan.values, {k: slot_of[k] for k in SIDE_KEYS})
         #: last evaluation: axis variable -> value (read-only view of the variable buffer)
         self.variables = SlotValues(plan.variables, var_of)
+
+    @property
+    def values(self) -> dict[str, float]:
+        """Last evaluation: table key -> value, as a dict brought up to date from the value buffer
+        on each read (tables looked up since the last read only); the build-up itself reads the
+        buffer by slot (:attr:`value_buffer`, ``S_<key>``)."""
+        self._plan.fill_dict(self._values, self._group_keys)
+        return self._values
 
     @property
     def value_buffer(self) -> array:

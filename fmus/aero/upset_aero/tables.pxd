@@ -91,6 +91,8 @@ cdef class TablePlan:
     cdef public int[::1] g_slot0
     cdef public int[::1] g_slots
     cdef public double[::1] g_last
+    cdef public int[::1] g_count
+    cdef public int[::1] _filled
     cdef public double[::1] corners
     cdef public double[::1] weights
     cdef public int[::1] ph_axis0
@@ -100,6 +102,9 @@ cdef class TablePlan:
     cdef public list columns
     @cython.locals(k=int)
     cpdef run(self, int phase)
+    @cython.locals(count="int[::1]", filled="int[::1]", values="double[::1]", g=int, j=int, slot0=int,
+                   group_names=list)
+    cpdef fill_dict(self, dict target, list names)
     @cython.locals(x=double, start=int, last=int, i=int, lo=int, hi=int, mid=int, lo_value=double)
     cdef void _locate(self, int a)
     @cython.locals(f=double)

@@ -727,6 +727,8 @@ class TablePlan:
         self.g_slot0 = array("i", list(itertools.accumulate((g.n_out for g in groups), initial=0)))
         self.g_slots = array("i", [s for g in groups for s in g.slots])
         self.g_last = array("d", [float("nan")] * (m * n_groups))    # located values of the last lookup
+        self.g_count = array("i", bytes(4 * n_groups))                # lookups of each table
+        self._filled = array("i", [-1] * n_groups)                    # g_count at the last fill_dict
         self.corners = array("d", self._corners)
         self.weights = array("d", bytes(8 * (1 << m)))
         # phases: their axes (in order of first use) and groups, as ranges of two index arrays
@@ -757,6 +759,20 @@ class TablePlan:
             self._locate(ph_axes[k])
         for k in range(self.ph_group0[phase], self.ph_group0[phase + 1]):
             self._lookup(ph_groups[k])
+
+    def fill_dict(self, target: dict, names: list) -> None:
+        """Write into ``target`` the outputs of every table looked up since the last fill, under
+        their names (``names[g][j]``: output j of table g, the order of :meth:`add_group`)."""
+        count = self.g_count
+        filled = self._filled
+        values = self.values
+        for g in range(len(names)):
+            if count[g] != filled[g]:
+                slot0 = self.g_slot0[g]
+                group_names = names[g]
+                for j in range(self.g_nout[g]):
+                    target[group_names[j]] = values[self.g_slots[slot0 + j]]
+                filled[g] = count[g]
 
     def _locate(self, a) -> None:
         """Interval index and unclipped fraction of axis ``a`` at its variable (PreLookup.locate)."""
@@ -856,6 +872,7 @@ class TablePlan:
             last[m3 + 1] = x1
             last[m3 + 2] = x2
         last[m3] = x0
+        self.g_count[g] += 1
         self._combine(g, cell, 1 << ndim)
 
     def _combine(self, g, cell, n_corners) -> None:
