@@ -514,3 +514,16 @@ def test_values_view_reads_the_value_buffer_by_table_key(db_path):
     assert model.values["CLalpha#1"] == model.value_buffer[m.S_CLalpha_1]
     assert model.variables["alpha_wing_deg"] == BASE.alpha / RAD_PER_DEG + model.alpha_offset_deg
     assert set(model.values) >= set(m.TABLE_KEYS)
+
+
+def test_breakdown_into_writes_the_breakdown_rows_and_total(db_path):
+    """breakdown_into (the list-free form for the model's result arrays) equals breakdown_rows."""
+    model = B747Original(db_path, OutOfRange.HOLD)
+    rng = np.random.default_rng(12)
+    breakdown, total = np.zeros((12, 6)), np.zeros(6)
+    for _ in range(20):
+        st = replace(BASE, alpha=rng.uniform(-10, 40) * RAD_PER_DEG, beta=rng.uniform(-20, 20) * RAD_PER_DEG,
+                     spoilers=tuple(rng.uniform(0, 0.5, 12)), gear=float(rng.uniform(0, 1)))
+        rows, want_total, want_flags = model.breakdown_rows(st)
+        assert model.breakdown_into(st, breakdown, total) == want_flags
+        assert breakdown.tolist() == rows and total.tolist() == want_total

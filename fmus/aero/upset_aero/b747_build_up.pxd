@@ -58,6 +58,9 @@ cdef list _total(double[::1] t)
 @cython.locals(c=int)
 cdef list _breakdown_rows(double[::1] t)
 
+@cython.locals(c=int, r=int, acc=double)
+cdef void _breakdown_into(double[::1] t, double[::1] out, double[::1] total)
+
 @cython.locals(alpha=double, v_tas=double, rho=double, mach=double, gear=double, spoilers=tuple,
                alpha_w=double, beta_deg=double, flaps_deg=double, rho_alt=double, left_in=double,
                right_in=double, left_out=double, right_out=double, x="double[::1]", v="double[::1]",

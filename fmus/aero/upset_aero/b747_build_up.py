@@ -309,6 +309,15 @@ class B747Original:
         flags = self._evaluate(state)
         return _breakdown_rows(self._terms), _total(self._terms), flags
 
+    def breakdown_into(self, state: AeroState, breakdown: np.ndarray, coefficients: np.ndarray) -> int:
+        """:meth:`breakdown_rows` written into ``breakdown`` (C-contiguous float64, 12 x 6, the
+        :data:`upset_aero.variants.GROUPS` rows) and ``coefficients`` (float64, 6: the total);
+        returns the flags. The same values, without building Python lists."""
+        state.validate()
+        flags = self._evaluate(state)
+        _breakdown_into(self._terms, breakdown.reshape(-1), coefficients)
+        return flags
+
     def build_up(self, state: AeroState, validate: bool = True) -> tuple[list[list[float]], list[float], int]:
         """Eqs 3.7-3.12 in float math: the :data:`TERM_GROUPS` rows, the total and the flags
         (``validate=False``: the caller has checked the state already)."""
@@ -359,6 +368,28 @@ def _breakdown_rows(t: array) -> list[list[float]]:
                         + t[_RUDDER + c] + 0.0 + t[_GEAR + c])
     return [basic, dynamic, controls, elevator, stabilizer, aileron, spoiler, rudder, [0.0] * 6, gear, other,
             cg]
+
+
+def _breakdown_into(t: array, out: np.ndarray, total: np.ndarray) -> None:
+    """:func:`_breakdown_rows` (row-major into ``out``, 72 floats) and :func:`_total` into ``total``."""
+    for c in range(6):
+        out[c] = t[_BASIC + c]
+        out[6 + c] = t[_DYNAMIC + c]
+        out[12 + c] = (t[_ELEVATOR + c] + t[_STABILIZER + c] + t[_AILERON + c] + t[_SPOILER + c]
+                       + t[_RUDDER + c] + 0.0 + t[_GEAR + c])
+        out[18 + c] = t[_ELEVATOR + c]
+        out[24 + c] = t[_STABILIZER + c]
+        out[30 + c] = t[_AILERON + c]
+        out[36 + c] = t[_SPOILER + c]
+        out[42 + c] = t[_RUDDER + c]
+        out[48 + c] = 0.0
+        out[54 + c] = t[_GEAR + c]
+        out[60 + c] = t[_AEROELASTIC + c] + t[_NZ + c] + t[_GROUND_EFFECT + c]
+        out[66 + c] = t[_CG + c]
+        acc = 0.0
+        for r in range(0, _N_TERMS, 6):
+            acc += t[r + c]
+        total[c] = acc
 
 
 def _evaluate(plan: TablePlan, t: array, sp: array, st: AeroState, alpha_offset_deg: float,
