@@ -49,19 +49,24 @@ cpdef double density_altitude_ft(double rho)
 @cython.locals(n=int, j=int, slope=double)
 cdef double _interp(double x, double[::1] xs, double[::1] ys)
 
-@cython.locals(r=int)
-cdef list _term_rows(double[::1] t)
+@cython.final
+cdef class _Buffers:
+    cdef public double[::1] terms
+    cdef public double[::1] spoilers_deg
 
-@cython.locals(c=int, r=int, acc=double)
-cdef list _total(double[::1] t)
+@cython.locals(r=int, t="double[::1]")
+cdef list _term_rows(_Buffers b)
 
-@cython.locals(c=int)
-cdef list _breakdown_rows(double[::1] t)
+@cython.locals(c=int, r=int, acc=double, t="double[::1]")
+cdef list _total(_Buffers b)
 
-@cython.locals(c=int, r=int, acc=double)
-cdef void _breakdown_into(double[::1] t, double[::1] out, double[::1] total)
+@cython.locals(c=int, t="double[::1]")
+cdef list _breakdown_rows(_Buffers b)
 
-@cython.locals(alpha=double, v_tas=double, rho=double, mach=double, gear=double, spoilers=tuple,
+@cython.locals(c=int, r=int, acc=double, t="double[::1]")
+cdef void _breakdown_into(_Buffers b, double[::1] out, double[::1] total)
+
+@cython.locals(t="double[::1]", sp="double[::1]", alpha=double, v_tas=double, rho=double, mach=double, gear=double, spoilers=tuple,
                alpha_w=double, beta_deg=double, flaps_deg=double, rho_alt=double, left_in=double,
                right_in=double, left_out=double, right_out=double, x="double[::1]", v="double[::1]",
                any_spoiler=bint, i=int, s=double, alpha_m=double, beta_m=double, ci2v=double, bi2v=double,
@@ -70,7 +75,7 @@ cdef void _breakdown_into(double[::1] t, double[::1] out, double[::1] total)
                ge_ka=double, f_cl_sp_ge=double, dcg=double, cl_star=double, k_flap=double, f_cy_ge=double,
                cy_beta_per_deg=double, cy_rudder=double, f_beta_ge=double, cl_beta_per_deg=double,
                f_cn_ge=double, arm_lat=double, cl_total=double)
-cdef int _evaluate(TablePlan plan, double[::1] t, double[::1] sp, object st, double alpha_offset_deg,
+cdef int _evaluate(TablePlan plan, _Buffers b, object st, double alpha_offset_deg,
                    double cg_frac_mac, double rudder_drag_scale, bint extrapolate) except? -1
 
 @cython.locals(tip=double, mid=double, single=double, ground=double, t0=int)

@@ -187,6 +187,7 @@ class B747Original:
                  cg_frac_mac: float = CG_REF_FRAC, alpha_offset_deg: float = ALPHA_OFFSET_DEG,
                  rudder_drag_scale: float = 1.0) -> None:
         self.policy = OutOfRange(policy)
+        self._extrapolate = self.policy == OutOfRange.EXTRAPOLATE
         #: Factor on the graph 3.0-19 rudder drag (1 = as digitised; its magnitude is doubtful,
         #: docs/aero_b747.md "Doubts about the digitisation").
         self.rudder_drag_scale = float(rudder_drag_scale)
@@ -201,8 +202,7 @@ class B747Original:
         self.graphs = {k: t.graph for k, t in tables.items()}
         self._groups: list[tuple[Table, list[str], list[str], int]] = []
         self._build(tables)
-        self._terms = array("d", bytes(8 * _N_TERMS))    # TERM_GROUPS rows, 6 coefficients each
-        self._spoilers_deg = array("d", bytes(8 * 12))
+        self._buffers = _Buffers()
 
     # ------------------------------------------------------------------ setup
 
@@ -307,7 +307,7 @@ class B747Original:
         the total and the flags, as plain floats (the fast path of the model's hot loop)."""
         state.validate()
         flags = self._evaluate(state)
-        return _breakdown_rows(self._terms), _total(self._terms), flags
+        return _breakdown_rows(self._buffers), _total(self._buffers), flags
 
     def breakdown_into(self, state: AeroState, breakdown: np.ndarray, coefficients: np.ndarray) -> int:
         """:meth:`breakdown_rows` written into ``breakdown`` (C-contiguous float64, 12 x 6, the
@@ -315,7 +315,7 @@ class B747Original:
         returns the flags. The same values, without building Python lists."""
         state.validate()
         flags = self._evaluate(state)
-        _breakdown_into(self._terms, breakdown.reshape(-1), coefficients)
+        _breakdown_into(self._buffers, breakdown.reshape(-1), coefficients)
         return flags
 
     def build_up(self, state: AeroState, validate: bool = True) -> tuple[list[list[float]], list[float], int]:
@@ -324,21 +324,31 @@ class B747Original:
         if validate:
             state.validate()
         flags = self._evaluate(state)
-        return _term_rows(self._terms), _total(self._terms), flags
+        return _term_rows(self._buffers), _total(self._buffers), flags
 
     def _evaluate(self, state: AeroState) -> int:
         """The TERM_GROUPS rows of ``state`` into the term buffer; returns the flags."""
-        return _evaluate(self._plan, self._terms, self._spoilers_deg, state, self.alpha_offset_deg,
-                         self.cg_frac_mac, self.rudder_drag_scale, self.policy == OutOfRange.EXTRAPOLATE)
+        return _evaluate(self._plan, self._buffers, state, self.alpha_offset_deg,
+                         self.cg_frac_mac, self.rudder_drag_scale, self._extrapolate)
 
 
-def _term_rows(t: array) -> list[list[float]]:
+class _Buffers:
+    """The evaluation's own float64 buffers: the term rows and the spoiler deflections."""
+
+    def __init__(self) -> None:
+        self.terms = array("d", bytes(8 * _N_TERMS))    #: TERM_GROUPS rows, 6 coefficients each
+        self.spoilers_deg = array("d", bytes(8 * 12))   #: panels 1-12 [deg]
+
+
+def _term_rows(b: _Buffers) -> list[list[float]]:
     """The TERM_GROUPS rows of the term buffer as lists of floats."""
+    t = b.terms
     return [[t[r], t[r + 1], t[r + 2], t[r + 3], t[r + 4], t[r + 5]] for r in range(0, _N_TERMS, 6)]
 
 
-def _total(t: array) -> list[float]:
+def _total(b: _Buffers) -> list[float]:
     """Each coefficient summed over the TERM_GROUPS rows, from 0.0, in row order."""
+    t = b.terms
     total = []
     for c in range(6):
         acc = 0.0
@@ -348,9 +358,10 @@ def _total(t: array) -> list[float]:
     return total
 
 
-def _breakdown_rows(t: array) -> list[list[float]]:
+def _breakdown_rows(b: _Buffers) -> list[list[float]]:
     """The rows of ``variants.GROUPS`` from the term buffer: other = aeroelastic + nz + ground effect,
     controls = elevator + stabilizer + aileron + spoiler + rudder + 0.0 (flaps) + gear."""
+    t = b.terms
     basic, dynamic, elevator, stabilizer, aileron, spoiler, rudder, gear, other, controls, cg = (
         [], [], [], [], [], [], [], [], [], [], [])
     for c in range(6):
@@ -370,8 +381,9 @@ def _breakdown_rows(t: array) -> list[list[float]]:
             cg]
 
 
-def _breakdown_into(t: array, out: np.ndarray, total: np.ndarray) -> None:
+def _breakdown_into(b: _Buffers, out: np.ndarray, total: np.ndarray) -> None:
     """:func:`_breakdown_rows` (row-major into ``out``, 72 floats) and :func:`_total` into ``total``."""
+    t = b.terms
     for c in range(6):
         out[c] = t[_BASIC + c]
         out[6 + c] = t[_DYNAMIC + c]
@@ -392,11 +404,13 @@ def _breakdown_into(t: array, out: np.ndarray, total: np.ndarray) -> None:
         total[c] = acc
 
 
-def _evaluate(plan: TablePlan, t: array, sp: array, st: AeroState, alpha_offset_deg: float,
+def _evaluate(plan: TablePlan, b: _Buffers, st: AeroState, alpha_offset_deg: float,
               cg_frac_mac: float, rudder_drag_scale: float, extrapolate: bool) -> int:
-    """Eqs 3.7-3.12 of state ``st`` into the term buffer ``t`` (TERM_GROUPS rows, zeroed here):
-    the plan's variables from the state, its two phases, the equations on the value buffer; ``sp``
-    receives the spoiler deflections [deg]. Returns the :class:`OutOfDatabase` bits."""
+    """Eqs 3.7-3.12 of state ``st`` into the term buffer (TERM_GROUPS rows, zeroed here): the
+    plan's variables from the state, its two phases, the equations on the value buffer; the
+    spoiler buffer receives the deflections [deg]. Returns the :class:`OutOfDatabase` bits."""
+    t = b.terms
+    sp = b.spoilers_deg
     alpha = st.alpha
     v_tas = st.V_tas
     rho = st.rho

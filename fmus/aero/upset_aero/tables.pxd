@@ -114,5 +114,5 @@ cdef class TablePlan:
                    ff=double, cell=int, last="double[::1]", w="double[::1]")
     cdef void _lookup(self, int g)
     @cython.locals(n_out=int, slot0=int, base=int, j=int, i=int, k=int, acc=double, slots="int[::1]",
-                   values="double[::1]", w="double[::1]", corners="double[::1]")
+                   values="double[::1]", w="double[::1]")
     cdef void _combine(self, int g, int cell, int n_corners)

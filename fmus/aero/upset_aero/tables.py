@@ -880,20 +880,19 @@ class TablePlan:
         corner left to right, written to its value slot."""
         n_out = self.g_nout[g]
         slot0 = self.g_slot0[g]
-        slots = self.g_slots
-        values = self.values
-        w = self.weights
-        if COMPILED:
-            corners = self.corners
+        if COMPILED:     # the buffers read as fields (no memoryview copies)
             base = self.g_corner0[g] + cell * n_corners * n_out
             for j in range(n_out):
                 acc = 0.0
                 k = base + j
                 for i in range(n_corners):
-                    acc += w[i] * corners[k]
+                    acc += self.weights[i] * self.corners[k]
                     k += n_out
-                values[slots[slot0 + j]] = acc
+                self.values[self.g_slots[slot0 + j]] = acc
             return
+        slots = self.g_slots
+        values = self.values
+        w = self.weights
         columns = self.columns[g][cell]
         if n_corners == 4:
             w0, w1, w2, w3 = w[0], w[1], w[2], w[3]
