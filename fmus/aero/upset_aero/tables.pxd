@@ -100,6 +100,8 @@ cdef class TablePlan:
     cdef public int[::1] ph_axes
     cdef public int[::1] ph_groups
     cdef public list columns
+    cdef public list _uncompiled_axes
+    cdef public list _uncompiled_groups
     @cython.locals(k=int)
     cpdef run(self, int phase)
     @cython.locals(count="int[::1]", filled="int[::1]", values="double[::1]", g=int, j=int, slot0=int,

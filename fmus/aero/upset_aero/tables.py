@@ -747,18 +747,83 @@ class TablePlan:
         #: pure-Python form of the corner sums: per group and cell, per output the tuple of its corners
         self.columns = [[tuple(tuple(col) for col in cell.T.tolist()) for cell in g.table._corners]
                         for g in groups]
+        self._uncompiled_axes = [list(ph_axes[self.ph_axis0[ph]:self.ph_axis0[ph + 1]])
+                                 for ph in range(self.n_phases)]
+        self._uncompiled_groups = [[(k, groups[k].ndim, *_padded(groups[k].axes, 2)[:2],
+                                     *_padded(groups[k].extrapolate, 2)[:2], groups[k].strides[0],
+                                     self.columns[k], tuple(groups[k].slots))
+                                    for k in ph_groups[self.ph_group0[ph]:self.ph_group0[ph + 1]]]
+                                   for ph in range(self.n_phases)]
         self.finished = True
     # ------------------------------------------------------------------ evaluation
 
     def run(self, phase) -> None:
         """Locate the axes of phase ``phase`` (an int) on :attr:`variables` and look up its tables
         into :attr:`values` (the private steps take int axis, table and cell numbers)."""
+        if not COMPILED:
+            self._run_uncompiled(phase)
+            return
         ph_axes = self.ph_axes
         ph_groups = self.ph_groups
         for k in range(self.ph_axis0[phase], self.ph_axis0[phase + 1]):
             self._locate(ph_axes[k])
         for k in range(self.ph_group0[phase], self.ph_group0[phase + 1]):
             self._lookup(ph_groups[k])
+
+    def _run_uncompiled(self, phase) -> None:
+        """:meth:`run` in pure Python: the same steps and arithmetic as the typed path, with the
+        unchanged-value tests inline and the 1-2 axis tables unrolled over local names (tables of
+        three axes take :meth:`_lookup`)."""
+        variables = self.variables
+        ax_var = self.ax_var
+        ax_value = self.ax_value
+        for a in self._uncompiled_axes[phase]:
+            if variables[ax_var[a]] != ax_value[a]:
+                self._locate(a)
+        ax_index = self.ax_index
+        ax_fraction = self.ax_fraction
+        ax_outside = self.ax_outside
+        last = self.g_last
+        values = self.values
+        count = self.g_count
+        for g, ndim, a0, a1, e0, e1, stride0, columns, slots in self._uncompiled_groups[phase]:
+            m3 = 3 * g
+            x0 = ax_value[a0]
+            if ndim == 2:
+                x1 = ax_value[a1]
+                if x0 == last[m3] and x1 == last[m3 + 1]:
+                    continue
+                a = ax_fraction[a0]
+                if ax_outside[a0] and not e0:
+                    a = 0.0 if a < 0.0 else 1.0
+                b = ax_fraction[a1]
+                if ax_outside[a1] and not e1:
+                    b = 0.0 if b < 0.0 else 1.0
+                ga = 1.0 - a
+                gb = 1.0 - b
+                w0 = ga * gb
+                w1 = ga * b
+                w2 = a * gb
+                w3 = a * b
+                last[m3] = x0
+                last[m3 + 1] = x1
+                out = [0.0 + w0 * c0 + w1 * c1 + w2 * c2 + w3 * c3
+                       for c0, c1, c2, c3 in columns[ax_index[a0] * stride0 + ax_index[a1]]]
+            elif ndim == 1:
+                if x0 == last[m3]:
+                    continue
+                a = ax_fraction[a0]
+                if ax_outside[a0] and not e0:
+                    a = 0.0 if a < 0.0 else 1.0
+                w0 = 1.0 - a
+                last[m3] = x0
+                out = [0.0 + w0 * c0 + a * c1 for c0, c1 in columns[ax_index[a0]]]
+            else:
+                self._lookup(g)
+                continue
+            count[g] += 1
+            for j in range(len(slots)):
+                values[slots[j]] = out[j]
 
     def fill_dict(self, target: dict, names: list) -> None:
         """Write into ``target`` the outputs of every table looked up since the last fill, under
