@@ -135,6 +135,7 @@ _CN_DA = array("d", CN_DA_PER_RAD)
 (_BASIC, _AEROELASTIC, _CG, _DYNAMIC, _NZ, _STABILIZER, _ELEVATOR, _AILERON, _SPOILER, _RUDDER, _GEAR,
  _GROUND_EFFECT) = range(0, 6 * len(TERM_GROUPS), 6)
 _N_TERMS = 6 * len(TERM_GROUPS)
+_ZERO_TERMS = array("d", bytes(8 * _N_TERMS))
 #: Plan phases: everything known from the state, then the tables on CL* (the lift build-up's result).
 EARLY, LATE = 0, 1
 
@@ -456,8 +457,7 @@ def _evaluate(plan: TablePlan, b: _Buffers, st: AeroState, alpha_offset_deg: flo
         beta_m = min(max(beta_deg, -_BETA_MAX), _BETA_MAX)
     plan.run(EARLY)
     v = plan.values
-    for i in range(_N_TERMS):
-        t[i] = 0.0
+    t[:] = _ZERO_TERMS
 
     ci2v = _CBAR / (2.0 * v_tas)          # [s]
     bi2v = _SPAN / (2.0 * v_tas)          # [s]

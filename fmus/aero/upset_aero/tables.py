@@ -822,8 +822,8 @@ class TablePlan:
                 self._lookup(g)
                 continue
             count[g] += 1
-            for j in range(len(slots)):
-                values[slots[j]] = out[j]
+            for _ in map(values.__setitem__, slots, out):   # each output into its slot
+                pass
 
     def fill_dict(self, target: dict, names: list) -> None:
         """Write into ``target`` the outputs of every table looked up since the last fill, under
