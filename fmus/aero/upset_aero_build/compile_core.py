@@ -4,8 +4,11 @@ The modules stay plain Python files: uncompiled they run as they are; compiled, 
 module ``<module>.<platform tag>.so`` lies beside each ``.py`` and Python imports it first, with
 the same outputs (tests/aero/test_aero_replay.py replays both). Cython reads the type hints of the
 sources (``x: float`` arguments and locals become C doubles, so a hint must say what the code really
-receives) and the augmenting ``tables.pxd`` beside ``tables.py`` (the C fields and typed corner loop
-of ``PreLookup`` and ``KeptLookup``).
+receives) and the augmenting ``.pxd`` files beside the sources: ``tables.pxd`` (the C fields and
+typed loops of ``PreLookup``, ``KeptLookup`` and ``TablePlan``) and ``b747_build_up.pxd`` (the
+B-747 build-up's slot numbers and constants as C ints and doubles, its evaluation typed on the
+plan's buffers). ``tables.py`` and ``b747_build_up.py`` switch off bounds and wraparound checks in
+their header line, so they index with non-negative indices only.
 
 ``upset build`` compiles them in its staged copy of the package (after the import rewrite), so the
 extension modules carry the bundled names; it needs the ``compile`` extra (``cython``) and a C
