@@ -4,7 +4,8 @@ For every variant that is available: the median time of
 ``AeroModel.evaluate`` (core: build-up, axis transforms, CG term, forces and
 moments), then of one FMU step through fmpy's FMU2Slave (setReal of all
 inputs, doStep, getReal of all 84 Real outputs and getInteger of the flags, with
-value references and ctypes arrays prepared once, as the master does).
+value references and ctypes arrays prepared once and the raw ctypes functions called, as the
+master does).
 The state moves along a stall trajectory (alpha 2..40 deg with rates and
 deflections) so every lookup changes cell.
 
@@ -191,16 +192,20 @@ def bench_fmu(fmu_path: Path, variant: str, points, repeats: int) -> float:
     out_arr = (c_double * n_out)()
     flag_arr = (c_int * 1)()
     component = fmu.component
-    set_real, get_real, get_integer, do_step = (fmu.fmi2SetReal, fmu.fmi2GetReal, fmu.fmi2GetInteger,
-                                                fmu.fmi2DoStep)
+    # the raw ctypes functions, as the master calls them (fmpy's logging wrappers left out)
+    functions = fmu._functions
+    set_real, get_real, get_integer, do_step = (functions["fmi2SetReal"], functions["fmi2GetReal"],
+                                                functions["fmi2GetInteger"], functions["fmi2DoStep"])
     clock = [0.0]
 
     def step(values):
-        set_real(component, in_vr_arr, n_in, values)
-        do_step(component, clock[0], 0.01, 1)
+        status = set_real(component, in_vr_arr, n_in, values)
+        status |= do_step(component, clock[0], 0.01, 1)
         clock[0] += 0.01
-        get_real(component, out_vr_arr, n_out, out_arr)
-        get_integer(component, flag_vr_arr, 1, flag_arr)
+        status |= get_real(component, out_vr_arr, n_out, out_arr)
+        status |= get_integer(component, flag_vr_arr, 1, flag_arr)
+        if status:
+            raise RuntimeError(f"aero FMU ({variant}): an FMI call returned status {status}")
 
     try:
         return median_us(step, rows, repeats, f"fmu {variant}")

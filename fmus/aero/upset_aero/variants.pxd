@@ -9,8 +9,6 @@ from . cimport pseudo_codes
 cdef Py_ssize_t _COEF, _BD, _BASIC, _DYNAMIC, _CONTROLS, _ELEVATOR, _FLAPS, _OTHER, _CG
 
 
-@cython.locals(k=Py_ssize_t, j=Py_ssize_t)
-cdef void _write_rows(double[::1] out, object rows, object total)
 @cython.locals(k=Py_ssize_t, cx=double, cz=double, cl=double, cn=double)
 cpdef void to_stability_rows(double[::1] src, Py_ssize_t s, double[::1] dst, Py_ssize_t d, Py_ssize_t n,
                              double ca, double sa) noexcept

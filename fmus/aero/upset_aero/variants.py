@@ -103,23 +103,6 @@ _FLAPS, _OTHER, _CG = (BREAKDOWN_AT + 6 * GROUPS.index(g) for g in ("flaps", "ot
 _CONTROL_AT = tuple(BREAKDOWN_AT + 6 * GROUPS.index(name) for name, _ in CONTROL_ROWS)
 
 
-def write_rows(res, rows: list[list[float]], total: list[float], flags: int) -> None:
-    """Rows in :data:`GROUPS` order, their total and flags (plain floats) into an AeroResult."""
-    _write_rows(res.values, rows, total)
-    res.flags = flags
-
-
-def _write_rows(out, rows, total) -> None:
-    """``rows`` (lists of 6 floats, GROUPS order) and ``total`` into ``out`` (AeroResult.values)."""
-    k = _BD
-    for row in rows:
-        for j in range(6):
-            out[k + j] = row[j]
-        k += 6
-    for j in range(6):
-        out[_COEF + j] = total[j]
-
-
 def to_stability_rows(src, s, dst, d, n, ca: float, sa: float) -> None:
     """``n`` rows of 6 from ``src[s:]`` turned from body to stability axes into ``dst[d:]`` (thesis
     eqs 3.15-3.20: the operations of ``upset_common.frames.body_to_stability_coefficients``, on
@@ -206,8 +189,8 @@ class OriginalB747:
         self.b747 = B747Original(Path(data_dir) / f"{B747_DATABASE}.npz", policy, cg_frac_mac=cg_frac_mac)
 
     def evaluate_into(self, state: AeroState, res) -> None:
-        """Breakdown, coefficients and flags of ``state`` into ``res``."""
-        write_rows(res, *self.b747.breakdown_rows(state))
+        """Breakdown, coefficients and flags of ``state`` into ``res`` (no lists built)."""
+        res.flags = self.b747.breakdown_into(state, res.breakdown, res.coefficients)
 
 
 @dataclass(frozen=True)
