@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Test suite: set up .venv with the test, third-party and cluster extras, then run ruff and pytest.
+# Test suite: set up .venv with the test, third-party and cluster extras, then run ruff and pytest
+# on every core (pytest-xdist, one worker per core; "-n 0" among the arguments runs one process).
 # Exit code 5 (no tests collected) is reported as a failure: a suite that runs nothing must not
 # pass silently.
 set -uo pipefail
@@ -14,7 +15,10 @@ if ! command -v chromium >/dev/null 2>&1 || ! command -v chromedriver >/dev/null
   fi
 fi
 .venv/bin/ruff check . || exit 1
-.venv/bin/python -m pytest -q "$@"
+workers=$(nproc 2>/dev/null || echo 1)
+# loadgroup: the tests of a file with module fixtures share a worker, and so do the wall-clock tests
+# (tests/conftest.py); later arguments (-n, --dist) override these.
+.venv/bin/python -m pytest -q -n "$workers" --dist loadgroup "$@"
 rc=$?
 if [ "$rc" -eq 5 ]; then
   echo "pytest collected no tests" >&2

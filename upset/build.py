@@ -241,13 +241,15 @@ def _cython_compile(package_dir: Path, modules: tuple[str, ...], build_temp: Pat
     from setuptools import Distribution, Extension
     from setuptools.command.build_ext import build_ext
 
+    jobs = os.cpu_count() or 1   # Cython's translation and the C compiler: one module per core at once
     extensions = [Extension(f"{package_dir.name}.{m}", [str(package_dir / f"{m}.py")],
                             extra_link_args=list(LINK_ARGS)) for m in modules]
-    compiled = cythonize(extensions, language_level=3, quiet=True, build_dir=str(build_temp / "c"))
+    compiled = cythonize(extensions, language_level=3, quiet=True, build_dir=str(build_temp / "c"),
+                         nthreads=jobs if jobs > 1 else 0)
     command = build_ext(Distribution({"ext_modules": compiled}))
     command.build_lib = str(package_dir.parent)
     command.build_temp = str(build_temp / "obj")
-    command.parallel = os.cpu_count() or 1
+    command.parallel = jobs
     command.ensure_finalized()
     with _compiler_output_kept() as output:
         try:

@@ -35,10 +35,10 @@ trim_ignores = ["pilot.reaction_delay", "seed"]
 """
 
 
-@pytest.fixture(scope="module")
-def built_system():
-    if not (ROOT / "build" / "fmus" / "Eom.fmu").exists():
-        pytest.skip("the FMUs are not built (upset build)")
+@pytest.fixture(scope="session")
+def built_system(built_fmus):
+    """The FMUs of the default system, built (tests/conftest.py)."""
+    return built_fmus
 
 
 def _logs(out: Path) -> dict[str, bytes]:

@@ -142,12 +142,10 @@ def test_unknown_initial_key_and_missing_scenario(tmp_path):
 CAMPAIGN_FILES = sorted((Path(__file__).resolve().parents[2] / "scenarios" / "campaigns").glob("*.toml"))
 
 
-@pytest.fixture(scope="module")
-def built_units():
+@pytest.fixture(scope="session")
+def built_units(built_fmus):
     """The unit FMUs, so that campaign targets are checked against their modelDescriptions."""
-    from upset.build import build_all
-
-    return build_all()
+    return built_fmus
 
 
 @pytest.mark.parametrize("path", CAMPAIGN_FILES, ids=[p.stem for p in CAMPAIGN_FILES])

@@ -24,12 +24,10 @@ DEG = math.pi / 180.0
 STALL_UNLOAD, ROLL_TO_LEVEL, WINDSHEAR_ESCAPE, PULL_OUT, STABILISED = 3, 5, 6, 7, 8
 
 
-@pytest.fixture(scope="module")
-def fmus_built():
-    """Every unit's FMU built from source (rebuilt only when its source changed)."""
-    from upset.build import build_all
-
-    return build_all()
+@pytest.fixture(scope="session")
+def fmus_built(built_fmus):
+    """Every unit's FMU built from source (rebuilt only when its source changed; tests/conftest.py)."""
+    return built_fmus
 
 
 @dataclass
