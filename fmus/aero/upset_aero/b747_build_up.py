@@ -294,7 +294,18 @@ class B747Original:
         """The value buffer of the last evaluation (float64; slot ``S_<key>`` holds table ``key``)."""
         return self._plan.values
 
+    @property
+    def term_buffer(self):
+        """The term buffer of the last evaluation (float64; the :data:`TERM_GROUPS` rows of 6,
+        stability axes, row-major)."""
+        return self._buffers.terms
+
     # ------------------------------------------------------------------ evaluation
+
+    def evaluate_buffers(self, state: AeroState) -> int:
+        """Eqs 3.7-3.12 of ``state`` (validated by the caller) into :attr:`term_buffer` and the table
+        values into :attr:`value_buffer`, no lists or dicts built; returns the flags."""
+        return self._evaluate(state)
 
     def coefficients(self, state: AeroState) -> AeroTerms:
         """Stability-axis CL CD CY Cl Cm Cn of eqs 3.7-3.12 with their breakdown and flags."""

@@ -23,7 +23,7 @@ from typing import NamedTuple
 from upset_common.frames import body_to_stability_coefficients, body_to_stability_rates
 from upset_common.physics import KNOT
 
-from .b747_build_up import B_REF, CBAR_REF, CG_REF_FRAC, density_altitude_ft
+from .b747_build_up import B_REF, CBAR_REF, CG_REF_FRAC, TABLE_KEYS, density_altitude_ft
 from .database import AeroDatabase
 from .pseudo_codes import pseudo_code_1
 from .state import AeroState
@@ -36,6 +36,15 @@ TAS_MAX = 10000.0 * KNOT
 OMEGA_HAT_MAX = 0.5
 #: Pitch forced-oscillation data end [deg] (gtm/INVENTORY.md 4, dC3_q), footnote 12.
 PITCH_FO_ALPHA_MAX = 50.0
+#: Slots in the B-747 value buffer (B747Original.value_buffer: b747_build_up.TABLE_KEYS order, the
+#: build-up's ``S_<key>``) of the damping tables (C integers when compiled, dynamic.pxd).
+(_S_dCLalphadot, _S_dCLqdot_0, _S_dCLqdot_1, _S_Cyp_0, _S_Cyp_1, _S_Cyp_2, _S_Cyp_3, _S_Cyr_0, _S_Cyr_1,
+ _S_Clp_0, _S_Clp_1, _S_Clr, _S_dClraeroelastic, _S_dCmrateaoa_0, _S_dCmrateaoa_1, _S_Cmq, _S_Cnb_rate_0,
+ _S_Cnb_rate_1, _S_Cnp_0, _S_Cnp_1, _S_Cnp_2, _S_Cnp_3, _S_Cnp_4, _S_Cnp_5, _S_Cnr_0, _S_Cnr_1, _S_Cnr_2) = (
+    TABLE_KEYS.index(k) for k in (
+        "dCLalphadot", "dCLqdot#0", "dCLqdot#1", "Cyp#0", "Cyp#1", "Cyp#2", "Cyp#3", "Cyr#0", "Cyr#1",
+        "Clp#0", "Clp#1", "Clr", "dClraeroelastic", "dCmrateaoa#0", "dCmrateaoa#1", "Cmq", "Cnb_rate#0",
+        "Cnb_rate#1", "Cnp#0", "Cnp#1", "Cnp#2", "Cnp#3", "Cnp#4", "Cnp#5", "Cnr#0", "Cnr#1", "Cnr#2"))
 
 
 class KalvisteSplit(NamedTuple):
@@ -128,14 +137,14 @@ class EnhancedDynamic:
         """The last :meth:`b747_term` located a rate beyond the T2 forced-oscillation shapes."""
         return any(pl.below or pl.above for pl in self._shape_rate_pls)
 
-    def term(self, ff: float, st: AeroState, a_deg: float, ca: float, sa: float, v: dict[str, float] | None,
+    def term(self, ff: float, st: AeroState, a_deg: float, ca: float, sa: float, v,
              t2_dynamic_body: Sequence[float], p_hat_osc: float, q_hat_osc: float,
              k_clp: float) -> list[float]:
-        """``FF D_B747 + (1 - FF) D_T2`` (Pseudo Code #1); ``v`` the B-747 table values of this state
-        (None where the B-747 build-up was skipped: FF = 0), ``t2_dynamic_body`` the T2 Hybrid
+        """``FF D_B747 + (1 - FF) D_T2`` (Pseudo Code #1); ``v`` the B-747 value buffer of this state
+        (:attr:`~upset_aero.b747_build_up.B747Original.value_buffer`; None where the B-747 build-up
+        was skipped: FF = 0), ``t2_dynamic_body`` the T2 Hybrid
         Kalviste row in body axes, ``k_clp`` the roll variant's Cl_p multiplier."""
-        clq_b, cmq_b = (v["dCLqdot#0"] * v["dCLqdot#1"], v["Cmq"]) if v is not None else \
-            self.b747_pitch_derivatives(st)
+        clq_b, cmq_b = _b747_pitch_of_values(v) if v is not None else self.b747_pitch_derivatives(st)
         t2 = self.t2_term(t2_dynamic_body, a_deg, ca, sa, clq_b, cmq_b, p_hat_osc, q_hat_osc, k_clp)
         b747 = self.b747_term(v, st, ca, sa) if v is not None else (0.0,) * 6
         return [pseudo_code_1(ff, b, t) for b, t in zip(b747, t2, strict=True)]
@@ -171,9 +180,9 @@ class EnhancedDynamic:
             out[3] += (k_clp - 1.0) * body_to_stability_coefficients(fo_p, ca, sa)[3]
         return out
 
-    def b747_term(self, v: dict[str, float], st: AeroState, ca: float, sa: float) -> list[float]:
+    def b747_term(self, v, st: AeroState, ca: float, sa: float) -> list[float]:
         """D_B747: the B-747 damping terms (eqs 3.24-3.26) extended to large rates with the T2
-        shapes (eqs 3.27-3.29), stability axes; ``v`` the B-747 table values of this state."""
+        shapes (eqs 3.27-3.29), stability axes; ``v`` the B-747 value buffer of this state."""
         ci2v = CBAR_REF / (2.0 * st.V_tas)
         bi2v = B_REF / (2.0 * st.V_tas)
         q_hat = st.q * ci2v
@@ -187,16 +196,29 @@ class EnhancedDynamic:
         s_q = self.shape["q"].get()                            # CL CD Cm
         s_p = self.shape["p"].get()                            # CY Cl Cn
         s_r = self.shape["r"].get()
-        clq = v["dCLqdot#0"] * v["dCLqdot#1"]
-        cyp = v["Cyp#0"] * v["Cyp#1"] + v["Cyp#2"] * v["Cyp#3"]
-        cyr = v["Cyr#0"] * v["Cyr#1"]
-        clp = v["Clp#0"] * v["Clp#1"]
-        clr = v["Clr"] * v["dClraeroelastic"]
-        cnp = v["Cnp#0"] * v["Cnp#1"] + v["Cnp#2"] * v["Cnp#3"] + v["Cnp#4"] * v["Cnp#5"]
-        cnr = v["Cnr#0"] * v["Cnr#1"] * v["Cnr#2"]
-        return [v["dCLalphadot"] * ci2v * st.alpha_dot + clq * s_q[0],
-                0.0,                                           # no B-747 CD_q (thesis 3.4.3)
-                cyp * s_p[0] + cyr * s_r[0],
-                clp * s_p[1] + clr * s_r[1],
-                v["dCmrateaoa#0"] * v["dCmrateaoa#1"] * ci2v * st.alpha_dot + v["Cmq"] * s_q[2],
-                v["Cnb_rate#0"] * v["Cnb_rate#1"] * st.beta_dot * bi2v + cnp * s_p[2] + cnr * s_r[2]]
+        return _b747_damping(v, ci2v, bi2v, st.alpha_dot, st.beta_dot, s_q, s_p, s_r)
+
+
+def _b747_pitch_of_values(v) -> tuple[float, float]:
+    """B-747 CL_q (graph 2.0-14 with its CG factor) and Cm_q (4.0-16), per rad, from its value buffer."""
+    return v[_S_dCLqdot_0] * v[_S_dCLqdot_1], v[_S_Cmq]
+
+
+def _b747_damping(v, ci2v: float, bi2v: float, alpha_dot: float, beta_dot: float, s_q, s_p,
+                  s_r) -> list[float]:
+    """D_B747 (stability axes) from the B-747 value buffer ``v``, ``ci2v`` = c/2V and ``bi2v`` = b/2V
+    [s], the alpha and beta rates [rad/s] and the T2 shapes ``s_q`` (CL CD Cm), ``s_p``, ``s_r``
+    (CY Cl Cn) at this state's rates (eqs 3.24-3.29)."""
+    clq = v[_S_dCLqdot_0] * v[_S_dCLqdot_1]
+    cyp = v[_S_Cyp_0] * v[_S_Cyp_1] + v[_S_Cyp_2] * v[_S_Cyp_3]
+    cyr = v[_S_Cyr_0] * v[_S_Cyr_1]
+    clp = v[_S_Clp_0] * v[_S_Clp_1]
+    clr = v[_S_Clr] * v[_S_dClraeroelastic]
+    cnp = v[_S_Cnp_0] * v[_S_Cnp_1] + v[_S_Cnp_2] * v[_S_Cnp_3] + v[_S_Cnp_4] * v[_S_Cnp_5]
+    cnr = v[_S_Cnr_0] * v[_S_Cnr_1] * v[_S_Cnr_2]
+    return [v[_S_dCLalphadot] * ci2v * alpha_dot + clq * s_q[0],
+            0.0,                                           # no B-747 CD_q (thesis 3.4.3)
+            cyp * s_p[0] + cyr * s_r[0],
+            clp * s_p[1] + clr * s_r[1],
+            v[_S_dCmrateaoa_0] * v[_S_dCmrateaoa_1] * ci2v * alpha_dot + v[_S_Cmq] * s_q[2],
+            v[_S_Cnb_rate_0] * v[_S_Cnb_rate_1] * beta_dot * bi2v + cnp * s_p[2] + cnr * s_r[2]]

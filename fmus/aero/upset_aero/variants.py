@@ -57,6 +57,7 @@ from upset_common.physics import RAD_PER_DEG
 
 from . import pseudo_codes
 from .b747_build_up import B_REF, CBAR_REF, CG_REF_FRAC, B747Original
+from .b747_build_up import TABLE_KEYS as B747_TABLE_KEYS
 from .b747_build_up import TERM_GROUPS as B747_TERM_GROUPS
 from .database import B747_DATABASE, ENHANCED_DATABASE, T2_DATABASE, AeroDatabase
 from .dynamic import EnhancedDynamic
@@ -78,10 +79,17 @@ _RATE = int(OutOfDatabase.RATE)
 #: Control groups blended by Pseudo Codes #1/#2: (name, T2 term row of t2_build_up.TERM_ROWS).
 CONTROL_ROWS = (("elevator", 2), ("stabilizer", 3), ("aileron", 4), ("spoiler", 5), ("rudder", 6),
                 ("gear", 8))
-#: Rows of the B-747 build-up (b747_build_up.TERM_GROUPS) read by the blends.
-_B_BASIC, _B_AEROELASTIC, _B_NZ, _B_GROUND_EFFECT = (B747_TERM_GROUPS.index(g) for g in
+#: Offsets in the B-747 term buffer (B747Original.term_buffer: b747_build_up.TERM_GROUPS rows of 6) of
+#: the rows read by the blends (C integers when compiled, variants.pxd).
+_B_BASIC, _B_AEROELASTIC, _B_NZ, _B_GROUND_EFFECT = (6 * B747_TERM_GROUPS.index(g) for g in
                                                      ("basic", "aeroelastic", "nz", "ground_effect"))
-_ZEROS = (0.0,) * 6
+#: Slots in the B-747 value buffer (B747Original.value_buffer: b747_build_up.TABLE_KEYS order, the
+#: build-up's ``S_<key>``) of the tables read by the blends.
+(_S_dCDbeta, _S_dCmsideslip, _S_KBge, _S_CLalpha_0, _S_CLalpha_2, _S_dCybsideslip, _S_dCybaeroelastic,
+ _S_FyB, _S_Clb_1, _S_Clb_3, _S_Clb_5, _S_Fbeta, _S_Cnb_alpha, _S_Cnb_aeroelastic, _S_Fnbeta) = (
+    B747_TABLE_KEYS.index(k) for k in ("dCDbeta", "dCmsideslip", "KBge", "CLalpha#0", "CLalpha#2",
+                                       "dCybsideslip", "dCybaeroelastic", "FyB", "Clb#1", "Clb#3", "Clb#5",
+                                       "Fbeta", "Cnb_alpha", "Cnb_aeroelastic", "Fnbeta"))
 
 #: Layout of ``AeroResult.values`` (:class:`upset_aero.model.AeroResult`), the order of the aero
 #: unit's Real outputs: coefficients (6), forces (3), moments (3), breakdown (GROUPS x 6, row-major),
@@ -238,12 +246,15 @@ class EnhancedB747:
         self._static_lookups(db, t2db)
         #: factor on a T2 control term (the "fitted NASA data" of fig 3.11a), by group
         self.control_scale = {"rudder": rudder_fit}
-        #: (T2 term row, b747_build_up.TERM_GROUPS row, T2 scale, offset in AeroResult.values) of each
-        #: CONTROL_ROWS group
-        self._control_rows = tuple((row, B747_TERM_GROUPS.index(name), self.control_scale.get(name, 1.0), at)
-                                   for (name, row), at in zip(CONTROL_ROWS, _CONTROL_AT, strict=True))
-        #: B-747 term rows of zeros (where its build-up has no weight)
-        self._zero_terms = [[0.0] * 6 for _ in B747_TERM_GROUPS]
+        #: (T2 term row, offset of the b747_build_up.TERM_GROUPS row in the B-747 term buffer, T2 scale,
+        #: offset in AeroResult.values) of each CONTROL_ROWS group
+        self._control_rows = tuple((row, 6 * B747_TERM_GROUPS.index(name), self.control_scale.get(name, 1.0),
+                                    at) for (name, row), at in zip(CONTROL_ROWS, _CONTROL_AT, strict=True))
+        #: the B-747 build-up's term and value buffers (refilled by each of its evaluations), and a term
+        #: buffer of zeros (where its build-up has no weight)
+        self._b747_terms = self.b747.term_buffer
+        self._b747_values = self.b747.value_buffer
+        self._zero_terms = array("d", bytes(8 * 6 * len(B747_TERM_GROUPS)))
         self._t2_rows_used = (0,) + tuple(row for _, row in CONTROL_ROWS)   # basic and controls
         #: scratch buffers (10 x 6 flat): T2 term rows in stability axes, at beta 0 in body and
         #: stability axes
@@ -332,10 +343,10 @@ class EnhancedB747:
         to_stability_rows(t2_body, 0, t2s, 0, N_TERMS, ca, sa)           # eqs 3.15-3.20
         _, p_hat_osc, q_hat_osc, _ = t2.nondimensional_rates(t2.last_split, state.V_tas)
         use_b747 = ff > 0.0
-        bterm, v = None, None
+        bterm, v = self._zero_terms, None
         if use_b747:
-            bterm, _, b_flags = self.b747.build_up(state, validate=False)      # b747 TERM_GROUPS order
-            v = self.b747.values
+            b_flags = self.b747.evaluate_buffers(state)
+            bterm, v = self._b747_terms, self._b747_values            # b747 TERM_GROUPS rows, table slots
             flags |= b_flags & int(B747_FLAGS_KEPT)
         pl = self._pl
         pl.set("alpha", a_deg)
@@ -351,16 +362,13 @@ class EnhancedB747:
             t2.zero_sideslip_flat(z_body)
             zero = self._t2_zero
             to_stability_rows(z_body, 0, zero, 0, N_TERMS, ca, sa)
-        _controls(out, t2s, zero, bterm if use_b747 else self._zero_terms, self._control_rows, ff, fb)
+        _controls(out, t2s, zero, bterm, self._control_rows, ff, fb)
         k_clp = self._alpha_1d.get()[5]
         dyn = self.dynamic.term(ff, state, a_deg, ca, sa, v, t2_body[6:12], p_hat_osc, q_hat_osc, k_clp)
         for j in range(6):
             out[_DYNAMIC + j] = dyn[j]
         if use_b747:
-            aeroelastic, nz, ground = bterm[_B_AEROELASTIC], bterm[_B_NZ], bterm[_B_GROUND_EFFECT]
-            for j in range(6):
-                out[_OTHER + j] = pseudo_codes.pseudo_code_1_scalar(ff, aeroelastic[j] + nz[j] + ground[j],
-                                                                    0.0)
+            _other_row(out, bterm, ff)
         else:
             for j in range(6):
                 out[_OTHER + j] = 0.0
@@ -368,9 +376,10 @@ class EnhancedB747:
         return flags
 
     def _basic(self, out, ff: float, fb: float, a_deg: float, ca: float, sa: float, t2s,
-               bterm: list[list[float]] | None, v: dict[str, float] | None, gear: float) -> None:
+               bterm, v, gear: float) -> None:
         """The basic static row (thesis 3.4.1; module doc) into ``out``: alpha, flaps, Mach and beta
-        located; ``t2s`` the T2 term rows in stability axes (row 0: basic)."""
+        located; ``t2s`` the T2 term rows in stability axes (row 0: basic), ``bterm`` the B-747 term
+        buffer (zeros where FF = 0), ``v`` its value buffer (None where FF = 0)."""
         dn, up = self._switch.get()
         fit_dn, fit_cm = self._fit_flaps.get()
         fit_cl = dn * fit_dn + up * self._fit_up.get()[0]
@@ -380,9 +389,9 @@ class EnhancedB747:
         slope_t2_cy, slope_t2_cl, slope_t2_cn, k_clb, k_cnb, _, asym = self._alpha_1d.get()
         b0 = self._t2_beta0.get()                                # T2 basic at beta 0, body axes
         t2_b0_cd = -b0[0] * ca - b0[2] * sa                      # eq 3.16
-        b_basic = bterm[_B_BASIC] if bterm is not None else _ZEROS
-        d_cd_b747, d_cm_b747 = (v["dCDbeta"], v["dCmsideslip"]) if v is not None else (0.0, 0.0)
-        cl0 = pseudo_codes.pseudo_code_1_scalar(ff, b_basic[0], fit_cl)
+        b_cl, b_cd, b_cm = _b747_lift_drag_pitch(bterm)
+        d_cd_b747, d_cm_b747 = _b747_sideslip_drag_pitch(v) if v is not None else (0.0, 0.0)
+        cl0 = pseudo_codes.pseudo_code_1_scalar(ff, b_cl, fit_cl)
         x = cl0 / cl_max
         if a_deg < alpha_stall:
             self._pl.set("x_pre", x)
@@ -391,11 +400,11 @@ class EnhancedB747:
             self._pl.set("x_post", x)
             d_cl_t2 = cl_max * self._clb_post.get()[0]
         o = _BASIC
-        out[o] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_basic[0], 0.0, fit_cl + d_cl_t2, d_cl_t2)
+        out[o] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_cl, 0.0, fit_cl + d_cl_t2, d_cl_t2)
         d_cd_t2 = t2s[1] - t2_b0_cd
-        out[o + 1] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_basic[1], d_cd_b747, t2s[1], d_cd_t2)
+        out[o + 1] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_cd, d_cd_b747, t2s[1], d_cd_t2)
         d_cm_t2 = t2s[4] - b0[4]
-        out[o + 4] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_basic[4], d_cm_b747, fit_cm + d_cm_t2,
+        out[o + 4] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_cm, d_cm_b747, fit_cm + d_cm_t2,
                                                        d_cm_t2)
         raw_cy, raw_cl, raw_cn = t2s[2], t2s[3], t2s[5]          # CY Cl Cn, raw T2
         t2_cy, t2_cl, t2_cn = raw_cy, raw_cl, raw_cn
@@ -403,8 +412,9 @@ class EnhancedB747:
             t2_cl = raw_cl * k_clb
             t2_cn = raw_cn * k_cnb
         if v is not None:
-            cy, cl, cn = self._scaled_lateral(raw_cy, raw_cl, raw_cn, slope_t2_cy, slope_t2_cl, slope_t2_cn,
-                                              v, gear, b_basic)
+            lo, hi = self.options.lateral_ratio_band
+            cy, cl, cn = _scaled_lateral(raw_cy, raw_cl, raw_cn, slope_t2_cy, slope_t2_cl, slope_t2_cn, v,
+                                         gear, bterm, lo, hi)
         else:
             cy, cl, cn = 0.0, 0.0, 0.0
         out[o + 2] = pseudo_codes.pseudo_code_1_scalar(ff, cy, t2_cy)
@@ -424,79 +434,103 @@ class EnhancedB747:
         that extend the B-747 damping (the T2 control and Kalviste-rate bits belong to T2 terms
         that have no weight here).
         """
-        bterm, _, b_flags = self.b747.build_up(state, validate=False)
-        v = self.b747.values
+        b_flags = self.b747.evaluate_buffers(state)
+        bterm, v = self._b747_terms, self._b747_values
         t2_b, flags = self.t2.basic_row(state.alpha, state.beta)
         flags |= b_flags & int(B747_FLAGS_KEPT)
         self._pl.set("alpha", a_deg)
         slope_t2_cy, slope_t2_cl, slope_t2_cn, _, _, _, asym = self._alpha_1d.get()
-        b_basic = bterm[_B_BASIC]
         t2s = self._t2s
         body = self._t2_zero_body                                # scratch: the row as a buffer
         for j in range(6):
             body[j] = t2_b[j]
         to_stability_rows(body, 0, t2s, 0, 1, ca, sa)             # eqs 3.15-3.20
         out = self._out
+        _b747_rows(out, bterm, self._control_rows)    # basic (CL, CD, Cm: no T2 sideslip part), controls
         o = _BASIC
-        for j in range(6):                       # CL, CD, Cm: the B-747 data (no T2 sideslip part)
-            out[o + j] = b_basic[j]
-        out[o + 2], out[o + 3], out[o + 5] = self._scaled_lateral(t2s[2], t2s[3], t2s[5], slope_t2_cy,
-                                                                  slope_t2_cl, slope_t2_cn, v, state.gear,
-                                                                  b_basic)
+        lo, hi = self.options.lateral_ratio_band
+        out[o + 2], out[o + 3], out[o + 5] = _scaled_lateral(t2s[2], t2s[3], t2s[5], slope_t2_cy, slope_t2_cl,
+                                                             slope_t2_cn, v, state.gear, bterm, lo, hi)
         if self.roll and self.aero_asym:
             out[o + 3] += self.aero_asym * asym
-        for _, b_row, _, o in self._control_rows:
-            b747 = bterm[b_row]
-            for j in range(6):
-                out[o + j] = b747[j]
         dyn = self.dynamic.b747_term(v, state, ca, sa)
         if self.dynamic.rate_beyond_shapes():
             flags |= _RATE
-        aeroelastic, nz, ground = bterm[_B_AEROELASTIC], bterm[_B_NZ], bterm[_B_GROUND_EFFECT]
         for j in range(6):
             out[_DYNAMIC + j] = dyn[j]
-            out[_OTHER + j] = aeroelastic[j] + nz[j] + ground[j]
         self._with_cg_term(out)
         return flags
-
-    def _scaled_lateral(self, raw_cy: float, raw_cl: float, raw_cn: float, slope_cy: float, slope_cl: float,
-                        slope_cn: float, v: dict[str, float], gear: float,
-                        b_basic: list[float]) -> tuple[float, float, float]:
-        """Pseudo Code #3 for CY, Cl, Cn (stability axes; ``raw_*`` the T2 values, ``slope_*`` the T2
-        slopes) with this state's B-747 slopes."""
-        b_cy, b_cl, b_cn = self._b747_beta_slopes(v, gear)
-        lo, hi = self.options.lateral_ratio_band
-        return (pseudo_codes.pseudo_code_3_scalar(b_cy, slope_cy, raw_cy, b_basic[2], lo, hi),
-                pseudo_codes.pseudo_code_3_scalar(b_cl, slope_cl, raw_cl, b_basic[3], lo, hi),
-                pseudo_codes.pseudo_code_3_scalar(b_cn, slope_cn, raw_cn, b_basic[5], lo, hi))
 
     def _with_cg_term(self, out) -> None:
         """The flaps (0), controls and cg rows and the total with the eq 3.9 CG term, in ``out``."""
         _sum_rows(out, self.cg_frac_mac - CG_REF_FRAC, CBAR_REF, B_REF)
 
-    @staticmethod
-    def _b747_beta_slopes(v: dict[str, float], gear: float) -> tuple[float, float, float]:
-        """B-747 CY_beta, Cl_beta, Cn_beta per deg at zero sideslip (graphs 7.0-5/6, 5.0-7..11, 6.0-6/7,
-        as the B-747 build-up forms them; graph 5.0-9 is 1 at beta 0)."""
-        kb = v["KBge"]
-        dn, up = v["CLalpha#0"], v["CLalpha#2"]
-        cy = (v["dCybsideslip"] * v["dCybaeroelastic"] - 0.002 * gear) * (1.0 + kb * v["FyB"])
-        cl = ((dn * v["Clb#1"] + up * v["Clb#3"]) * v["Clb#5"] - 0.0003 * gear) * (1.0 + v["Fbeta"] * kb)
-        cn = v["Cnb_alpha"] * v["Cnb_aeroelastic"] * (1.0 + kb * v["Fnbeta"])
-        return cy, cl, cn
+
+def _b747_lift_drag_pitch(bterm) -> tuple[float, float, float]:
+    """CL, CD, Cm of the basic row of the B-747 term buffer ``bterm`` (stability axes)."""
+    return bterm[_B_BASIC], bterm[_B_BASIC + 1], bterm[_B_BASIC + 4]
+
+
+def _b747_sideslip_drag_pitch(v) -> tuple[float, float]:
+    """The B-747 sideslip drag (graph 3.0-19) and pitching moment (4.0-36) of the value buffer ``v``."""
+    return v[_S_dCDbeta], v[_S_dCmsideslip]
+
+
+def _b747_rows(out, bterm, control_rows) -> None:
+    """Where FF = fb = 1 (:meth:`EnhancedB747._b747_regime`): the B-747 basic row, the
+    :data:`CONTROL_ROWS` groups' rows (``control_rows`` as in :func:`_controls`) and the other row
+    (aeroelastic + nz + ground effect) of the term buffer ``bterm`` into ``out``."""
+    for j in range(6):
+        out[_BASIC + j] = bterm[_B_BASIC + j]
+    for _, b_row, _, o in control_rows:
+        for j in range(6):
+            out[o + j] = bterm[b_row + j]
+    for j in range(6):
+        out[_OTHER + j] = bterm[_B_AEROELASTIC + j] + bterm[_B_NZ + j] + bterm[_B_GROUND_EFFECT + j]
+
+
+def _other_row(out, bterm, ff: float) -> None:
+    """The other row (aeroelastic + nz + ground effect of the term buffer ``bterm``; B-747 only):
+    Pseudo Code #1 with T2 zero, into ``out``."""
+    for j in range(6):
+        out[_OTHER + j] = pseudo_codes.pseudo_code_1_scalar(
+            ff, bterm[_B_AEROELASTIC + j] + bterm[_B_NZ + j] + bterm[_B_GROUND_EFFECT + j], 0.0)
+
+
+def _scaled_lateral(raw_cy: float, raw_cl: float, raw_cn: float, slope_cy: float, slope_cl: float,
+                    slope_cn: float, v, gear: float, bterm, lo: float,
+                    hi: float) -> tuple[float, float, float]:
+    """Pseudo Code #3 for CY, Cl, Cn (stability axes; ``raw_*`` the T2 values, ``slope_*`` the T2
+    slopes, ``lo``, ``hi`` the ratio band) with this state's B-747 slopes (value buffer ``v``) and
+    basic row (term buffer ``bterm``)."""
+    b_cy, b_cl, b_cn = _b747_beta_slopes(v, gear)
+    b = _B_BASIC
+    return (pseudo_codes.pseudo_code_3_scalar(b_cy, slope_cy, raw_cy, bterm[b + 2], lo, hi),
+            pseudo_codes.pseudo_code_3_scalar(b_cl, slope_cl, raw_cl, bterm[b + 3], lo, hi),
+            pseudo_codes.pseudo_code_3_scalar(b_cn, slope_cn, raw_cn, bterm[b + 5], lo, hi))
+
+
+def _b747_beta_slopes(v, gear: float) -> tuple[float, float, float]:
+    """B-747 CY_beta, Cl_beta, Cn_beta per deg at zero sideslip (graphs 7.0-5/6, 5.0-7..11, 6.0-6/7,
+    as the B-747 build-up forms them; graph 5.0-9 is 1 at beta 0) from its value buffer ``v``."""
+    kb = v[_S_KBge]
+    dn, up = v[_S_CLalpha_0], v[_S_CLalpha_2]
+    cy = (v[_S_dCybsideslip] * v[_S_dCybaeroelastic] - 0.002 * gear) * (1.0 + kb * v[_S_FyB])
+    cl = ((dn * v[_S_Clb_1] + up * v[_S_Clb_3]) * v[_S_Clb_5] - 0.0003 * gear) * (1.0 + v[_S_Fbeta] * kb)
+    cn = v[_S_Cnb_alpha] * v[_S_Cnb_aeroelastic] * (1.0 + kb * v[_S_Fnbeta])
+    return cy, cl, cn
 
 
 def _controls(out, t2s, zero, bterm, control_rows, ff: float, fb: float) -> None:
     """The control rows of :data:`CONTROL_ROWS` (thesis 3.4.2; module doc), Pseudo Code #2 with the
     B-747 sideslip effect zero, into ``out``: ``t2s`` and ``zero`` the T2 term rows in stability
-    axes at (alpha, beta) and at beta 0, ``bterm`` the B-747 term rows, ``control_rows`` the
+    axes at (alpha, beta) and at beta 0, ``bterm`` the B-747 term buffer, ``control_rows`` the
     groups' (T2 row, B-747 row, T2 scale, offset in ``out``)."""
     for row, b_row, scale, o in control_rows:
-        b747 = bterm[b_row]
         t = 6 * row
         for j in range(6):
             x = t2s[t + j]
-            out[o + j] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b747[j], 0.0, scale * x,
+            out[o + j] = pseudo_codes.pseudo_code_2_scalar(ff, fb, bterm[b_row + j], 0.0, scale * x,
                                                            scale * (x - zero[t + j]))
 
 
