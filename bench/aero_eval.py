@@ -168,6 +168,8 @@ def bench_fmu(fmu_path: Path, variant: str, points, repeats: int) -> float:
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
+    import master.instances  # noqa: F401  (its atexit hook releases pythonfmu's interpreter states)
+
     md = read_model_description(str(fmu_path))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     names = list(points[0])
@@ -211,7 +213,9 @@ def bench_fmu(fmu_path: Path, variant: str, points, repeats: int) -> float:
         return median_us(step, rows, repeats, f"fmu {variant}")
     finally:
         fmu.terminate()
-        fmu.freeInstance()
+        # the instance freed, its library kept loaded, as the master does (fmpy's freeInstance()
+        # also unloads the library, which pythonfmu does not survive: docs/third_party_tools.md)
+        fmu.fmi2FreeInstance(fmu.component)
 
 
 def main(argv: list[str] | None = None) -> int:
