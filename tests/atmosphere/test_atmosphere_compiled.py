@@ -10,24 +10,11 @@ attitude and airspeed.
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
-import zipfile
 from pathlib import Path
 
 import pytest
+from compiled_pair import compiled_unit_fmu, missing_extension_modules, pure_unit_fmu, run_probe
 
-from upset.build import (
-    COMPILE_ENV,
-    COMPILED,
-    PURE_PYTHON,
-    UnitSource,
-    build_unit,
-    built_core,
-    compile_unavailable,
-)
-
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
 #: the parameters of the flight: shear, turbulence, a microburst on the path
 START = {"wind_speed": 12.0, "wind_from": 0.7, "wind_shear_model": 1, "turbulence_model": 1,
          "turbulence_intensity": 2, "seed": 11, "microburst_enabled": 1, "microburst_north": 1500.0,
@@ -68,38 +55,21 @@ print(json.dumps({"names": reals + ["out_of_range"], "rows": rows}))
 
 
 def probe(fmu: Path) -> dict:
-    done = subprocess.run([sys.executable, "-c", PROBE, str(fmu), json.dumps(START)], capture_output=True,
-                          text=True, timeout=300, cwd=PROJECT_ROOT)
-    assert done.returncode == 0, done.stderr[-2000:]
-    return json.loads(done.stdout.splitlines()[-1])
+    return run_probe(PROBE, str(fmu), json.dumps(START))
 
 
 @pytest.fixture(scope="module")
 def compiled_fmu(built_fmus) -> Path:
-    blocker = compile_unavailable()
-    if blocker:
-        pytest.skip(f"nothing is compiled here: {blocker}")
-    assert built_core("atmosphere", built_fmus["atmosphere"].parents[1])["core"] == COMPILED
-    return built_fmus["atmosphere"]
+    return compiled_unit_fmu(built_fmus, "atmosphere")
 
 
 @pytest.fixture(scope="module")
 def pure_fmu(tmp_path_factory) -> Path:
-    folder = tmp_path_factory.mktemp("pure_atmosphere")
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setenv(COMPILE_ENV, "0")
-        fmu = build_unit(UnitSource("atmosphere", PROJECT_ROOT / "fmus" / "atmosphere"), folder)
-    assert built_core("atmosphere", folder)["core"] == PURE_PYTHON
-    return fmu
+    return pure_unit_fmu(tmp_path_factory, "atmosphere")
 
 
 def test_the_compiled_atmosphere_fmu_carries_the_hot_modules_as_extension_modules(compiled_fmu):
-    with zipfile.ZipFile(compiled_fmu) as archive:
-        names = archive.namelist()
-    for module in ("environment", "isa", "wind", "microburst"):
-        prefix = f"resources/upset_atmosphere/{module}."
-        assert any(n.startswith(prefix) and n.endswith(".so") for n in names), module
-        assert f"resources/upset_atmosphere/{module}.py" in names   # the fallback
+    assert missing_extension_modules(compiled_fmu, "atmosphere") == []
 
 
 def test_compiled_and_pure_atmosphere_give_bit_identical_outputs(compiled_fmu, pure_fmu):

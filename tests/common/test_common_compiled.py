@@ -1,6 +1,7 @@
 """What ``upset build`` compiles with Cython (pure-Python mode) and the .py fallback beside it.
 
-The facade base of every unit and the hot modules of the eom and controls cores run compiled. A
+The facade base of every unit and the hot modules of its core run compiled; here eom, controls and
+propulsion (the units with a compiled-vs-pure test of their own: mda, atmosphere, pilot). A
 unit built compiled and built with ``UPSET_COMPILE=0`` gives bit-identical outputs over the same
 inputs (the compiled code keeps the source's order of operations: tolerance zero), each FMU says in
 its log which of its packages run compiled, and an extension module that does not load leaves the
@@ -35,6 +36,12 @@ INPUTS: dict[str, dict[str, tuple[float, float, float]]] = {
             "prop_fx": (0.0, 2.0e5, 5.0), "wind_east": (0.0, 5.0, 6.0)},
     "controls": {"column": (0.0, 0.6, 1.5), "wheel": (0.0, 0.8, 1.0), "pedal": (0.0, 0.5, 2.0),
                  "speedbrake_handle": (0.5, 0.5, 3.0), "stab_trim_cmd": (0.0, 1.0, 2.5)},
+    # the throttles move the spools up and down, the flight condition crosses the lapse's Mach
+    # blend (0.4-0.7)
+    "propulsion": {"throttle_1": (0.5, 0.5, 1.5), "throttle_2": (0.4, 0.4, 2.0),
+                   "throttle_3": (0.6, 0.4, 0.7), "throttle_4": (0.5, 0.5, 3.0),
+                   "V_tas": (170.0, 120.0, 2.0), "rho": (0.8, 0.4, 1.5),
+                   "speed_of_sound": (320.0, 20.0, 1.0)},
 }
 #: fmpy's simulate_fmu in a fresh interpreter (two builds of one unit share module names): every
 #: Real output at each step of 2 s at 100 Hz, and the FMU's log lines naming its packages.

@@ -20,7 +20,10 @@ def test_loop_memory_does_not_grow_with_steps(chain):
     finally:
         tracemalloc.stop()
     assert len(samples) > 90
-    # after the first tenth (first-call caches), 1,800 more steps of 3 units must not grow memory:
-    # a per-step list or array kept anywhere would add >= 100 kB
+    # after the first tenth (first-call caches), 1,800 more steps of 3 units must not grow memory
+    # by any object kept per step: the smallest (a float, 24 B) would add 43 kB, a list or array
+    # >= 100 kB. What does grow, about 2 B per step (3.6-4.2 kB here), is allocated inside the
+    # pythonfmu calls (tracemalloc's tracebacks end at the ctypes call) at far less than one object
+    # per step; it is not this loop's, and the bound leaves room for it.
     growth = max(samples[10:]) - samples[10]
-    assert growth < 4_000, samples[::10]
+    assert growth < 16_000, samples[::10]

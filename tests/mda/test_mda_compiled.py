@@ -9,25 +9,11 @@ time, and a change of the communication step (re-discretised filters).
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
-import zipfile
 from pathlib import Path
 
 import pytest
+from compiled_pair import compiled_unit_fmu, missing_extension_modules, pure_unit_fmu, run_probe
 
-from upset.build import (
-    COMPILE_ENV,
-    COMPILED,
-    PURE_PYTHON,
-    UnitSource,
-    build_unit,
-    built_core,
-    compile_unavailable,
-)
-
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
 #: every Real output and ``limiting_active`` after each step of the FMU stepped through fmpy: 2 s at
 #: 100 Hz, then 1 s at 50 Hz (one instance, so the second part continues from the first's state)
 PROBE = r"""
@@ -63,38 +49,21 @@ print(json.dumps({"names": reals + ["limiting_active"], "rows": rows}))
 
 
 def probe(fmu: Path) -> dict:
-    done = subprocess.run([sys.executable, "-c", PROBE, str(fmu)], capture_output=True, text=True,
-                          timeout=300, cwd=PROJECT_ROOT)
-    assert done.returncode == 0, done.stderr[-2000:]
-    return json.loads(done.stdout.splitlines()[-1])
+    return run_probe(PROBE, str(fmu))
 
 
 @pytest.fixture(scope="module")
 def compiled_fmu(built_fmus) -> Path:
-    blocker = compile_unavailable()
-    if blocker:
-        pytest.skip(f"nothing is compiled here: {blocker}")
-    assert built_core("mda", built_fmus["mda"].parents[1])["core"] == COMPILED
-    return built_fmus["mda"]
+    return compiled_unit_fmu(built_fmus, "mda")
 
 
 @pytest.fixture(scope="module")
 def pure_fmu(tmp_path_factory) -> Path:
-    folder = tmp_path_factory.mktemp("pure_mda")
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setenv(COMPILE_ENV, "0")
-        fmu = build_unit(UnitSource("mda", PROJECT_ROOT / "fmus" / "mda"), folder)
-    assert built_core("mda", folder)["core"] == PURE_PYTHON
-    return fmu
+    return pure_unit_fmu(tmp_path_factory, "mda")
 
 
 def test_the_compiled_mda_fmu_carries_the_hot_modules_as_extension_modules(compiled_fmu):
-    with zipfile.ZipFile(compiled_fmu) as archive:
-        names = archive.namelist()
-    for module in ("washout", "filters", "hexapod", "limiter"):
-        prefix = f"resources/upset_mda/{module}."
-        assert any(n.startswith(prefix) and n.endswith(".so") for n in names), module
-        assert f"resources/upset_mda/{module}.py" in names   # the fallback
+    assert missing_extension_modules(compiled_fmu, "mda") == []
 
 
 def test_compiled_and_pure_mda_give_bit_identical_outputs(compiled_fmu, pure_fmu):

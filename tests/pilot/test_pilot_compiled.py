@@ -9,24 +9,11 @@ recognises the upset, reacts and flies the roll-to-level and pull-out phases.
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
-import zipfile
 from pathlib import Path
 
 import pytest
+from compiled_pair import compiled_unit_fmu, missing_extension_modules, pure_unit_fmu, run_probe
 
-from upset.build import (
-    COMPILE_ENV,
-    COMPILED,
-    PURE_PYTHON,
-    UnitSource,
-    build_unit,
-    built_core,
-    compile_unavailable,
-)
-
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
 #: the parameters of the flight: a short reaction delay
 START = {"reaction_delay": 0.5}
 #: every Real and Integer output after each 10 ms step of the FMU stepped through fmpy (8 s)
@@ -70,38 +57,21 @@ print(json.dumps({"names": reals + integers, "rows": rows}))
 
 
 def probe(fmu: Path) -> dict:
-    done = subprocess.run([sys.executable, "-c", PROBE, str(fmu), json.dumps(START)], capture_output=True,
-                          text=True, timeout=300, cwd=PROJECT_ROOT)
-    assert done.returncode == 0, done.stderr[-2000:]
-    return json.loads(done.stdout.splitlines()[-1])
+    return run_probe(PROBE, str(fmu), json.dumps(START))
 
 
 @pytest.fixture(scope="module")
 def compiled_fmu(built_fmus) -> Path:
-    blocker = compile_unavailable()
-    if blocker:
-        pytest.skip(f"nothing is compiled here: {blocker}")
-    assert built_core("pilot", built_fmus["pilot"].parents[1])["core"] == COMPILED
-    return built_fmus["pilot"]
+    return compiled_unit_fmu(built_fmus, "pilot")
 
 
 @pytest.fixture(scope="module")
 def pure_fmu(tmp_path_factory) -> Path:
-    folder = tmp_path_factory.mktemp("pure_pilot")
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setenv(COMPILE_ENV, "0")
-        fmu = build_unit(UnitSource("pilot", PROJECT_ROOT / "fmus" / "pilot"), folder)
-    assert built_core("pilot", folder)["core"] == PURE_PYTHON
-    return fmu
+    return pure_unit_fmu(tmp_path_factory, "pilot")
 
 
 def test_the_compiled_pilot_fmu_carries_the_hot_modules_as_extension_modules(compiled_fmu):
-    with zipfile.ZipFile(compiled_fmu) as archive:
-        names = archive.namelist()
-    for module in ("pilot", "recognition", "laws", "script"):
-        prefix = f"resources/upset_pilot/{module}."
-        assert any(n.startswith(prefix) and n.endswith(".so") for n in names), module
-        assert f"resources/upset_pilot/{module}.py" in names   # the fallback
+    assert missing_extension_modules(compiled_fmu, "pilot") == []
 
 
 def test_compiled_and_pure_pilot_give_bit_identical_outputs(compiled_fmu, pure_fmu):
