@@ -54,6 +54,7 @@ import platform
 import re
 import struct
 import zlib
+from collections.abc import Callable
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from types import TracebackType
@@ -263,30 +264,62 @@ class _McapFileWriter:
         """Append a packed message record, ``head`` + ``tail`` (the record header, then its
         data, split anywhere), of channel ``channel_id`` at ``stamp`` [ns] to the chunk in memory
         and index it; returns the chunk size in bytes."""
+        self._note_stamp(stamp, not self._chunk)
+        self._index(channel_id, stamp)
         chunk = self._chunk
+        chunk += head
+        chunk += tail
+        self._message_count += 1
+        self._channel_counts[channel_id] += 1
+        return len(chunk)
+
+    def append_step(self, stamp: int, time: float, rows: list, chunk_size: int,
+                    flush: Callable[[], None]) -> None:
+        """Append one ros1 message per ``(channel state, row, row bytes)`` of ``rows``, all at
+        ``stamp`` [ns] = ``time`` [s]: the records :meth:`append` would make one by one, with
+        ``flush()`` called wherever the chunk reaches ``chunk_size`` bytes."""
+        chunk, pack, index = self._chunk, _TIMED_MESSAGE_HEADER.pack, self._index
+        counts = self._channel_counts
+        self._note_stamp(stamp, not chunk)
+        last = len(rows) - 1
+        for i, (state, _, data) in enumerate(rows):
+            channel_id = state.mcap_id
+            index(channel_id, stamp)
+            chunk += pack(_OPCODE_MESSAGE, state.record_length, channel_id, state.sequence, stamp, stamp,
+                          time)
+            chunk += data
+            state.sequence += 1
+            counts[channel_id] += 1
+            if len(chunk) >= chunk_size:
+                flush()
+                if i < last:
+                    self._note_stamp(stamp, True)  # the next chunk starts with this step's next row
+        self._message_count += len(rows)
+
+    def _index(self, channel_id: int, stamp: int) -> None:
+        """Index the message of ``channel_id`` at ``stamp`` [ns] about to be appended to the chunk."""
         times = self._chunk_times.get(channel_id)
         if times is None:
             times = self._chunk_times[channel_id] = []
             self._chunk_offsets[channel_id] = []
-        self._chunk_offsets[channel_id].append(len(chunk))
+        self._chunk_offsets[channel_id].append(len(self._chunk))
         times.append(stamp)
-        chunk += head
-        chunk += tail
+
+    def _note_stamp(self, stamp: int, first_in_chunk: bool) -> None:
+        """Widen the file's and the chunk's time range to ``stamp`` [ns], for a message about to be
+        appended (``first_in_chunk``: the chunk is empty)."""
         if self._message_count == 0:
             self._start_time = self._end_time = stamp
         elif stamp > self._end_time:
             self._end_time = stamp
         elif stamp < self._start_time:
             self._start_time = stamp
-        if len(times) == 1 and len(self._chunk_times) == 1:
+        if first_in_chunk:
             self._chunk_start = self._chunk_end = stamp
         elif stamp > self._chunk_end:
             self._chunk_end = stamp
         elif stamp < self._chunk_start:
             self._chunk_start = stamp
-        self._message_count += 1
-        self._channel_counts[channel_id] += 1
-        return len(chunk)
 
     def flush_chunk(self) -> None:
         """Write the chunk in memory (if any) with its message indexes."""
@@ -395,6 +428,17 @@ class _RawChannel:
         self.mcap_id = mcap_id
         self.topic = topic
         self.sequence = 0
+
+
+class BoundRows:
+    """Rows bound once for :meth:`RunLogger.write_bound`: ``(channel state, float64 row, its bytes
+    as a memoryview)`` triples."""
+
+    __slots__ = ("rows", "ros1")
+
+    def __init__(self, rows: list[tuple[_Channel, np.ndarray, memoryview]], ros1: bool) -> None:
+        self.rows = rows
+        self.ros1 = ros1
 
 
 class RunLogger:
@@ -552,6 +596,39 @@ class RunLogger:
         self._last_time = time
         if size >= self._chunk_size:
             self.flush()
+
+    def bind_rows(self, rows: list[tuple[int, np.ndarray]]) -> BoundRows:
+        """Bind ``(channel, row)`` pairs whose row buffers are written at every step (the same
+        float64 arrays, refilled in place) for :meth:`write_bound`; the channels and lengths are
+        checked here, once."""
+        self._check_open()
+        bound = []
+        for channel, values in rows:
+            if not (isinstance(channel, int) and 0 <= channel < len(self._channels)):
+                raise LogError(f"unknown log channel {channel!r}")
+            state = self._channels[channel]
+            if len(values) != state.count:
+                raise LogError(f"unit {state.unit!r}: {len(values)} values for {state.count} names")
+            if not (type(values) is np.ndarray and values.dtype == _FLOAT64 and values.ndim == 1
+                    and values.flags.c_contiguous):
+                raise LogError(f"unit {state.unit!r}: a bound row must be a contiguous float64 array")
+            bound.append((state, values, memoryview(values).cast("B")))  # the bytes, read at each write
+        return BoundRows(bound, self._ros1)
+
+    def write_bound(self, bound: BoundRows, time: float) -> None:
+        """Log one step of every row of ``bound`` (of :meth:`bind_rows`) at simulation time [s]:
+        the same messages, in the same order, as one :meth:`write` per row."""
+        if not bound.ros1:
+            for state, values, _ in bound.rows:
+                self.write(self._channels.index(state), time, values)
+            return
+        if self._closed:
+            raise LogError(f"run log {self.path} is closed")
+        if not time >= 0.0:
+            raise LogError(f"log time must be >= 0, got {time!r}")
+        self._writer.append_step(round(time * _NS_PER_S), time, bound.rows, self._chunk_size, self.flush)
+        self._message_count += len(bound.rows)
+        self._last_time = time
 
     # -- channels of other message encodings ------------------------------------------------
     def add_protobuf_channel(self, topic: str, descriptor_set: bytes, schema_name: str,

@@ -1041,7 +1041,7 @@ class Simulation:
         events = list(self._event_plan)
         next_event = events[0][0].time if events else math.inf
         channels = getattr(self, "_channels", {}) if logger is not None else {}
-        write = logger.write if logger is not None else None
+        write, bound = self._log_writer(logger, channels, every)
         record = self._record
         report_every = max(1, steps // 100)
         stops = self._stop_plan(units)
@@ -1077,8 +1077,10 @@ class Simulation:
                             take(u.in_vals, u.log_in_pos, out=u.log_in_row)
                     if record:
                         recorded[k] = row
-                    if write is not None:
+                    if write is not None and bound is None:
                         write(channel, t, row)
+                if bound is not None:
+                    write(bound, t)
             for u in with_strings:
                 self._log_strings(u, t, logger)
             if progress is not None and k % report_every == 0:
@@ -1104,6 +1106,17 @@ class Simulation:
                         progress(t, t)
                     return k
         return steps
+
+    @staticmethod
+    def _log_writer(logger, channels: dict[str, int], units: list[_Unit]) -> tuple[Callable | None, object]:
+        """(write, bound rows) of the loop's logging: a :class:`RunLogger` writes every unit's row
+        in one ``write_bound(bound, t)`` call per step; any other logger, or a subclass that
+        overrides ``write``, gets ``write(channel, t, row)`` per unit (bound rows None)."""
+        if logger is None:
+            return None, None
+        if isinstance(logger, RunLogger) and type(logger).write is RunLogger.write:
+            return logger.write_bound, logger.bind_rows([(channels[u.name], u.log_row) for u in units])
+        return logger.write, None
 
     def _step_ends_run(self, u: _Unit, status: int, t: float, h: float) -> bool:
         """After a doStep worse than warning: True (and :attr:`terminated` says why) when the

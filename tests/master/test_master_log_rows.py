@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from master.logging import RunLogger, read_log
+from master.logging import LogError, RunLogger, read_log
 
 NAMES = ["angle", "speed", "count"]
 
@@ -40,3 +40,57 @@ def test_every_form_of_a_row_gives_the_same_file(tmp_path, form):
     frame = read_log(tmp_path / "array.mcap")["plant"]
     np.testing.assert_array_equal(frame[NAMES].to_numpy(), table)
     np.testing.assert_array_equal(frame["time"].to_numpy(), times)
+
+
+def write_bound_log(path, table, times, chunk_size: int, encoding: str) -> bytes:
+    """The log of write_log, written through bind_rows/write_bound with two refilled row buffers."""
+    plant_row, other_row = np.zeros(3), np.zeros(1)
+    with RunLogger(path, {"case": "rows"}, chunk_size=chunk_size, encoding=encoding) as log:
+        bound = log.bind_rows([(log.add_channel("plant", NAMES, ["rad", "m/s", "1"]), plant_row),
+                               (log.add_channel("other", NAMES[:1], ["rad"]), other_row)])
+        for time, row in zip(times, table, strict=True):
+            plant_row[:] = row
+            other_row[:] = row[:1]
+            log.write_bound(bound, time)
+    return path.read_bytes()
+
+
+@pytest.mark.parametrize("encoding", ["ros1", "json"])
+@pytest.mark.parametrize("chunk_size", [200, 1000, 256 * 1024])
+def test_bound_rows_give_the_file_of_one_write_per_row(tmp_path, chunk_size, encoding):
+    # a chunk size of 200 bytes closes a chunk between the two rows of one step, as write does
+    table = np.random.default_rng(3).normal(size=(60, 3))
+    times = [k * 0.01 for k in range(len(table))]
+    with RunLogger(tmp_path / "rows.mcap", {"case": "rows"}, chunk_size=chunk_size, encoding=encoding) as log:
+        plant = log.add_channel("plant", NAMES, ["rad", "m/s", "1"])
+        other = log.add_channel("other", NAMES[:1], ["rad"])
+        for time, row in zip(times, table, strict=True):
+            log.write(plant, time, np.ascontiguousarray(row))
+            log.write(other, time, row[:1].copy())
+    reference = (tmp_path / "rows.mcap").read_bytes()
+    assert write_bound_log(tmp_path / "bound.mcap", table, times, chunk_size, encoding) == reference
+
+
+@pytest.mark.parametrize("rows, message", [
+    (lambda ch: [(ch + 5, np.zeros(3))], "unknown log channel"),
+    (lambda ch: [(ch, np.zeros(2))], "'plant': 2 values for 3 names"),
+    (lambda ch: [(ch, np.zeros(6)[::2])], "'plant': a bound row must be a contiguous float64 array"),
+    (lambda ch: [(ch, np.zeros(3, dtype=np.float32))], "'plant': a bound row must be"),
+])
+def test_binding_a_wrong_row_names_the_unit_or_channel(tmp_path, rows, message):
+    with RunLogger(tmp_path / "bad.mcap", {}) as log:
+        channel = log.add_channel("plant", NAMES, ["rad", "m/s", "1"])
+        with pytest.raises(LogError, match=message):
+            log.bind_rows(rows(channel))
+
+
+def test_write_bound_refuses_a_negative_time_and_a_closed_log(tmp_path):
+    log = RunLogger(tmp_path / "closed.mcap", {})
+    bound = log.bind_rows([(log.add_channel("plant", NAMES, ["rad", "m/s", "1"]), np.zeros(3))])
+    with pytest.raises(LogError, match="log time must be >= 0"):
+        log.write_bound(bound, -0.1)
+    log.write_bound(bound, 0.0)
+    log.close()
+    with pytest.raises(LogError, match="is closed"):
+        log.write_bound(bound, 0.01)
+    assert len(read_log(tmp_path / "closed.mcap")["plant"]) == 1
