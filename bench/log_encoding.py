@@ -3,8 +3,10 @@
 A system like the full one: 7 unit channels of 40 float64 signals each, 2,000 steps (20 s at 100 Hz),
 zstd chunks of the default size. For each encoding it prints microseconds per write (encode +
 MCAP record + amortised chunk compression and file write), the encode-only part and the file size.
-The last line is the figure of the chosen encoding (ros1: packed float64, see master/logging.py),
-``log_write_us``, recorded in ``bench/results/log_encoding.json`` unless ``--no-record``.
+``log_bound_write_us`` is the same per message on the runner's path (a step's rows bound once and
+written in one ``RunLogger.write_bound`` call). The last line is the figure of the chosen encoding
+(ros1: packed float64, see master/logging.py) written one ``write`` per row, ``log_write_us``,
+recorded in ``bench/results/log_encoding.json`` unless ``--no-record``.
 Run: ``.venv/bin/python bench/log_encoding.py [--no-record]``.
 """
 
@@ -56,6 +58,23 @@ def time_logger(encoding: str, folder: Path) -> tuple[float, int]:
     return elapsed / (STEPS * UNITS) * 1e6, path.stat().st_size
 
 
+def time_bound_logger(folder: Path) -> float:
+    """Microseconds per message of the runner's path: the 7 rows of a step bound once
+    (``RunLogger.bind_rows``) and written in one ``write_bound`` per step (ros1)."""
+    values = _signals(STEPS)
+    names = [f"signal_{i}" for i in range(SIGNALS)]
+    rows = [np.zeros(SIGNALS) for _ in range(UNITS)]
+    start = time.perf_counter()
+    with RunLogger(folder / "bound.mcap", {"bench": "log_encoding"}) as log:
+        bound = log.bind_rows([(log.add_channel(f"unit_{u}", names, ["m"] * SIGNALS), rows[u])
+                               for u in range(UNITS)])
+        for step in range(STEPS):
+            for row in rows:
+                row[:] = values[step]
+            log.write_bound(bound, step * DT)
+    return (time.perf_counter() - start) / (STEPS * UNITS) * 1e6
+
+
 def time_encode_only(encoding: str) -> float:
     """Microseconds to turn one row into message bytes, without the chunk and its indexes: for
     ros1 as ``RunLogger.write`` does it for a float64 row (the record header and the time in one
@@ -91,7 +110,12 @@ def main(argv: list[str] | None = None) -> None:
             results[encoding] = per_write
             print(f"{encoding:5s}: {per_write:6.2f} us/write (encode only {encode:5.2f} us), "
                   f"file {size / 1024:7.1f} KiB for {UNITS} units x {SIGNALS} signals x {STEPS} steps")
+        time_bound_logger(Path(tmp))  # warm-up
+        bound = min(time_bound_logger(Path(tmp)) for _ in range(3))
+        print(f"ros1 bound rows (one write_bound per step of {UNITS} rows): {bound:6.2f} us/message, "
+              "the row copies included")
     figures = Figures("log_encoding")
+    figures.add("log_bound_write_us", bound)
     figures.add("json_ros1_ratio", results[ENCODING_JSON] / results[ENCODING_ROS1], 1)
     figures.add("log_write_us", results[ENCODING_ROS1])
     figures.finish(record=not args.no_record)
