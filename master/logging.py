@@ -278,13 +278,18 @@ class _McapFileWriter:
         """Append one ros1 message per ``(channel state, row, row bytes)`` of ``rows``, all at
         ``stamp`` [ns] = ``time`` [s]: the records :meth:`append` would make one by one, with
         ``flush()`` called wherever the chunk reaches ``chunk_size`` bytes."""
-        chunk, pack, index = self._chunk, _TIMED_MESSAGE_HEADER.pack, self._index
-        counts = self._channel_counts
+        chunk, pack = self._chunk, _TIMED_MESSAGE_HEADER.pack
+        counts, chunk_times, chunk_offsets = self._channel_counts, self._chunk_times, self._chunk_offsets
         self._note_stamp(stamp, not chunk)
         last = len(rows) - 1
         for i, (state, _, data) in enumerate(rows):
             channel_id = state.mcap_id
-            index(channel_id, stamp)
+            times = chunk_times.get(channel_id)
+            if times is None:  # the channel's first message in this chunk
+                self._index(channel_id, stamp)
+            else:
+                chunk_offsets[channel_id].append(len(chunk))
+                times.append(stamp)
             chunk += pack(_OPCODE_MESSAGE, state.record_length, channel_id, state.sequence, stamp, stamp,
                           time)
             chunk += data

@@ -952,10 +952,10 @@ class Simulation:
 
     def _set_all(self, plan: list[tuple], t: float) -> None:
         """Gather and set the inputs of every unit of ``plan`` (of :meth:`_set_plan`)."""
-        values, take = self.values, np.take
+        take = self.values.take  # the method: numpy.take's Python wrapper costs more than the gather
         for u, idx, staged, scale, offset, set_real, handle, vrs, n, buffer, rest in plan:
             if n:
-                take(values, idx, out=staged, mode="clip")  # indexes valid by construction: no check
+                take(idx, out=staged, mode="clip")  # indexes valid by construction: no check
                 if scale is not None:
                     staged *= scale
                 if offset is not None:
@@ -978,7 +978,7 @@ class Simulation:
     def _set_rest(self, u: _Unit, t: float) -> None:
         """Gather and set the Integer, Boolean and String inputs of ``u``."""
         if u.n_int_in:
-            np.take(self.ints, u.int_in_idx, out=u.int_in_vals)
+            self.ints.take(u.int_in_idx, out=u.int_in_vals)
             status = u.set_int(u.handle, u.p_int_in_vr, u.n_int_in, u.p_int_in)
             if status > _WARNING:
                 self._fail(u, "SetInteger", status, t)
@@ -988,7 +988,7 @@ class Simulation:
     def _set_discrete(self, u: _Unit, t: float) -> None:
         """Set the connected Boolean and String inputs of ``u`` from their sources."""
         if u.n_bool_in:
-            np.take(self.bools, u.bool_in_idx, out=u.bool_in_vals)
+            self.bools.take(u.bool_in_idx, out=u.bool_in_vals)
             status = u.set_bool(u.handle, u.p_bool_in_vr, u.n_bool_in, u.p_bool_in)
             if status > _WARNING:
                 self._fail(u, "SetBoolean", status, t)
@@ -1035,7 +1035,6 @@ class Simulation:
                 for n in self.schedule.feedthrough_units]
         get_all, set_all = self._get_all, self._set_all
         values = self.values
-        take = np.take
         t0, h = self.system.start_time, self.step
         tables = self._tables
         events = list(self._event_plan)
@@ -1074,7 +1073,7 @@ class Simulation:
                         if u.n_bool_out:
                             u.bool_log_row[:] = u.bool_out_view
                         if u.log_in_pos.size:
-                            take(u.in_vals, u.log_in_pos, out=u.log_in_row)
+                            u.in_vals.take(u.log_in_pos, out=u.log_in_row)
                     if record:
                         recorded[k] = row
                     if write is not None and bound is None:
