@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import operator
-
 from upset_common.facade import UnitSlave
 from upset_pilot.human import HUMAN_INPUTS, MANUAL_ON, human_controls
 from upset_pilot.pilot import Phase, PilotCore, PilotSettings
-from upset_pilot.recognition import AIRCRAFT_STATE_FIELDS, AircraftState, Thresholds
+from upset_pilot.recognition import Thresholds
 from upset_pilot.script import ControlScript, ScriptError
 
 #: Inputs (unit, range and start value from upset_common.signals).
@@ -17,8 +15,6 @@ CONTROL_OUTPUTS: tuple[str, ...] = (
     "column", "wheel", "pedal", "stab_trim_cmd", "speedbrake_handle", "flap_lever", "gear_lever",
 )
 THROTTLE_OUTPUTS: tuple[str, ...] = tuple(f"throttle_{n}" for n in range(1, 5))
-_read_controls = operator.attrgetter(*CONTROL_OUTPUTS)
-_read_state = operator.attrgetter(*AIRCRAFT_STATE_FIELDS)
 
 
 class Pilot(UnitSlave):
@@ -65,23 +61,20 @@ class Pilot(UnitSlave):
         except ScriptError as exc:
             self.fail(f"parameter 'script': {exc}")
         self.core = PilotCore(settings, script)
-        self._publish(self.core.step(0.0, 0.0, self._state(), self.stabilizer))
+        self.core.step_from(0.0, 0.0, self.__dict__)     # the controls at the start time
+        if self.manual_control >= MANUAL_ON:
+            self._publish_human()
 
     def step(self, current_time: float, step_size: float) -> None:
-        controls = self.core.step(current_time + step_size, step_size, self._state(), self.stabilizer)
-        self._publish(controls)
-
-    def _state(self) -> AircraftState:
-        return AircraftState.from_values(_read_state(self))   # the inputs of the same names
-
-    def _publish(self, controls) -> None:
+        # the core reads its inputs from the attributes of the same names and writes the outputs there
+        self.core.step_from(current_time + step_size, step_size, self.__dict__)
         if self.manual_control >= MANUAL_ON:
-            controls = human_controls({name: getattr(self, f"manual_{name}") for name in HUMAN_INPUTS})
-        values = _read_controls(controls)
+            self._publish_human()
+
+    def _publish_human(self) -> None:
+        """The human's controls (the ``manual_*`` inputs) as the outputs, the phase ``HUMAN``."""
+        controls = human_controls({name: getattr(self, f"manual_{name}") for name in HUMAN_INPUTS})
         attributes = self.__dict__
-        attributes.update(zip(CONTROL_OUTPUTS, values, strict=True))
-        attributes.update(zip(THROTTLE_OUTPUTS, controls.throttle))  # noqa: B905 (1..4 as before)
-        core = self.core
-        self.phase = int(Phase.HUMAN if self.manual_control >= MANUAL_ON else core.phase)
-        self.upset_kind = int(core.upset)
-        self.stick_shaker = int(core.stick_shaker)
+        attributes.update({name: getattr(controls, name) for name in CONTROL_OUTPUTS})
+        attributes.update(zip(THROTTLE_OUTPUTS, controls.throttle, strict=True))
+        self.phase = int(Phase.HUMAN)

@@ -30,6 +30,12 @@ def state(**overrides) -> AircraftState:
     return AircraftState(**values)
 
 
+def rolling_nz_target(pilot: PilotCore, reading: AircraftState) -> float:
+    """The load factor the pilot targets rolling to wings level with the instruments reading ``reading``."""
+    pilot.read_instruments(reading)
+    return pilot._rolling_nz_target()
+
+
 def test_script_interpolates_linearly_and_holds_after_the_last_point():
     script = ControlScript.from_json(json.dumps({"column": [[0, 0.0], [10, -0.5]], "throttle": [[0, 0.3]]}))
     assert script.value("column", 5.0, 9.9) == pytest.approx(-0.25)
@@ -199,9 +205,9 @@ def test_rudder_hardover_unloads_while_full_wheel_cannot_stop_the_roll():
         t += 0.01
         pilot.step(t, 0.01, rolling_left, 0.0)
     assert pilot.controls.wheel == pytest.approx(1.0)
-    assert pilot._rolling_nz_target(rolling_left) == 0.5          # still rolling the wrong way
+    assert rolling_nz_target(pilot, rolling_left) == 0.5          # still rolling the wrong way
     stopped = state(beta=10 * DEG, r=-8 * DEG, phi=-50 * DEG, p=5 * DEG, theta=-5 * DEG)
-    assert pilot._rolling_nz_target(stopped) > 1.0                # rolling back: the pull-out starts
+    assert rolling_nz_target(pilot, stopped) > 1.0                # rolling back: the pull-out starts
 
 
 def test_windshear_escape_sets_maximum_thrust_and_pitches_up():
@@ -322,7 +328,7 @@ def test_brief_stick_shaker_in_a_pull_out_stays_in_the_pull_out():
 ])
 def test_rolling_pull_starts_within_60_deg_of_wings_level_when_nose_low(bank_deg, theta_deg, expected):
     pilot = PilotCore(PilotSettings(nz_max=2.0, unload_nz=0.5), ControlScript.from_json(""))
-    target = pilot._rolling_nz_target(state(phi=-bank_deg * DEG, theta=theta_deg * DEG))
+    target = rolling_nz_target(pilot, state(phi=-bank_deg * DEG, theta=theta_deg * DEG))
     assert target == pytest.approx(expected)
 
 

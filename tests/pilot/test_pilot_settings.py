@@ -45,6 +45,18 @@ def pilot_in(phase: Phase, **settings) -> PilotCore:
     return pilot
 
 
+def phase_complete(pilot: PilotCore, t: float, reading: AircraftState) -> bool:
+    """Whether the pilot's phase is done at ``t`` with the instruments reading ``reading``."""
+    pilot.read_instruments(reading)
+    return pilot._phase_complete(t)
+
+
+def rolling_nz_target(pilot: PilotCore, reading: AircraftState) -> float:
+    """The load factor the pilot targets rolling to wings level with the instruments reading ``reading``."""
+    pilot.read_instruments(reading)
+    return pilot._rolling_nz_target()
+
+
 @pytest.mark.parametrize("settings", [PilotSettings, Thresholds])
 def test_every_setting_is_a_parameter_with_its_unit_range_and_default(build_fmu, settings):
     variables = {v.name: v for v in read_model_description(str(build_fmu("pilot"))).modelVariables}
@@ -71,32 +83,32 @@ def test_the_phase_exit_thresholds_keep_their_values():
 
 def test_the_roll_to_level_exit_follows_level_bank_and_level_roll_rate():
     level = state(phi=8 * DEG, p=3 * DEG)
-    assert pilot_in(Phase.ROLL_TO_LEVEL)._phase_complete(0.0, level)
-    assert not pilot_in(Phase.ROLL_TO_LEVEL, level_bank=5 * DEG)._phase_complete(0.0, level)
-    assert not pilot_in(Phase.ROLL_TO_LEVEL, level_roll_rate=2 * DEG)._phase_complete(0.0, level)
+    assert phase_complete(pilot_in(Phase.ROLL_TO_LEVEL), 0.0, level)
+    assert not phase_complete(pilot_in(Phase.ROLL_TO_LEVEL, level_bank=5 * DEG), 0.0, level)
+    assert not phase_complete(pilot_in(Phase.ROLL_TO_LEVEL, level_roll_rate=2 * DEG), 0.0, level)
 
 
 def test_the_pull_out_exit_follows_the_pitch_tolerance():
     near = state(theta=10 * DEG + 2.5 * DEG, gamma=1 * DEG)     # climb_pitch 10 deg
-    assert pilot_in(Phase.PULL_OUT)._phase_complete(0.0, near)
-    assert not pilot_in(Phase.PULL_OUT, pullout_pitch_tolerance=2 * DEG)._phase_complete(0.0, near)
+    assert phase_complete(pilot_in(Phase.PULL_OUT), 0.0, near)
+    assert not phase_complete(pilot_in(Phase.PULL_OUT, pullout_pitch_tolerance=2 * DEG), 0.0, near)
 
 
 def test_the_stall_unload_lasts_its_minimum_time():
     unloaded = state(alpha=5 * DEG)
     pilot = pilot_in(Phase.STALL_UNLOAD)
-    assert not pilot._phase_complete(1.9, unloaded) and pilot._phase_complete(2.1, unloaded)
-    assert not pilot_in(Phase.STALL_UNLOAD, stall_recovery_min_time=3.0)._phase_complete(2.1, unloaded)
+    assert not phase_complete(pilot, 1.9, unloaded) and phase_complete(pilot, 2.1, unloaded)
+    assert not phase_complete(pilot_in(Phase.STALL_UNLOAD, stall_recovery_min_time=3.0), 2.1, unloaded)
 
 
 def test_the_windshear_escape_ends_climbing_faster_than_its_exit_rate():
     pilot = pilot_in(Phase.WINDSHEAR_ESCAPE)
     pilot.energy_rate = 1.0
     climbing = state(vel_down=-2.5)
-    assert pilot._phase_complete(11.0, climbing)
+    assert phase_complete(pilot, 11.0, climbing)
     slower = pilot_in(Phase.WINDSHEAR_ESCAPE, windshear_exit_climb_rate=3.0)
     slower.energy_rate = 1.0
-    assert not slower._phase_complete(11.0, climbing)
+    assert not phase_complete(slower, 11.0, climbing)
 
 
 def test_the_alpha_rate_filter_time_sets_the_reading_lag():
@@ -120,13 +132,13 @@ def test_the_windshear_escape_lasts_its_minimum_time():
     for minimum, done in ((10.0, True), (12.0, False)):
         pilot = pilot_in(Phase.WINDSHEAR_ESCAPE, windshear_escape_min_time=minimum)
         pilot.energy_rate = 1.0
-        assert pilot._phase_complete(11.0, climbing) is done
+        assert phase_complete(pilot, 11.0, climbing) is done
 
 
 def test_the_rolling_pull_starts_within_rolling_pull_bank():
     nose_low = state(phi=50 * DEG, theta=-20 * DEG)
-    assert pilot_in(Phase.ROLL_TO_LEVEL)._rolling_nz_target(nose_low) > 1.0
-    assert pilot_in(Phase.ROLL_TO_LEVEL, rolling_pull_bank=40 * DEG)._rolling_nz_target(nose_low) == 1.0
+    assert rolling_nz_target(pilot_in(Phase.ROLL_TO_LEVEL), nose_low) > 1.0
+    assert rolling_nz_target(pilot_in(Phase.ROLL_TO_LEVEL, rolling_pull_bank=40 * DEG), nose_low) == 1.0
 
 
 def test_the_upset_bank_threshold_moves_the_recognition():

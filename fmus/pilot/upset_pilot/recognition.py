@@ -1,3 +1,4 @@
+# cython: annotation_typing=False
 """Upset recognition from the aircraft state.
 
 Thresholds follow the FAA / Airplane Upset Recovery Training Aid definition of an
@@ -14,7 +15,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 from upset_common.settings import setting
 from upset_pilot.laws import DEG, RHO_SL
@@ -29,6 +30,14 @@ class Upset(enum.IntEnum):
     NOSE_HIGH = 3
     NOSE_LOW_HIGH_BANK = 4
     YAW_ROLL_DIVERGENCE = 5
+
+
+#: the :class:`Upset` values as plain ints (C ints of the compiled module, recognition.pxd)
+_NONE, _STALL, _WINDSHEAR = int(Upset.NONE), int(Upset.STALL), int(Upset.WINDSHEAR)
+_NOSE_HIGH, _NOSE_LOW_HIGH_BANK = int(Upset.NOSE_HIGH), int(Upset.NOSE_LOW_HIGH_BANK)
+_YAW_ROLL_DIVERGENCE = int(Upset.YAW_ROLL_DIVERGENCE)
+#: the EAS reference density [kg/m3] (a C double of the compiled module)
+_RHO_SL = RHO_SL
 
 
 @dataclass(frozen=True)
@@ -81,20 +90,7 @@ class AircraftState:
     @property
     def V_eas(self) -> float:
         """Equivalent airspeed [m/s] (what the airspeed indicator shows, compressibility aside)."""
-        return self.V_tas * math.sqrt(self.rho / RHO_SL)
-
-    @classmethod
-    def from_values(cls, values: tuple) -> AircraftState:
-        """The state of its field values in declaration order (:data:`AIRCRAFT_STATE_FIELDS`), built
-        without the frozen dataclass's one ``object.__setattr__`` per field: the instance dictionary
-        is filled at once (the per-step path of the pilot's facade)."""
-        state = object.__new__(cls)
-        state.__dict__.update(zip(AIRCRAFT_STATE_FIELDS, values, strict=True))
-        return state
-
-
-#: The fields of :class:`AircraftState` in declaration order.
-AIRCRAFT_STATE_FIELDS: tuple[str, ...] = tuple(item.name for item in fields(AircraftState))
+        return equivalent_airspeed(self.V_tas, self.rho)
 
 
 def classify_upset(state: AircraftState, reference_airspeed: float,
@@ -104,20 +100,41 @@ def classify_upset(state: AircraftState, reference_airspeed: float,
     ``approach_sink_rate`` [m/s, down positive]: the sink rate of the approach being flown, from
     which ``limits.windshear_sink_deviation`` is measured.
     """
-    if state.alpha > limits.stick_shaker_alpha:
-        return Upset.STALL
-    near_ground = state.altitude < limits.windshear_max_altitude
-    sinking = state.vel_down > limits.windshear_sink_rate
-    slow = state.V_tas < reference_airspeed - limits.windshear_airspeed_loss
-    sinking_off_path = state.vel_down > approach_sink_rate + limits.windshear_sink_deviation
-    fast = state.V_tas > reference_airspeed + limits.windshear_airspeed_gain
-    if near_ground and ((sinking and slow) or sinking_off_path or fast) and abs(state.phi) < limits.bank:
-        return Upset.WINDSHEAR
-    yawing = abs(state.beta) > limits.sideslip and abs(state.r) > limits.yaw_rate
-    if yawing and abs(state.phi) > limits.bank / 2:
-        return Upset.YAW_ROLL_DIVERGENCE
-    if abs(state.phi) > limits.bank or state.theta < limits.pitch_down:
-        return Upset.NOSE_LOW_HIGH_BANK
-    if state.theta > limits.pitch_up:
-        return Upset.NOSE_HIGH
-    return Upset.NONE
+    return Upset(classify(state.alpha, state.beta, state.V_tas, state.r, state.phi, state.theta,
+                          state.altitude, state.vel_down, reference_airspeed, approach_sink_rate,
+                          limits.stick_shaker_alpha, limits.windshear_max_altitude,
+                          limits.windshear_sink_rate, limits.windshear_airspeed_loss,
+                          limits.windshear_sink_deviation, limits.windshear_airspeed_gain, limits.sideslip,
+                          limits.yaw_rate, limits.bank, limits.pitch_down, limits.pitch_up))
+
+
+def classify(alpha: float, beta: float, V_tas: float, r: float, phi: float, theta: float, altitude: float,
+             vel_down: float, reference_airspeed: float, approach_sink_rate: float, stick_shaker_alpha: float,
+             windshear_max_altitude: float, windshear_sink_rate: float, windshear_airspeed_loss: float,
+             windshear_sink_deviation: float, windshear_airspeed_gain: float, sideslip: float,
+             yaw_rate: float, bank: float, pitch_down: float, pitch_up: float) -> int:
+    """:func:`classify_upset` of plain floats: the state's readings and the :class:`Thresholds`
+    fields of the same names one by one; the :class:`Upset` value as an int."""
+    if alpha > stick_shaker_alpha:
+        return _STALL
+    near_ground = altitude < windshear_max_altitude
+    sinking = vel_down > windshear_sink_rate
+    slow = V_tas < reference_airspeed - windshear_airspeed_loss
+    sinking_off_path = vel_down > approach_sink_rate + windshear_sink_deviation
+    fast = V_tas > reference_airspeed + windshear_airspeed_gain
+    if near_ground and ((sinking and slow) or sinking_off_path or fast) and abs(phi) < bank:
+        return _WINDSHEAR
+    yawing = abs(beta) > sideslip and abs(r) > yaw_rate
+    if yawing and abs(phi) > bank / 2:
+        return _YAW_ROLL_DIVERGENCE
+    if abs(phi) > bank or theta < pitch_down:
+        return _NOSE_LOW_HIGH_BANK
+    if theta > pitch_up:
+        return _NOSE_HIGH
+    return _NONE
+
+
+def equivalent_airspeed(V_tas: float, rho: float) -> float:
+    """Equivalent airspeed [m/s] of the true airspeed ``V_tas`` [m/s] at the air density ``rho``
+    [kg/m3] (what the airspeed indicator shows, compressibility aside)."""
+    return V_tas * math.sqrt(rho / _RHO_SL)

@@ -1,3 +1,4 @@
+# cython: annotation_typing=False
 """Scripted control inputs: time tables of the pilot's controls.
 
 A script is a JSON object whose keys are control names (``column``, ``wheel``,
@@ -14,9 +15,7 @@ knowing the trim solution). Controls absent from the script hold their trim valu
 
 from __future__ import annotations
 
-import bisect
 import json
-from dataclasses import dataclass
 
 CONTROL_NAMES: tuple[str, ...] = (
     "column", "wheel", "pedal", "stab_trim_cmd", "speedbrake_handle", "flap_lever", "gear_lever",
@@ -29,22 +28,38 @@ class ScriptError(ValueError):
     """The script text is not a valid control script; the message names the key."""
 
 
-@dataclass(frozen=True)
 class TimeTable:
-    """Piecewise-linear time table, held constant outside its first and last point."""
+    """Piecewise-linear time table, held constant outside its first and last point (times [s]
+    strictly increasing, values in the control's unit)."""
 
-    times: tuple[float, ...]
-    values: tuple[float, ...]
+    def __init__(self, times: tuple[float, ...], values: tuple[float, ...]) -> None:
+        self.times = tuple(times)
+        self.values = tuple(values)
+        self.first_time, self.last_time = self.times[0], self.times[-1]
+        self.first_value, self.last_value = self.values[0], self.values[-1]
 
     def __call__(self, t: float) -> float:
+        return self.at(t)
+
+    def __repr__(self) -> str:
+        return f"TimeTable(times={self.times!r}, values={self.values!r})"
+
+    def at(self, t: float) -> float:
+        """The value at time ``t`` [s]: linear between the points around ``t``, held outside."""
+        if t <= self.first_time:
+            return self.first_value
+        if t >= self.last_time:
+            return self.last_value
         times = self.times
-        if t <= times[0]:
-            return self.values[0]
-        if t >= times[-1]:
-            return self.values[-1]
-        i = bisect.bisect_right(times, t) - 1
-        f = (t - times[i]) / (times[i + 1] - times[i])
-        return self.values[i] + f * (self.values[i + 1] - self.values[i])
+        i = 0
+        later = times[1]
+        while later <= t:                        # i: the last point at or before t
+            i += 1
+            later = times[i + 1]
+        earlier = times[i]
+        low, high = self.values[i], self.values[i + 1]
+        f = (t - earlier) / (later - earlier)
+        return low + f * (high - low)
 
 
 class ControlScript:
@@ -77,6 +92,10 @@ class ControlScript:
             else:
                 tables[key] = table
         return cls(tables)
+
+    def table(self, name: str) -> TimeTable | None:
+        """The time table of control ``name``, None if it is not scripted."""
+        return self.tables.get(name)
 
     def value(self, name: str, t: float, default: float) -> float:
         """Scripted value of control ``name`` at time ``t``, or ``default`` if not scripted."""
