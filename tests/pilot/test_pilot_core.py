@@ -497,3 +497,28 @@ def test_the_climb_after_a_stall_or_windshear_is_flown_at_climb_thrust(upset, ex
     assert controls.throttle == [pytest.approx(expected)] * 4     # at the reference speed
     _, controls = run_for(pilot, 0.05, state(V_tas=85.0, theta=10 * DEG, gamma=2 * DEG), t=0.05)
     assert controls.throttle[0] == pytest.approx(expected - LawGains().speed_to_throttle * 5.0)   # fast
+
+
+#: the controls other than the throttles (the pilot unit's outputs of the same names)
+CONTROLS = ("column", "wheel", "pedal", "stab_trim_cmd", "speedbrake_handle", "flap_lever", "gear_lever")
+
+
+def test_step_from_reads_the_readings_and_writes_the_outputs_by_their_names():
+    """The facade's path (a dict of readings in, the outputs written back) flies as ``step`` does."""
+    settings = PilotSettings(reaction_delay=0.2, script_end_time=0.5)
+    by_state = PilotCore(settings, ControlScript.from_json('{"column": [[0, 0.1], [0.5, -0.3]]}'))
+    by_dict = PilotCore(settings, ControlScript.from_json('{"column": [[0, 0.1], [0.5, -0.3]]}'))
+    t, phases = 0.0, set()
+    for k in range(300):
+        t += 0.01
+        reading = state(alpha=(3 + 0.1 * k) * DEG, phi=0.4 * k * DEG, q=0.01, nz=1.2, rho=0.9)
+        controls = by_state.step(t, 0.01, reading, -0.02)
+        values = dict(vars(reading), psi=0.3, stabilizer=-0.02)
+        by_dict.step_from(t, 0.01, values)
+        expected = {name: getattr(controls, name) for name in CONTROLS}
+        expected.update({f"throttle_{n}": controls.throttle[n - 1] for n in range(1, 5)})
+        expected.update(phase=by_state.phase, upset_kind=by_state.upset,
+                        stick_shaker=int(by_state.stick_shaker))
+        assert {name: values[name] for name in expected} == expected, k
+        phases.add(by_dict.phase)
+    assert {Phase.SCRIPT, Phase.REACTING, Phase.STALL_UNLOAD} <= phases

@@ -2,7 +2,9 @@
 
 The modules stay plain Python files: uncompiled they run as they are; compiled, an extension module
 lies beside each ``.py`` and Python imports it first, with bit-identical outputs
-(tests/pilot/test_pilot_compiled.py replays both).
+(tests/pilot/test_pilot_compiled.py replays both). The ``.pxd`` beside each module (read only by
+Cython) makes ``Controls``, ``PilotCore``, ``PiLoop`` and ``TimeTable`` extension types and the
+control laws, the recognition and the time-table lookup C functions of doubles.
 """
 
 #: the pilot's step (phases, recognition, control laws, script tables)
