@@ -14,6 +14,7 @@ from upset_atmosphere.constants import FT, KT
 from upset_atmosphere.turbulence import (
     MODEL_DRYDEN,
     MODEL_VON_KARMAN,
+    NOISE_BATCH,
     Turbulence,
     TurbulenceSettings,
     roll_gust_sigma,
@@ -199,3 +200,17 @@ def test_fast_sample_path_equals_step_by_step_advance():
     fast = Turbulence(settings).sample(300, 0.02, V, 400.0)
     slow = _run(settings, steps=300, dt=0.02, height=400.0)
     np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-12)
+
+
+def test_batched_noise_is_the_generator_stream_drawn_step_by_step():
+    """advance draws its noise NOISE_BATCH steps at once; the state is the one of drawing every
+    step's noise alone (x_k+1 = Phi x_k + S n_k, n_k = standard_normal(n)), to the last bit."""
+    settings = TurbulenceSettings(model=MODEL_DRYDEN, intensity=2, seed=5)
+    turbulence = Turbulence(settings)
+    phi, S = turbulence._matrices(V * 0.01, turbulence_parameters(300.0, settings))
+    rng = np.random.Generator(np.random.PCG64(5))
+    x = np.zeros_like(turbulence.state)
+    for k in range(2 * NOISE_BATCH + 3):
+        turbulence.advance(k * 0.01, 0.01, V, 300.0)
+        x = phi @ x + S @ rng.standard_normal(x.shape[0])
+    assert np.array_equal(turbulence.state, x)

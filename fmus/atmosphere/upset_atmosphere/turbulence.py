@@ -56,7 +56,9 @@ INTENSITY_NONE, INTENSITY_LIGHT, INTENSITY_MODERATE, INTENSITY_SEVERE = 0, 1, 2,
 NOISE_INTENSITY = math.pi
 #: Logarithmic snapping of flown distance and scale lengths for the matrix cache (0.5 %).
 CACHE_RESOLUTION = math.log(1.005)
-CACHE_SIZE = 512
+CACHE_SIZE = 2048
+#: Steps of noise drawn from the generator at once.
+NOISE_BATCH = 256
 
 
 @dataclass(frozen=True)
@@ -292,6 +294,11 @@ def build_system(model: int, params: TurbulenceParameters, airspeed: float, wing
     return LinearSystem(A, G, C)
 
 
+def _grid_index(value: float) -> int:
+    """Index of a positive value on the cache's logarithmic grid (CACHE_RESOLUTION)."""
+    return round(math.log(value) / CACHE_RESOLUTION)
+
+
 def discretise(system: LinearSystem, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact discretisation (Van Loan): transition Phi and a square root S of the noise covariance."""
     n = system.A.shape[0]
@@ -309,34 +316,49 @@ def discretise(system: LinearSystem, dt: float) -> tuple[np.ndarray, np.ndarray]
 
 
 class Turbulence:
-    """Seeded, deterministic continuous turbulence (numpy Generator(PCG64))."""
+    """Seeded, deterministic continuous turbulence (numpy Generator(PCG64)).
+
+    The noise is drawn ``NOISE_BATCH`` steps at a time: row k of one (NOISE_BATCH, n) draw is the
+    k-th of NOISE_BATCH draws of n (the generator keeps no state between values), so a step's
+    noise is the same as drawn alone.
+    """
 
     def __init__(self, settings: TurbulenceSettings) -> None:
         self.settings = settings
+        self._active = settings.active
         self.rng = np.random.Generator(np.random.PCG64(settings.seed))
         self._cache: dict[tuple, tuple] = {}
-        self._system: LinearSystem | None = None
+        self._output_matrix: np.ndarray | None = None
         n_lin = {MODEL_DRYDEN: 5, MODEL_VON_KARMAN: 8}.get(settings.model, 5)
         self.state = np.zeros(n_lin + 3)
-        self._last_parameters: tuple[float, TurbulenceParameters] | None = None
+        self._unit_outputs: list[float] | None = None  # C @ state of the current state
+        self._noise = np.empty((0, self.state.shape[0]))
+        self._noise_row = 0
+        self._last_height: float | None = None
+        self._last_terms: tuple | None = None
 
-    def _parameters(self, height: float) -> TurbulenceParameters:
-        """:func:`turbulence_parameters` at ``height``, remembered for the last height asked
-        (``output`` and the following ``advance`` of a communication step use the same one)."""
-        last = self._last_parameters
-        if last is not None and last[0] == height:
-            return last[1]
+    def _height_terms(self, height: float) -> tuple[TurbulenceParameters, tuple[int, int, int], tuple]:
+        """(parameters, cache key of their scale lengths, output factors) at ``height`` [m],
+        remembered for the last height asked (``output`` and the following ``advance`` of a
+        communication step use the same one)."""
+        if self._last_height == height:
+            return self._last_terms
         params = turbulence_parameters(height, self.settings)
-        self._last_parameters = (height, params)
-        return params
+        length_key = (_grid_index(params.L_u), _grid_index(params.L_v), _grid_index(params.L_w))
+        self._last_terms = (params, length_key, self._output_factors(params))
+        self._last_height = height
+        return self._last_terms
 
-    def _matrices(self, distance: float, params: TurbulenceParameters):
+    def _matrices(self, distance: float, params: TurbulenceParameters,
+                  length_key: tuple[int, int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Discrete matrices for a flown distance V dt [m] (frozen field: the statistics depend on
         distance and scale lengths only). Distance and lengths are snapped to a 0.5 % logarithmic
         grid so slowly varying airspeed and height reuse cached matrices; each cached
-        discretisation is exact for its snapped values, so the realised variance stays exact."""
-        key = tuple(round(math.log(x) / CACHE_RESOLUTION)
-                    for x in (distance, params.L_u, params.L_v, params.L_w))
+        discretisation is exact for its snapped values, so the realised variance stays exact.
+        ``length_key`` is the grid index of (L_u, L_v, L_w) when the caller has it."""
+        if length_key is None:
+            length_key = (_grid_index(params.L_u), _grid_index(params.L_v), _grid_index(params.L_w))
+        key = (_grid_index(distance), *length_key)
         entry = self._cache.get(key)
         if entry is None:
             snapped = [math.exp(k * CACHE_RESOLUTION) for k in key]
@@ -344,41 +366,61 @@ class Turbulence:
             system = build_system(self.settings.model, lengths, 1.0, self.settings.wingspan)
             if len(self._cache) >= CACHE_SIZE:
                 self._cache.pop(next(iter(self._cache)))
-            entry = self._cache[key] = (system, *discretise(system, snapped[0]))
-        self._system = entry[0]
+            entry = self._cache[key] = (system.C, *discretise(system, snapped[0]))
+        self._output_matrix = entry[0]
         return entry[1], entry[2]
+
+    def _take_noise(self, rows: int) -> np.ndarray:
+        """The next ``rows`` (rows, n) standard normal draws of the generator's stream."""
+        start = self._noise_row
+        if start + rows <= self._noise.shape[0]:
+            self._noise_row = start + rows
+            return self._noise[start:start + rows]
+        left = self._noise[start:]
+        fresh = self.rng.standard_normal((max(NOISE_BATCH, rows - left.shape[0]), self.state.shape[0]))
+        self._noise = np.concatenate((left, fresh)) if left.shape[0] else fresh
+        self._noise_row = rows
+        return self._noise[:rows]
 
     def advance(self, time: float, dt: float, airspeed: float, height: float) -> None:
         """Advance the filter state from ``time`` to ``time + dt`` (V_tas [m/s], height AGL [m])."""
-        s = self.settings
-        if not s.active or dt <= 0.0:
+        if not self._active or dt <= 0.0:
             return
+        s = self.settings
         start = max(time, s.onset_time)
         span = time + dt - start
         if span <= 0.0:
             return
         airspeed = max(airspeed, MIN_TURBULENCE_AIRSPEED)
-        params = self._parameters(height)
-        phi, S = self._matrices(airspeed * span, params)
-        self.state = phi @ self.state + S @ self.rng.standard_normal(self.state.shape[0])
+        params, length_key, _ = self._height_terms(height)
+        phi, S = self._matrices(airspeed * span, params, length_key)
+        row = self._noise_row
+        if row >= self._noise.shape[0]:
+            self._take_noise(1)
+            row = 0
+        else:
+            self._noise_row = row + 1
+        self.state = phi @ self.state + S @ self._noise[row]
+        self._unit_outputs = None
 
     def output(self, height: float, airspeed: float) -> tuple[float, float, float, float, float, float]:
         """(u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) in the turbulence frame at ``height`` AGL."""
-        s = self.settings
-        if not s.active or self._system is None:
+        if not self._active or self._output_matrix is None:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        params = self._parameters(height)
-        unit = self._system.C @ self.state
-        return tuple(float(v) for v in self._scale(unit, params))
+        f = self._height_terms(height)[2]
+        unit = self._unit_outputs
+        if unit is None:
+            unit = self._unit_outputs = (self._output_matrix @ self.state).tolist()
+        return f[0] * unit[0], f[1] * unit[1], f[2] * unit[2], f[3] * unit[3], f[4] * unit[4], f[5] * unit[5]
 
-    def _scale(self, unit: np.ndarray, params: TurbulenceParameters):
+    def _output_factors(self, params: TurbulenceParameters) -> tuple[float, ...]:
+        """Per unit-sigma channel, the factor giving u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]."""
         s = self.settings
         k = s.scale
         lateral = k * s.direction
         sigma_p = roll_gust_sigma(params.sigma_w, params.L_w, s.wingspan)
-        return (k * params.sigma_u * unit[0], lateral * params.sigma_v * unit[1],
-                k * params.sigma_w * unit[2], lateral * sigma_p * unit[3],
-                k * params.sigma_w * unit[4], lateral * params.sigma_v * unit[5])
+        return (k * params.sigma_u, lateral * params.sigma_v, k * params.sigma_w, lateral * sigma_p,
+                k * params.sigma_w, lateral * params.sigma_v)
 
     def sample(self, n: int, dt: float, airspeed: float, height: float) -> np.ndarray:
         """Fast path for analysis and tests: n steps at fixed airspeed and height.
@@ -389,12 +431,14 @@ class Turbulence:
         params = turbulence_parameters(height, self.settings)
         airspeed = max(airspeed, MIN_TURBULENCE_AIRSPEED)
         phi, S = self._matrices(airspeed * dt, params)
-        noise = self.rng.standard_normal((n, self.state.shape[0])) @ S.T
+        noise = self._take_noise(n) @ S.T
         states = np.empty((n, self.state.shape[0]))
         x = self.state
         for i in range(n):
             x = phi @ x + noise[i]
             states[i] = x
         self.state = x
-        unit = states @ self._system.C.T
-        return np.column_stack(self._scale(unit.T, params))
+        self._unit_outputs = None
+        unit = (states @ self._output_matrix.T).T
+        f = self._output_factors(params)
+        return np.column_stack([f[i] * unit[i] for i in range(6)])
