@@ -299,13 +299,25 @@ def _grid_index(value: float) -> int:
     return round(math.log(value) / CACHE_RESOLUTION)
 
 
-def discretise(system: LinearSystem, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact discretisation (Van Loan): transition Phi and a square root S of the noise covariance."""
+def van_loan_matrix(system: LinearSystem) -> np.ndarray:
+    """Van Loan's block matrix [[-A, pi G G^T], [0, A^T]] of ``system`` (its exponential over dt
+    holds Phi and the noise covariance)."""
     n = system.A.shape[0]
     M = np.zeros((2 * n, 2 * n))
     M[:n, :n] = -system.A
     M[:n, n:] = NOISE_INTENSITY * system.G @ system.G.T
     M[n:, n:] = system.A.T
+    return M
+
+
+def discretise(system: LinearSystem, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact discretisation (Van Loan): transition Phi and a square root S of the noise covariance."""
+    return discretise_van_loan(van_loan_matrix(system), dt)
+
+
+def discretise_van_loan(M: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`discretise` from the system's :func:`van_loan_matrix` ``M``."""
+    n = M.shape[0] // 2
     F = expm(M * dt)
     phi = F[n:, n:].T
     Q = phi @ F[:n, n:]
@@ -328,6 +340,7 @@ class Turbulence:
         self._active = settings.active
         self.rng = np.random.Generator(np.random.PCG64(settings.seed))
         self._cache: dict[tuple, tuple] = {}
+        self._systems: dict[tuple, tuple] = {}
         self._output_matrix: np.ndarray | None = None
         n_lin = {MODEL_DRYDEN: 5, MODEL_VON_KARMAN: 8}.get(settings.model, 5)
         self.state = np.zeros(n_lin + 3)
@@ -361,14 +374,26 @@ class Turbulence:
         key = (_grid_index(distance), *length_key)
         entry = self._cache.get(key)
         if entry is None:
-            snapped = [math.exp(k * CACHE_RESOLUTION) for k in key]
-            lengths = TurbulenceParameters(*snapped[1:], params.sigma_u, params.sigma_v, params.sigma_w)
-            system = build_system(self.settings.model, lengths, 1.0, self.settings.wingspan)
+            C, M = self._snapped_system(length_key, params)
             if len(self._cache) >= CACHE_SIZE:
                 self._cache.pop(next(iter(self._cache)))
-            entry = self._cache[key] = (system.C, *discretise(system, snapped[0]))
+            entry = self._cache[key] = (C, *discretise_van_loan(M, math.exp(key[0] * CACHE_RESOLUTION)))
         self._output_matrix = entry[0]
         return entry[1], entry[2]
+
+    def _snapped_system(self, length_key: tuple[int, int, int],
+                        params: TurbulenceParameters) -> tuple[np.ndarray, np.ndarray]:
+        """(output matrix C, Van Loan matrix) of the distance-domain system at the snapped scale
+        lengths of ``length_key`` (cached: they do not depend on the distance)."""
+        entry = self._systems.get(length_key)
+        if entry is None:
+            lengths = TurbulenceParameters(*(math.exp(k * CACHE_RESOLUTION) for k in length_key),
+                                           params.sigma_u, params.sigma_v, params.sigma_w)
+            system = build_system(self.settings.model, lengths, 1.0, self.settings.wingspan)
+            if len(self._systems) >= CACHE_SIZE:
+                self._systems.pop(next(iter(self._systems)))
+            entry = self._systems[length_key] = (system.C, van_loan_matrix(system))
+        return entry
 
     def _take_noise(self, rows: int) -> np.ndarray:
         """The next ``rows`` (rows, n) standard normal draws of the generator's stream."""
