@@ -10,6 +10,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.signal import welch
 
+import upset_atmosphere.turbulence as turbulence_module
 from upset_atmosphere.constants import FT, KT
 from upset_atmosphere.turbulence import (
     MODEL_DRYDEN,
@@ -214,3 +215,23 @@ def test_batched_noise_is_the_generator_stream_drawn_step_by_step():
         turbulence.advance(k * 0.01, 0.01, V, 300.0)
         x = phi @ x + S @ rng.standard_normal(x.shape[0])
     assert np.array_equal(turbulence.state, x)
+
+
+def test_a_warm_shared_matrix_cache_gives_the_numbers_of_a_cold_one(monkeypatch):
+    """The turbulences of a process share their discretisations (keyed by model, wingspan and the
+    snapped distance and scale lengths); a run meeting them cached repeats a cold run to the last bit."""
+    monkeypatch.setattr(turbulence_module, "_CACHES", {})
+    settings = TurbulenceSettings(model=MODEL_DRYDEN, intensity=2, seed=8)
+    path = [(70.0 + 15.0 * math.sin(0.01 * k), 400.0 + 80.0 * math.cos(0.013 * k)) for k in range(400)]
+
+    def fly() -> list[tuple]:
+        turbulence, rows = Turbulence(settings), []
+        for k, (airspeed, height) in enumerate(path):
+            turbulence.advance(k * 0.01, 0.01, airspeed, height)
+            rows.append(turbulence.output(height, airspeed))
+        return rows
+
+    cold = fly()
+    (discretisations, _systems), = turbulence_module._CACHES.values()
+    assert len(discretisations) > 50  # the path crosses many grid cells
+    assert fly() == cold

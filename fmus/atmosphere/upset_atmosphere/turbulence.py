@@ -327,6 +327,23 @@ def discretise_van_loan(M: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarra
     return phi, S
 
 
+#: Per (model, wingspan, grid): the discretisations and the snapped systems, shared by every
+#: Turbulence of the process (a pure function of the key: campaigns and repeated runs reuse them).
+_CACHES: dict[tuple, tuple[dict, dict]] = {}
+
+
+def _shared_caches(model: int, wingspan: float) -> tuple[dict, dict]:
+    """(discretisations by distance and length key, snapped systems by length key) of the process."""
+    return _CACHES.setdefault((model, wingspan, CACHE_RESOLUTION), ({}, {}))
+
+
+def _read_only(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The arrays, made read-only (cached entries are shared)."""
+    for array in arrays:
+        array.flags.writeable = False
+    return arrays
+
+
 class Turbulence:
     """Seeded, deterministic continuous turbulence (numpy Generator(PCG64)).
 
@@ -339,8 +356,7 @@ class Turbulence:
         self.settings = settings
         self._active = settings.active
         self.rng = np.random.Generator(np.random.PCG64(settings.seed))
-        self._cache: dict[tuple, tuple] = {}
-        self._systems: dict[tuple, tuple] = {}
+        self._cache, self._systems = _shared_caches(settings.model, settings.wingspan)
         self._output_matrix: np.ndarray | None = None
         n_lin = {MODEL_DRYDEN: 5, MODEL_VON_KARMAN: 8}.get(settings.model, 5)
         self.state = np.zeros(n_lin + 3)
@@ -377,7 +393,8 @@ class Turbulence:
             C, M = self._snapped_system(length_key, params)
             if len(self._cache) >= CACHE_SIZE:
                 self._cache.pop(next(iter(self._cache)))
-            entry = self._cache[key] = (C, *discretise_van_loan(M, math.exp(key[0] * CACHE_RESOLUTION)))
+            phi, S = discretise_van_loan(M, math.exp(key[0] * CACHE_RESOLUTION))
+            entry = self._cache[key] = _read_only(C, phi, S)
         self._output_matrix = entry[0]
         return entry[1], entry[2]
 
@@ -392,7 +409,7 @@ class Turbulence:
             system = build_system(self.settings.model, lengths, 1.0, self.settings.wingspan)
             if len(self._systems) >= CACHE_SIZE:
                 self._systems.pop(next(iter(self._systems)))
-            entry = self._systems[length_key] = (system.C, van_loan_matrix(system))
+            entry = self._systems[length_key] = _read_only(system.C, van_loan_matrix(system))
         return entry
 
     def _take_noise(self, rows: int) -> np.ndarray:
