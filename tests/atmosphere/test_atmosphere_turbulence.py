@@ -208,7 +208,7 @@ def test_batched_noise_is_the_generator_stream_drawn_step_by_step():
     step's noise alone (x_k+1 = Phi x_k + S n_k, n_k = standard_normal(n)), to the last bit."""
     settings = TurbulenceSettings(model=MODEL_DRYDEN, intensity=2, seed=5)
     turbulence = Turbulence(settings)
-    phi, S = turbulence._matrices(V * 0.01, turbulence_parameters(300.0, settings))
+    phi, S = turbulence._matrices(V * 0.01, turbulence._height_terms(300.0)[0])
     rng = np.random.Generator(np.random.PCG64(5))
     x = np.zeros_like(turbulence.state)
     for k in range(2 * NOISE_BATCH + 3):

@@ -107,17 +107,21 @@ class TurbulenceParameters:
     sigma_w: float
 
 
-def _low_altitude(h_ft: float, sigma_w: float) -> TurbulenceParameters:
+#: (L_u, L_v, L_w [m], sigma_u, sigma_v, sigma_w [m/s]): the fields of TurbulenceParameters
+ParameterValues = tuple[float, float, float, float, float, float]
+
+
+def _low_altitude(h_ft: float, sigma_w: float) -> ParameterValues:
     h_ft = max(h_ft, MIN_TURBULENCE_HEIGHT_FT)
     base = 0.177 + 0.000823 * h_ft
     L_uv = h_ft / base ** 1.2 * FT
     sigma_uv = sigma_w / base ** 0.4
-    return TurbulenceParameters(L_uv, L_uv, h_ft * FT, sigma_uv, sigma_uv, sigma_w)
+    return L_uv, L_uv, h_ft * FT, sigma_uv, sigma_uv, sigma_w
 
 
-def _high_altitude(h_ft: float, model: int, sigma: float) -> TurbulenceParameters:
+def _high_altitude(model: int, sigma: float) -> ParameterValues:
     length = HIGH_ALTITUDE_SCALE_FT[model] * FT
-    return TurbulenceParameters(length, length, length, sigma, sigma, sigma)
+    return length, length, length, sigma, sigma, sigma
 
 
 def poe_sigma(h_ft: float, intensity: int) -> float:
@@ -138,6 +142,11 @@ def _interp(x: float, xp: tuple[float, ...], fp: tuple[float, ...]) -> float:
 
 def turbulence_parameters(height: float, settings: TurbulenceSettings) -> TurbulenceParameters:
     """Scale lengths and sigmas at ``height`` [m] above ground (MIL-F-8785C, linear 1000-2000 ft)."""
+    return TurbulenceParameters(*turbulence_parameter_values(height, settings))
+
+
+def turbulence_parameter_values(height: float, settings: TurbulenceSettings) -> ParameterValues:
+    """The fields of :func:`turbulence_parameters` as a plain tuple (the per-step form)."""
     model = settings.model if settings.model != MODEL_NONE else MODEL_DRYDEN
     h_ft = height / FT
     if settings.sigma > 0.0:
@@ -152,13 +161,11 @@ def turbulence_parameters(height: float, settings: TurbulenceSettings) -> Turbul
     if h_ft <= LOW_ALTITUDE_LIMIT_FT:
         return _low_altitude(h_ft, sigma_low)
     if h_ft >= HIGH_ALTITUDE_LIMIT_FT:
-        return _high_altitude(h_ft, model, sigma_high)
+        return _high_altitude(model, sigma_high)
     low = _low_altitude(LOW_ALTITUDE_LIMIT_FT, sigma_low)
-    high = _high_altitude(HIGH_ALTITUDE_LIMIT_FT, model, sigma_high)
+    high = _high_altitude(model, sigma_high)
     f = (h_ft - LOW_ALTITUDE_LIMIT_FT) / (HIGH_ALTITUDE_LIMIT_FT - LOW_ALTITUDE_LIMIT_FT)
-    return TurbulenceParameters(*((1 - f) * a + f * b for a, b in zip(
-        (low.L_u, low.L_v, low.L_w, low.sigma_u, low.sigma_v, low.sigma_w),
-        (high.L_u, high.L_v, high.L_w, high.sigma_u, high.sigma_v, high.sigma_w), strict=True)))
+    return tuple([(1 - f) * a + f * b for a, b in zip(low, high, strict=True)])
 
 
 def roll_gust_sigma(sigma_w: float, L_w: float, wingspan: float) -> float:
@@ -299,6 +306,11 @@ def _grid_index(value: float) -> int:
     return round(math.log(value) / CACHE_RESOLUTION)
 
 
+def _length_key(values: ParameterValues) -> tuple[int, int, int]:
+    """Grid indices of the scale lengths (L_u, L_v, L_w) of :func:`turbulence_parameter_values`."""
+    return _grid_index(values[0]), _grid_index(values[1]), _grid_index(values[2])
+
+
 def van_loan_matrix(system: LinearSystem) -> np.ndarray:
     """Van Loan's block matrix [[-A, pi G G^T], [0, A^T]] of ``system`` (its exponential over dt
     holds Phi and the noise covariance)."""
@@ -366,31 +378,27 @@ class Turbulence:
         self._last_height: float | None = None
         self._last_terms: tuple | None = None
 
-    def _height_terms(self, height: float) -> tuple[TurbulenceParameters, tuple[int, int, int], tuple]:
-        """(parameters, cache key of their scale lengths, output factors) at ``height`` [m],
-        remembered for the last height asked (``output`` and the following ``advance`` of a
-        communication step use the same one)."""
+    def _height_terms(self, height: float) -> tuple[tuple[int, int, int], tuple[float, ...]]:
+        """(cache key of the scale lengths, output factors) at ``height`` [m], remembered for the
+        last height asked (``output`` and the following ``advance`` of a communication step use
+        the same one)."""
         if self._last_height == height:
             return self._last_terms
-        params = turbulence_parameters(height, self.settings)
-        length_key = (_grid_index(params.L_u), _grid_index(params.L_v), _grid_index(params.L_w))
-        self._last_terms = (params, length_key, self._output_factors(params))
+        values = turbulence_parameter_values(height, self.settings)
+        self._last_terms = (_length_key(values), self._output_factors(values))
         self._last_height = height
         return self._last_terms
 
-    def _matrices(self, distance: float, params: TurbulenceParameters,
-                  length_key: tuple[int, int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """Discrete matrices for a flown distance V dt [m] (frozen field: the statistics depend on
-        distance and scale lengths only). Distance and lengths are snapped to a 0.5 % logarithmic
-        grid so slowly varying airspeed and height reuse cached matrices; each cached
-        discretisation is exact for its snapped values, so the realised variance stays exact.
-        ``length_key`` is the grid index of (L_u, L_v, L_w) when the caller has it."""
-        if length_key is None:
-            length_key = (_grid_index(params.L_u), _grid_index(params.L_v), _grid_index(params.L_w))
+    def _matrices(self, distance: float, length_key: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """Discrete matrices for a flown distance V dt [m] and the scale lengths of ``length_key``
+        (:func:`_length_key`; frozen field: the statistics depend on distance and scale lengths
+        only). Distance and lengths are snapped to a 0.5 % logarithmic grid so slowly varying
+        airspeed and height reuse cached matrices; each cached discretisation is exact for its
+        snapped values, so the realised variance stays exact."""
         key = (_grid_index(distance), *length_key)
         entry = self._cache.get(key)
         if entry is None:
-            C, M = self._snapped_system(length_key, params)
+            C, M = self._snapped_system(length_key)
             if len(self._cache) >= CACHE_SIZE:
                 self._cache.pop(next(iter(self._cache)))
             phi, S = discretise_van_loan(M, math.exp(key[0] * CACHE_RESOLUTION))
@@ -398,14 +406,13 @@ class Turbulence:
         self._output_matrix = entry[0]
         return entry[1], entry[2]
 
-    def _snapped_system(self, length_key: tuple[int, int, int],
-                        params: TurbulenceParameters) -> tuple[np.ndarray, np.ndarray]:
+    def _snapped_system(self, length_key: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
         """(output matrix C, Van Loan matrix) of the distance-domain system at the snapped scale
         lengths of ``length_key`` (cached: they do not depend on the distance)."""
         entry = self._systems.get(length_key)
-        if entry is None:
+        if entry is None:  # the system depends on the scale lengths only: unit sigmas
             lengths = TurbulenceParameters(*(math.exp(k * CACHE_RESOLUTION) for k in length_key),
-                                           params.sigma_u, params.sigma_v, params.sigma_w)
+                                           1.0, 1.0, 1.0)
             system = build_system(self.settings.model, lengths, 1.0, self.settings.wingspan)
             if len(self._systems) >= CACHE_SIZE:
                 self._systems.pop(next(iter(self._systems)))
@@ -434,8 +441,7 @@ class Turbulence:
         if span <= 0.0:
             return
         airspeed = max(airspeed, MIN_TURBULENCE_AIRSPEED)
-        params, length_key, _ = self._height_terms(height)
-        phi, S = self._matrices(airspeed * span, params, length_key)
+        phi, S = self._matrices(airspeed * span, self._height_terms(height)[0])
         row = self._noise_row
         if row >= self._noise.shape[0]:
             self._take_noise(1)
@@ -449,20 +455,22 @@ class Turbulence:
         """(u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) in the turbulence frame at ``height`` AGL."""
         if not self._active or self._output_matrix is None:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        f = self._height_terms(height)[2]
+        f = self._height_terms(height)[1]
         unit = self._unit_outputs
         if unit is None:
             unit = self._unit_outputs = (self._output_matrix @ self.state).tolist()
         return f[0] * unit[0], f[1] * unit[1], f[2] * unit[2], f[3] * unit[3], f[4] * unit[4], f[5] * unit[5]
 
-    def _output_factors(self, params: TurbulenceParameters) -> tuple[float, ...]:
-        """Per unit-sigma channel, the factor giving u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]."""
+    def _output_factors(self, values: ParameterValues) -> tuple[float, ...]:
+        """Per unit-sigma channel, the factor giving u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]
+        (``values``: :func:`turbulence_parameter_values`)."""
         s = self.settings
         k = s.scale
         lateral = k * s.direction
-        sigma_p = roll_gust_sigma(params.sigma_w, params.L_w, s.wingspan)
-        return (k * params.sigma_u, lateral * params.sigma_v, k * params.sigma_w, lateral * sigma_p,
-                k * params.sigma_w, lateral * params.sigma_v)
+        _, _, L_w, sigma_u, sigma_v, sigma_w = values
+        sigma_p = roll_gust_sigma(sigma_w, L_w, s.wingspan)
+        return (k * sigma_u, lateral * sigma_v, k * sigma_w, lateral * sigma_p,
+                k * sigma_w, lateral * sigma_v)
 
     def sample(self, n: int, dt: float, airspeed: float, height: float) -> np.ndarray:
         """Fast path for analysis and tests: n steps at fixed airspeed and height.
@@ -470,9 +478,9 @@ class Turbulence:
         Returns an (n, 6) array of (u_g, v_g, w_g, p_g, q_g, r_g) after each step, the same numbers
         ``advance`` + ``output`` would give from the same seed.
         """
-        params = turbulence_parameters(height, self.settings)
+        values = turbulence_parameter_values(height, self.settings)
         airspeed = max(airspeed, MIN_TURBULENCE_AIRSPEED)
-        phi, S = self._matrices(airspeed * dt, params)
+        phi, S = self._matrices(airspeed * dt, _length_key(values))
         noise = self._take_noise(n) @ S.T
         states = np.empty((n, self.state.shape[0]))
         x = self.state
@@ -482,5 +490,5 @@ class Turbulence:
         self.state = x
         self._unit_outputs = None
         unit = (states @ self._output_matrix.T).T
-        f = self._output_factors(params)
+        f = self._output_factors(values)
         return np.column_stack([f[i] * unit[i] for i in range(6)])
