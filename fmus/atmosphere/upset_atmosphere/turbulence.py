@@ -25,6 +25,7 @@ plane (aircraft heading, or mean wind), y to its right, z down (vertical).
 from __future__ import annotations
 
 import bisect
+import functools
 import math
 from dataclasses import dataclass
 
@@ -149,23 +150,34 @@ def turbulence_parameter_values(height: float, settings: TurbulenceSettings) -> 
     """The fields of :func:`turbulence_parameters` as a plain tuple (the per-step form)."""
     model = settings.model if settings.model != MODEL_NONE else MODEL_DRYDEN
     h_ft = height / FT
-    if settings.sigma > 0.0:
-        sigma_low = sigma_high = settings.sigma
-    elif settings.intensity == INTENSITY_NONE:
-        sigma_low = sigma_high = 0.0
-    else:
-        sigma_low = 0.1 * W20_KT[settings.intensity] * KT
-        if h_ft <= LOW_ALTITUDE_LIMIT_FT:  # sigma_high is not needed (saves the table lookup)
-            return _low_altitude(h_ft, sigma_low)
-        sigma_high = poe_sigma(max(h_ft, HIGH_ALTITUDE_LIMIT_FT), settings.intensity)
     if h_ft <= LOW_ALTITUDE_LIMIT_FT:
-        return _low_altitude(h_ft, sigma_low)
+        return _low_altitude(h_ft, _sigma_low(settings.sigma, settings.intensity))
     if h_ft >= HIGH_ALTITUDE_LIMIT_FT:
-        return _high_altitude(model, sigma_high)
-    low = _low_altitude(LOW_ALTITUDE_LIMIT_FT, sigma_low)
-    high = _high_altitude(model, sigma_high)
+        return _high_altitude(model, _sigma_high(h_ft, settings.sigma, settings.intensity))
+    low, high = _blend_ends(model, settings.sigma, settings.intensity)
     f = (h_ft - LOW_ALTITUDE_LIMIT_FT) / (HIGH_ALTITUDE_LIMIT_FT - LOW_ALTITUDE_LIMIT_FT)
     return tuple([(1 - f) * a + f * b for a, b in zip(low, high, strict=True)])
+
+
+def _sigma_low(sigma: float, intensity: int) -> float:
+    """sigma_w [m/s] at low altitude: the override, else 0.1 W20 of the intensity level."""
+    if sigma > 0.0:
+        return sigma
+    return 0.0 if intensity == INTENSITY_NONE else 0.1 * W20_KT[intensity] * KT
+
+
+def _sigma_high(h_ft: float, sigma: float, intensity: int) -> float:
+    """sigma [m/s] at medium/high altitude: the override, else the exceedance table's."""
+    if sigma > 0.0:
+        return sigma
+    return 0.0 if intensity == INTENSITY_NONE else poe_sigma(h_ft, intensity)
+
+
+@functools.lru_cache(maxsize=16)
+def _blend_ends(model: int, sigma: float, intensity: int) -> tuple[ParameterValues, ParameterValues]:
+    """The 1000 ft and 2000 ft parameters that the 1000-2000 ft blend interpolates between."""
+    return (_low_altitude(LOW_ALTITUDE_LIMIT_FT, _sigma_low(sigma, intensity)),
+            _high_altitude(model, _sigma_high(HIGH_ALTITUDE_LIMIT_FT, sigma, intensity)))
 
 
 def roll_gust_sigma(sigma_w: float, L_w: float, wingspan: float) -> float:
@@ -308,7 +320,9 @@ def _grid_index(value: float) -> int:
 
 def _length_key(values: ParameterValues) -> tuple[int, int, int]:
     """Grid indices of the scale lengths (L_u, L_v, L_w) of :func:`turbulence_parameter_values`."""
-    return _grid_index(values[0]), _grid_index(values[1]), _grid_index(values[2])
+    L_u, L_v, L_w = values[0], values[1], values[2]
+    k_u = _grid_index(L_u)
+    return k_u, k_u if L_v == L_u else _grid_index(L_v), _grid_index(L_w)
 
 
 def van_loan_matrix(system: LinearSystem) -> np.ndarray:
