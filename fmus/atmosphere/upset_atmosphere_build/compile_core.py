@@ -7,6 +7,6 @@ lies beside each ``.py`` and Python imports it first, with bit-identical outputs
 """
 
 #: the evaluation at a position (ISA, steady wind, microburst table). The turbulence stays Python: its
-#: step is numpy's (matrix products and the seeded generator), and compiled its gust scaling rounded
-#: differently (Cython turns ``x ** 2`` of a C double into ``x * x``)
+#: step is numpy's (matrix products, the seeded generator, a cache miss's matrix exponential), so
+#: compiled it runs hardly faster, and compiled its u, v and roll-gust outputs differ in the last bit
 HOT_MODULES = ("environment", "isa", "wind", "microburst")
