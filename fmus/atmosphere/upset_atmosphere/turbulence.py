@@ -349,7 +349,7 @@ def discretise_van_loan(M: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarra
     Q = phi @ F[:n, n:]
     Q = 0.5 * (Q + Q.T)
     values, vectors = np.linalg.eigh(Q)
-    S = vectors * np.sqrt(np.clip(values, 0.0, None))
+    S = vectors * np.sqrt(np.maximum(values, 0.0))  # numpy's clip(values, 0.0, None)
     return phi, S
 
 
