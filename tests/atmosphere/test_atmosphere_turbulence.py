@@ -10,10 +10,12 @@ import pytest
 from scipy.integrate import quad
 from scipy.signal import welch
 
+import upset_atmosphere.turbulence as turbulence_module
 from upset_atmosphere.constants import FT, KT
 from upset_atmosphere.turbulence import (
     MODEL_DRYDEN,
     MODEL_VON_KARMAN,
+    NOISE_BATCH,
     Turbulence,
     TurbulenceSettings,
     roll_gust_sigma,
@@ -199,3 +201,37 @@ def test_fast_sample_path_equals_step_by_step_advance():
     fast = Turbulence(settings).sample(300, 0.02, V, 400.0)
     slow = _run(settings, steps=300, dt=0.02, height=400.0)
     np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-12)
+
+
+def test_batched_noise_is_the_generator_stream_drawn_step_by_step():
+    """advance draws its noise NOISE_BATCH steps at once; the state is the one of drawing every
+    step's noise alone (x_k+1 = Phi x_k + S n_k, n_k = standard_normal(n)), to the last bit."""
+    settings = TurbulenceSettings(model=MODEL_DRYDEN, intensity=2, seed=5)
+    turbulence = Turbulence(settings)
+    phi, S = turbulence._matrices(V * 0.01, turbulence._height_terms(300.0)[0])
+    rng = np.random.Generator(np.random.PCG64(5))
+    x = np.zeros_like(turbulence.state)
+    for k in range(2 * NOISE_BATCH + 3):
+        turbulence.advance(k * 0.01, 0.01, V, 300.0)
+        x = phi @ x + S @ rng.standard_normal(x.shape[0])
+    assert np.array_equal(turbulence.state, x)
+
+
+def test_a_warm_shared_matrix_cache_gives_the_numbers_of_a_cold_one(monkeypatch):
+    """The turbulences of a process share their discretisations (keyed by model, wingspan and the
+    snapped distance and scale lengths); a run meeting them cached repeats a cold run to the last bit."""
+    monkeypatch.setattr(turbulence_module, "_CACHES", {})
+    settings = TurbulenceSettings(model=MODEL_DRYDEN, intensity=2, seed=8)
+    path = [(70.0 + 15.0 * math.sin(0.01 * k), 400.0 + 80.0 * math.cos(0.013 * k)) for k in range(400)]
+
+    def fly() -> list[tuple]:
+        turbulence, rows = Turbulence(settings), []
+        for k, (airspeed, height) in enumerate(path):
+            turbulence.advance(k * 0.01, 0.01, airspeed, height)
+            rows.append(turbulence.output(height, airspeed))
+        return rows
+
+    cold = fly()
+    (discretisations, _systems), = turbulence_module._CACHES.values()
+    assert len(discretisations) > 50  # the path crosses many grid cells
+    assert fly() == cold

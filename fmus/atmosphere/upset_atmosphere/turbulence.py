@@ -25,6 +25,7 @@ plane (aircraft heading, or mean wind), y to its right, z down (vertical).
 from __future__ import annotations
 
 import bisect
+import functools
 import math
 from dataclasses import dataclass
 
@@ -56,7 +57,9 @@ INTENSITY_NONE, INTENSITY_LIGHT, INTENSITY_MODERATE, INTENSITY_SEVERE = 0, 1, 2,
 NOISE_INTENSITY = math.pi
 #: Logarithmic snapping of flown distance and scale lengths for the matrix cache (0.5 %).
 CACHE_RESOLUTION = math.log(1.005)
-CACHE_SIZE = 512
+CACHE_SIZE = 2048
+#: Steps of noise drawn from the generator at once.
+NOISE_BATCH = 256
 
 
 @dataclass(frozen=True)
@@ -105,17 +108,21 @@ class TurbulenceParameters:
     sigma_w: float
 
 
-def _low_altitude(h_ft: float, sigma_w: float) -> TurbulenceParameters:
+#: (L_u, L_v, L_w [m], sigma_u, sigma_v, sigma_w [m/s]): the fields of TurbulenceParameters
+ParameterValues = tuple[float, float, float, float, float, float]
+
+
+def _low_altitude(h_ft: float, sigma_w: float) -> ParameterValues:
     h_ft = max(h_ft, MIN_TURBULENCE_HEIGHT_FT)
     base = 0.177 + 0.000823 * h_ft
     L_uv = h_ft / base ** 1.2 * FT
     sigma_uv = sigma_w / base ** 0.4
-    return TurbulenceParameters(L_uv, L_uv, h_ft * FT, sigma_uv, sigma_uv, sigma_w)
+    return L_uv, L_uv, h_ft * FT, sigma_uv, sigma_uv, sigma_w
 
 
-def _high_altitude(h_ft: float, model: int, sigma: float) -> TurbulenceParameters:
+def _high_altitude(model: int, sigma: float) -> ParameterValues:
     length = HIGH_ALTITUDE_SCALE_FT[model] * FT
-    return TurbulenceParameters(length, length, length, sigma, sigma, sigma)
+    return length, length, length, sigma, sigma, sigma
 
 
 def poe_sigma(h_ft: float, intensity: int) -> float:
@@ -136,27 +143,41 @@ def _interp(x: float, xp: tuple[float, ...], fp: tuple[float, ...]) -> float:
 
 def turbulence_parameters(height: float, settings: TurbulenceSettings) -> TurbulenceParameters:
     """Scale lengths and sigmas at ``height`` [m] above ground (MIL-F-8785C, linear 1000-2000 ft)."""
+    return TurbulenceParameters(*turbulence_parameter_values(height, settings))
+
+
+def turbulence_parameter_values(height: float, settings: TurbulenceSettings) -> ParameterValues:
+    """The fields of :func:`turbulence_parameters` as a plain tuple (the per-step form)."""
     model = settings.model if settings.model != MODEL_NONE else MODEL_DRYDEN
     h_ft = height / FT
-    if settings.sigma > 0.0:
-        sigma_low = sigma_high = settings.sigma
-    elif settings.intensity == INTENSITY_NONE:
-        sigma_low = sigma_high = 0.0
-    else:
-        sigma_low = 0.1 * W20_KT[settings.intensity] * KT
-        if h_ft <= LOW_ALTITUDE_LIMIT_FT:  # sigma_high is not needed (saves the table lookup)
-            return _low_altitude(h_ft, sigma_low)
-        sigma_high = poe_sigma(max(h_ft, HIGH_ALTITUDE_LIMIT_FT), settings.intensity)
     if h_ft <= LOW_ALTITUDE_LIMIT_FT:
-        return _low_altitude(h_ft, sigma_low)
+        return _low_altitude(h_ft, _sigma_low(settings.sigma, settings.intensity))
     if h_ft >= HIGH_ALTITUDE_LIMIT_FT:
-        return _high_altitude(h_ft, model, sigma_high)
-    low = _low_altitude(LOW_ALTITUDE_LIMIT_FT, sigma_low)
-    high = _high_altitude(HIGH_ALTITUDE_LIMIT_FT, model, sigma_high)
+        return _high_altitude(model, _sigma_high(h_ft, settings.sigma, settings.intensity))
+    low, high = _blend_ends(model, settings.sigma, settings.intensity)
     f = (h_ft - LOW_ALTITUDE_LIMIT_FT) / (HIGH_ALTITUDE_LIMIT_FT - LOW_ALTITUDE_LIMIT_FT)
-    return TurbulenceParameters(*((1 - f) * a + f * b for a, b in zip(
-        (low.L_u, low.L_v, low.L_w, low.sigma_u, low.sigma_v, low.sigma_w),
-        (high.L_u, high.L_v, high.L_w, high.sigma_u, high.sigma_v, high.sigma_w), strict=True)))
+    return tuple([(1 - f) * a + f * b for a, b in zip(low, high, strict=True)])
+
+
+def _sigma_low(sigma: float, intensity: int) -> float:
+    """sigma_w [m/s] at low altitude: the override, else 0.1 W20 of the intensity level."""
+    if sigma > 0.0:
+        return sigma
+    return 0.0 if intensity == INTENSITY_NONE else 0.1 * W20_KT[intensity] * KT
+
+
+def _sigma_high(h_ft: float, sigma: float, intensity: int) -> float:
+    """sigma [m/s] at medium/high altitude: the override, else the exceedance table's."""
+    if sigma > 0.0:
+        return sigma
+    return 0.0 if intensity == INTENSITY_NONE else poe_sigma(h_ft, intensity)
+
+
+@functools.lru_cache(maxsize=16)
+def _blend_ends(model: int, sigma: float, intensity: int) -> tuple[ParameterValues, ParameterValues]:
+    """The 1000 ft and 2000 ft parameters that the 1000-2000 ft blend interpolates between."""
+    return (_low_altitude(LOW_ALTITUDE_LIMIT_FT, _sigma_low(sigma, intensity)),
+            _high_altitude(model, _sigma_high(HIGH_ALTITUDE_LIMIT_FT, sigma, intensity)))
 
 
 def roll_gust_sigma(sigma_w: float, L_w: float, wingspan: float) -> float:
@@ -292,93 +313,178 @@ def build_system(model: int, params: TurbulenceParameters, airspeed: float, wing
     return LinearSystem(A, G, C)
 
 
-def discretise(system: LinearSystem, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact discretisation (Van Loan): transition Phi and a square root S of the noise covariance."""
+def _grid_index(value: float) -> int:
+    """Index of a positive value on the cache's logarithmic grid (CACHE_RESOLUTION)."""
+    return round(math.log(value) / CACHE_RESOLUTION)
+
+
+def _length_key(values: ParameterValues) -> tuple[int, int, int]:
+    """Grid indices of the scale lengths (L_u, L_v, L_w) of :func:`turbulence_parameter_values`."""
+    L_u, L_v, L_w = values[0], values[1], values[2]
+    k_u = _grid_index(L_u)
+    return k_u, k_u if L_v == L_u else _grid_index(L_v), _grid_index(L_w)
+
+
+def van_loan_matrix(system: LinearSystem) -> np.ndarray:
+    """Van Loan's block matrix [[-A, pi G G^T], [0, A^T]] of ``system`` (its exponential over dt
+    holds Phi and the noise covariance)."""
     n = system.A.shape[0]
     M = np.zeros((2 * n, 2 * n))
     M[:n, :n] = -system.A
     M[:n, n:] = NOISE_INTENSITY * system.G @ system.G.T
     M[n:, n:] = system.A.T
+    return M
+
+
+def discretise(system: LinearSystem, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact discretisation (Van Loan): transition Phi and a square root S of the noise covariance."""
+    return discretise_van_loan(van_loan_matrix(system), dt)
+
+
+def discretise_van_loan(M: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`discretise` from the system's :func:`van_loan_matrix` ``M``."""
+    n = M.shape[0] // 2
     F = expm(M * dt)
     phi = F[n:, n:].T
     Q = phi @ F[:n, n:]
     Q = 0.5 * (Q + Q.T)
     values, vectors = np.linalg.eigh(Q)
-    S = vectors * np.sqrt(np.clip(values, 0.0, None))
+    S = vectors * np.sqrt(np.maximum(values, 0.0))  # numpy's clip(values, 0.0, None)
     return phi, S
 
 
+#: Per (model, wingspan, grid): the discretisations and the snapped systems, shared by every
+#: Turbulence of the process (a pure function of the key: campaigns and repeated runs reuse them).
+_CACHES: dict[tuple, tuple[dict, dict]] = {}
+
+
+def _shared_caches(model: int, wingspan: float) -> tuple[dict, dict]:
+    """(discretisations by distance and length key, snapped systems by length key) of the process."""
+    return _CACHES.setdefault((model, wingspan, CACHE_RESOLUTION), ({}, {}))
+
+
+def _read_only(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The arrays, made read-only (cached entries are shared)."""
+    for array in arrays:
+        array.flags.writeable = False
+    return arrays
+
+
 class Turbulence:
-    """Seeded, deterministic continuous turbulence (numpy Generator(PCG64))."""
+    """Seeded, deterministic continuous turbulence (numpy Generator(PCG64)).
+
+    The noise is drawn ``NOISE_BATCH`` steps at a time: row k of one (NOISE_BATCH, n) draw is the
+    k-th of NOISE_BATCH draws of n (the generator keeps no state between values), so a step's
+    noise is the same as drawn alone.
+    """
 
     def __init__(self, settings: TurbulenceSettings) -> None:
         self.settings = settings
+        self._active = settings.active
         self.rng = np.random.Generator(np.random.PCG64(settings.seed))
-        self._cache: dict[tuple, tuple] = {}
-        self._system: LinearSystem | None = None
+        self._cache, self._systems = _shared_caches(settings.model, settings.wingspan)
+        self._output_matrix: np.ndarray | None = None
         n_lin = {MODEL_DRYDEN: 5, MODEL_VON_KARMAN: 8}.get(settings.model, 5)
         self.state = np.zeros(n_lin + 3)
-        self._last_parameters: tuple[float, TurbulenceParameters] | None = None
+        self._unit_outputs: list[float] | None = None  # C @ state of the current state
+        self._noise = np.empty((0, self.state.shape[0]))
+        self._noise_row = 0
+        self._last_height: float | None = None
+        self._last_terms: tuple | None = None
 
-    def _parameters(self, height: float) -> TurbulenceParameters:
-        """:func:`turbulence_parameters` at ``height``, remembered for the last height asked
-        (``output`` and the following ``advance`` of a communication step use the same one)."""
-        last = self._last_parameters
-        if last is not None and last[0] == height:
-            return last[1]
-        params = turbulence_parameters(height, self.settings)
-        self._last_parameters = (height, params)
-        return params
+    def _height_terms(self, height: float) -> tuple[tuple[int, int, int], tuple[float, ...]]:
+        """(cache key of the scale lengths, output factors) at ``height`` [m], remembered for the
+        last height asked (``output`` and the following ``advance`` of a communication step use
+        the same one)."""
+        if self._last_height == height:
+            return self._last_terms
+        values = turbulence_parameter_values(height, self.settings)
+        self._last_terms = (_length_key(values), self._output_factors(values))
+        self._last_height = height
+        return self._last_terms
 
-    def _matrices(self, distance: float, params: TurbulenceParameters):
-        """Discrete matrices for a flown distance V dt [m] (frozen field: the statistics depend on
-        distance and scale lengths only). Distance and lengths are snapped to a 0.5 % logarithmic
-        grid so slowly varying airspeed and height reuse cached matrices; each cached
-        discretisation is exact for its snapped values, so the realised variance stays exact."""
-        key = tuple(round(math.log(x) / CACHE_RESOLUTION)
-                    for x in (distance, params.L_u, params.L_v, params.L_w))
+    def _matrices(self, distance: float, length_key: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """Discrete matrices for a flown distance V dt [m] and the scale lengths of ``length_key``
+        (:func:`_length_key`; frozen field: the statistics depend on distance and scale lengths
+        only). Distance and lengths are snapped to a 0.5 % logarithmic grid so slowly varying
+        airspeed and height reuse cached matrices; each cached discretisation is exact for its
+        snapped values, so the realised variance stays exact."""
+        key = (_grid_index(distance), *length_key)
         entry = self._cache.get(key)
         if entry is None:
-            snapped = [math.exp(k * CACHE_RESOLUTION) for k in key]
-            lengths = TurbulenceParameters(*snapped[1:], params.sigma_u, params.sigma_v, params.sigma_w)
-            system = build_system(self.settings.model, lengths, 1.0, self.settings.wingspan)
+            C, M = self._snapped_system(length_key)
             if len(self._cache) >= CACHE_SIZE:
                 self._cache.pop(next(iter(self._cache)))
-            entry = self._cache[key] = (system, *discretise(system, snapped[0]))
-        self._system = entry[0]
+            phi, S = discretise_van_loan(M, math.exp(key[0] * CACHE_RESOLUTION))
+            entry = self._cache[key] = _read_only(C, phi, S)
+        self._output_matrix = entry[0]
         return entry[1], entry[2]
+
+    def _snapped_system(self, length_key: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+        """(output matrix C, Van Loan matrix) of the distance-domain system at the snapped scale
+        lengths of ``length_key`` (cached: they do not depend on the distance)."""
+        entry = self._systems.get(length_key)
+        if entry is None:  # the system depends on the scale lengths only: unit sigmas
+            lengths = TurbulenceParameters(*(math.exp(k * CACHE_RESOLUTION) for k in length_key),
+                                           1.0, 1.0, 1.0)
+            system = build_system(self.settings.model, lengths, 1.0, self.settings.wingspan)
+            if len(self._systems) >= CACHE_SIZE:
+                self._systems.pop(next(iter(self._systems)))
+            entry = self._systems[length_key] = _read_only(system.C, van_loan_matrix(system))
+        return entry
+
+    def _take_noise(self, rows: int) -> np.ndarray:
+        """The next ``rows`` (rows, n) standard normal draws of the generator's stream."""
+        start = self._noise_row
+        if start + rows <= self._noise.shape[0]:
+            self._noise_row = start + rows
+            return self._noise[start:start + rows]
+        left = self._noise[start:]
+        fresh = self.rng.standard_normal((max(NOISE_BATCH, rows - left.shape[0]), self.state.shape[0]))
+        self._noise = np.concatenate((left, fresh)) if left.shape[0] else fresh
+        self._noise_row = rows
+        return self._noise[:rows]
 
     def advance(self, time: float, dt: float, airspeed: float, height: float) -> None:
         """Advance the filter state from ``time`` to ``time + dt`` (V_tas [m/s], height AGL [m])."""
-        s = self.settings
-        if not s.active or dt <= 0.0:
+        if not self._active or dt <= 0.0:
             return
+        s = self.settings
         start = max(time, s.onset_time)
         span = time + dt - start
         if span <= 0.0:
             return
         airspeed = max(airspeed, MIN_TURBULENCE_AIRSPEED)
-        params = self._parameters(height)
-        phi, S = self._matrices(airspeed * span, params)
-        self.state = phi @ self.state + S @ self.rng.standard_normal(self.state.shape[0])
+        phi, S = self._matrices(airspeed * span, self._height_terms(height)[0])
+        row = self._noise_row
+        if row >= self._noise.shape[0]:
+            self._take_noise(1)
+            row = 0
+        else:
+            self._noise_row = row + 1
+        self.state = phi @ self.state + S @ self._noise[row]
+        self._unit_outputs = None
 
     def output(self, height: float, airspeed: float) -> tuple[float, float, float, float, float, float]:
         """(u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) in the turbulence frame at ``height`` AGL."""
-        s = self.settings
-        if not s.active or self._system is None:
+        if not self._active or self._output_matrix is None:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        params = self._parameters(height)
-        unit = self._system.C @ self.state
-        return tuple(float(v) for v in self._scale(unit, params))
+        f = self._height_terms(height)[1]
+        unit = self._unit_outputs
+        if unit is None:
+            unit = self._unit_outputs = (self._output_matrix @ self.state).tolist()
+        return f[0] * unit[0], f[1] * unit[1], f[2] * unit[2], f[3] * unit[3], f[4] * unit[4], f[5] * unit[5]
 
-    def _scale(self, unit: np.ndarray, params: TurbulenceParameters):
+    def _output_factors(self, values: ParameterValues) -> tuple[float, ...]:
+        """Per unit-sigma channel, the factor giving u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]
+        (``values``: :func:`turbulence_parameter_values`)."""
         s = self.settings
         k = s.scale
         lateral = k * s.direction
-        sigma_p = roll_gust_sigma(params.sigma_w, params.L_w, s.wingspan)
-        return (k * params.sigma_u * unit[0], lateral * params.sigma_v * unit[1],
-                k * params.sigma_w * unit[2], lateral * sigma_p * unit[3],
-                k * params.sigma_w * unit[4], lateral * params.sigma_v * unit[5])
+        _, _, L_w, sigma_u, sigma_v, sigma_w = values
+        sigma_p = roll_gust_sigma(sigma_w, L_w, s.wingspan)
+        return (k * sigma_u, lateral * sigma_v, k * sigma_w, lateral * sigma_p,
+                k * sigma_w, lateral * sigma_v)
 
     def sample(self, n: int, dt: float, airspeed: float, height: float) -> np.ndarray:
         """Fast path for analysis and tests: n steps at fixed airspeed and height.
@@ -386,15 +492,17 @@ class Turbulence:
         Returns an (n, 6) array of (u_g, v_g, w_g, p_g, q_g, r_g) after each step, the same numbers
         ``advance`` + ``output`` would give from the same seed.
         """
-        params = turbulence_parameters(height, self.settings)
+        values = turbulence_parameter_values(height, self.settings)
         airspeed = max(airspeed, MIN_TURBULENCE_AIRSPEED)
-        phi, S = self._matrices(airspeed * dt, params)
-        noise = self.rng.standard_normal((n, self.state.shape[0])) @ S.T
+        phi, S = self._matrices(airspeed * dt, _length_key(values))
+        noise = self._take_noise(n) @ S.T
         states = np.empty((n, self.state.shape[0]))
         x = self.state
         for i in range(n):
             x = phi @ x + noise[i]
             states[i] = x
         self.state = x
-        unit = states @ self._system.C.T
-        return np.column_stack(self._scale(unit.T, params))
+        self._unit_outputs = None
+        unit = (states @ self._output_matrix.T).T
+        f = self._output_factors(values)
+        return np.column_stack([f[i] * unit[i] for i in range(6)])
