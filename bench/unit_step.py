@@ -14,12 +14,16 @@ What it does, in one process:
      the FMU's own resources, its inputs written as attributes, then its hooks ``evaluate()``
      (feedthrough units) and ``step()``: the core's step and the publishing of its outputs.
 
+The default 90 s is the whole scenario: its turbulence starts at 28 s. The replays reuse the
+turbulence matrices that the recording run computed (a process-wide cache), so the atmosphere's
+figure is its warm-cache cost; the closed loop's first run also pays the cache misses.
+
 Best of ``--repeat`` passes, wall microseconds per step. It also prints each FMU's thread-CPU
 time per step and which core and facade it runs (compiled or pure Python, as the FMU logs it).
 Target: ``<unit>_fmu_us`` at most 10 for every unit other than aero.
 
 Figures (``key: value``, recorded in ``bench/results/unit_step.json`` unless ``--no-record``).
-Usage: ``.venv/bin/python bench/unit_step.py [--duration 20] [--repeat 3] [--units eom,mda]
+Usage: ``.venv/bin/python bench/unit_step.py [--duration 90] [--repeat 3] [--units eom,mda]
 [--no-record]``
 """
 
@@ -99,7 +103,7 @@ def core_step_cost(simulation, name: str, inputs: list[str], rows, repeat: int) 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=20.0,
+    parser.add_argument("--duration", type=float, default=90.0,
                         help="simulated seconds of scenario 1 whose inputs are replayed (default 20)")
     parser.add_argument("--repeat", type=int, default=3, help="passes per unit, best kept (default 3)")
     parser.add_argument("--units", default=",".join(TARGET_UNITS),
