@@ -12,8 +12,10 @@ extrapolated or held per variant and raise bit 32 (CONTROL) of
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
+import operator
 from pathlib import Path
 
 from upset_aero.model import GROUPS, VARIANTS, AeroModel
@@ -60,6 +62,10 @@ if (COEFFICIENTS_AT, FORCES_AT, MOMENTS_AT, BREAKDOWN_AT, BODY_AT) != (0, 6, 9, 
     raise ImportError("aero facade: OUTPUT_NAMES do not follow the layout of AeroResult.values")
 #: AeroState fields read from the input of the same name (mach and spoilers are formed from inputs).
 STATE_INPUTS = tuple(name for name in INPUT_NAMES if name not in SPOILERS and name != "speed_of_sound")
+if {f.name for f in dataclasses.fields(AeroState)} != set(STATE_INPUTS) | {"mach", "spoilers"}:
+    raise ImportError("aero facade: the AeroState fields are not the inputs plus mach and spoilers")
+#: The twelve spoiler inputs as the state's ``spoilers`` tuple, from the instance attributes.
+_spoiler_inputs = operator.itemgetter(*SPOILERS)
 DEFAULT_VARIANT = "enhanced"  # the ICD default (thesis 3.4; docs/aero_enhanced.md)
 
 
@@ -106,6 +112,8 @@ class Aero(UnitSlave):
                                 "128 flaps (beyond the data)", None)
         self._model: AeroModel | None = None
         self._model_key: tuple | None = None
+        #: the core's input: a view of this instance's attributes (mach and spoilers set by evaluate)
+        self._state = AeroState.over(self.__dict__)
 
     # ------------------------------------------------------------------ model
     def _ensure_model(self) -> AeroModel:
@@ -133,12 +141,12 @@ class Aero(UnitSlave):
         if not self.rho > 0.0:
             self.fail(f"input 'rho' = {self.rho} kg/m3 must be > 0")
         d = self.__dict__
-        fields = {name: d[name] for name in STATE_INPUTS}
-        fields["mach"] = d["V_tas"] / d["speed_of_sound"]
-        fields["spoilers"] = tuple([d[name] for name in SPOILERS])
-        state = AeroState.from_fields(fields)
+        # the state reads its fields from this instance's attributes: the inputs of the same name and
+        # the two formed here
+        d["mach"] = d["V_tas"] / d["speed_of_sound"]
+        d["spoilers"] = _spoiler_inputs(d)
         try:
-            res = model.evaluate(state)
+            res = model.evaluate(self._state)
         except ValueError as error:
             self.fail(str(error))
         # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer (one list)

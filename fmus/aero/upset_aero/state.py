@@ -75,12 +75,14 @@ class AeroState:
     gear: float = 0.0
 
     @classmethod
-    def from_fields(cls, values: dict) -> AeroState:
-        """A state from a dict holding every field by name (the aero facade's hot path): the dict
-        copied into the new state's ``__dict__`` in one update instead of the frozen dataclass
-        ``__init__``'s setattr per field. Nothing is checked here: :meth:`validate` does."""
+    def over(cls, attributes: dict) -> AeroState:
+        """A state whose fields are the entries of the same name in ``attributes``, a dict kept, not
+        copied (the aero facade's instance ``__dict__``: the state reads the inputs where the FMI
+        setter wrote them). The state follows the dict: set every field there before each use (a
+        field missing from it reads the class default). Nothing is checked here: :meth:`validate`
+        does."""
         state = cls.__new__(cls)
-        state.__dict__.update(values)
+        object.__setattr__(state, "__dict__", attributes)
         return state
 
     def validate(self) -> None:

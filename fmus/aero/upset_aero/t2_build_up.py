@@ -263,6 +263,7 @@ class T2Model:
         self._surfaces = T2Surfaces()
         #: term rows of the last evaluation (:data:`TERM_ROWS` x [CX CY CZ Cl Cm Cn], row-major)
         self.flat = array("d", bytes(8 * N_TERMS * 6))
+        self._flat = self.flat        # the same buffer (a typed view when compiled: t2_build_up.pxd)
         self._flap_derivatives = array("d", self.flap_derivatives.reshape(-1).tolist())
         self.flags = 0
         self.last_split: KalvisteSplit | None = None
@@ -317,6 +318,21 @@ class T2Model:
         self._b = {f"m.{k}": v for k, v in main.base.items()}
         self._b.update({f"x.{k}": off_mirror + v for k, v in mirror.base.items()})
         self._b.update({f"d.{k}": off_dyn + v for k, v in dyn.base.items()})
+        # the keys of the blocks' first rows: term row * (slab rows) + the block's slab row
+        B, n = self._b, self._n_rows
+        self._k_basic = B["m.basic"]
+        self._k_ele0 = 3 * n + B["m.ele0"]
+        self._k_ele_all = 2 * n + B["m.ele_all"]
+        self._k_ele_seg = tuple(2 * n + B[f"m.ele_seg{j}"] for j in range(4))
+        self._k_ail, self._kx_ail = 4 * n + B["m.ail"], 4 * n + B["x.ail"]
+        self._k_spo_in, self._k_spo_out = 5 * n + B["m.spo_in"], 5 * n + B["m.spo_out"]
+        self._kx_spo_in, self._kx_spo_out = 5 * n + B["x.spo_in"], 5 * n + B["x.spo_out"]
+        self._k_rud_ul, self._kx_rud_ul = 6 * n + B["m.rud_ul"], 6 * n + B["x.rud_ul"]
+        self._k_rud_u, self._kx_rud_u = 6 * n + B["m.rud_u"], 6 * n + B["x.rud_u"]
+        self._k_rud_l, self._kx_rud_l = 6 * n + B["m.rud_l"], 6 * n + B["x.rud_l"]
+        self._k_gear = 8 * n + B["m.gear"]
+        self._k_dyn_p, self._k_dyn_q = n + B["d.p"], n + B["d.q"]
+        self._k_dyn_r, self._k_dyn_w = n + B["d.r"], n + B["d.w"]
         # the slab data flat (grid point, output; row-major) for the term sums of _sum_terms
         self._main_data = _flat_array(self.t_main.data)
         self._mirror_data = _flat_array(self.t_mirror.data)
@@ -370,84 +386,44 @@ class T2Model:
         """
         a_deg = alpha * DEG_PER_RAD
         b_deg = beta * DEG_PER_RAD
-        pa, pbm = self.pl_alpha, self.pl_beta_mirror
         flags = self._locate_alpha_beta(a_deg, b_deg)
-        pbm.locate(-b_deg)
-        B = self._b
-        n = self._n_rows
-        # keys = term * n + slab row; weights alongside
-        keys: list[int] = [B["m.basic"]]
+        self.pl_beta_mirror.locate(-b_deg)
+        # keys = term * n + slab row (the offsets _k_* hold term * n + block start); weights alongside
+        keys: list[int] = [self._k_basic]
         wts: list[float] = [1.0]
-        out_of_range = False
         # stabilizer E0 = ele(stab, 0); elevator segments 0.25 M_i (ele(stab, d_i) - E0)
-        pl_stab, pl_elev = self.pl_stab, self.pl_elev
-        pl_stab.locate(s.stabilizer)
-        out_of_range = pl_stab.below or pl_stab.above
+        pl_stab = self.pl_stab
+        out_of_range = self._add_pair(pl_stab, s.stabilizer, self._k_ele0, keys, wts)
         si, sf = pl_stab.index, pl_stab.fraction
-        k = 3 * n + B["m.ele0"] + si
-        keys += (k, k + 1)
-        wts += (1.0 - sf, sf)
-        ne = self._stride_elev
-        e_zero = self._elev_zero
         elevs = s.elevator
         if elevs[0] == elevs[1] == elevs[2] == elevs[3]:
-            segments = ((B["m.ele_all"], elevs[0]),)
+            out_of_range |= self._add_elevator(self._k_ele_all, elevs[0], si, sf, keys, wts)
         else:
-            segments = tuple((B[f"m.ele_seg{j}"], d) for j, d in enumerate(elevs))
-        for base, d in segments:
-            pl_elev.locate(d)
-            out_of_range = out_of_range or pl_elev.below or pl_elev.above
-            ei, ef = pl_elev.index, pl_elev.fraction
-            row0 = 2 * n + base + si * ne
-            row1 = row0 + ne
-            g0, g1 = 1.0 - sf, sf
-            keys += (row0 + ei, row0 + ei + 1, row0 + e_zero, row1 + ei, row1 + ei + 1, row1 + e_zero)
-            wts += (g0 * (1.0 - ef), g0 * ef, -g0, g1 * (1.0 - ef), g1 * ef, -g1)
+            for j in range(4):
+                out_of_range |= self._add_elevator(self._k_ele_seg[j], elevs[j], si, sf, keys, wts)
         # ailerons: right from the +beta slab, left from the mirrored -beta slab
         pl_ail = self.pl_ail
-        for key, d in (("m.ail", s.aileron_right), ("x.ail", s.aileron_left)):
-            pl_ail.locate(d)
-            out_of_range = out_of_range or pl_ail.below or pl_ail.above
-            k = 4 * n + B[key] + pl_ail.index
-            f = pl_ail.fraction
-            keys += (k, k + 1)
-            wts += (1.0 - f, f)
+        out_of_range |= self._add_pair(pl_ail, s.aileron_right, self._k_ail, keys, wts)
+        out_of_range |= self._add_pair(pl_ail, s.aileron_left, self._kx_ail, keys, wts)
         # spoilers (split gains are in the slab)
         pl_spo = self.pl_spo
-        for key, d in (("m.spo_in", s.spoiler_right_inboard), ("m.spo_out", s.spoiler_right_outboard),
-                       ("x.spo_in", s.spoiler_left_inboard), ("x.spo_out", s.spoiler_left_outboard)):
+        for k, d in ((self._k_spo_in, s.spoiler_right_inboard), (self._k_spo_out, s.spoiler_right_outboard),
+                     (self._kx_spo_in, s.spoiler_left_inboard), (self._kx_spo_out, s.spoiler_left_outboard)):
             if d != 0.0:
-                pl_spo.locate(d)
-                out_of_range = out_of_range or pl_spo.below or pl_spo.above
-                k = 5 * n + B[key] + pl_spo.index
-                f = pl_spo.fraction
-                keys += (k, k + 1)
-                wts += (1.0 - f, f)
+                out_of_range |= self._add_pair(pl_spo, d, k, keys, wts)
         # rudder: negative-only table; delta >= 0 uses the mirrored slab at -delta
         pl_rud = self.pl_rud
         if s.rudder_upper == s.rudder_lower:
-            rudders = (("rud_ul", s.rudder_upper),)
+            rudders = ((self._k_rud_ul, self._kx_rud_ul, s.rudder_upper),)
         else:
-            rudders = (("rud_u", s.rudder_upper), ("rud_l", s.rudder_lower))
-        for key, d in rudders:
+            rudders = ((self._k_rud_u, self._kx_rud_u, s.rudder_upper),
+                       (self._k_rud_l, self._kx_rud_l, s.rudder_lower))
+        for k, kx, d in rudders:
             if d >= 0.0:
-                pl_rud.locate(-d)
-                base = B["x." + key]
+                out_of_range |= self._add_pair(pl_rud, -d, kx, keys, wts)
             else:
-                pl_rud.locate(d)
-                base = B["m." + key]
-            out_of_range = out_of_range or pl_rud.below or pl_rud.above
-            k = 6 * n + base + pl_rud.index
-            f = pl_rud.fraction
-            keys += (k, k + 1)
-            wts += (1.0 - f, f)
-        pl_gear = self.pl_gear
-        pl_gear.locate(s.gear)
-        out_of_range = out_of_range or pl_gear.below or pl_gear.above
-        k = 8 * n + B["m.gear"] + pl_gear.index
-        f = pl_gear.fraction
-        keys += (k, k + 1)
-        wts += (1.0 - f, f)
+                out_of_range |= self._add_pair(pl_rud, d, k, keys, wts)
+        out_of_range |= self._add_pair(self.pl_gear, s.gear, self._k_gear, keys, wts)
         if out_of_range:
             flags |= _CONTROL
         f_lo, f_hi = FLAP_RANGE
@@ -464,22 +440,16 @@ class T2Model:
             w_hat, dyn_out = OMEGA_HAT_MAX, True
         elif w_hat < -OMEGA_HAT_MAX:
             w_hat, dyn_out = -OMEGA_HAT_MAX, True
-        pu = self.pl_alpha_dyn
-        pu.locate(a_deg)
-        for pl, rate, key in ((self.pl_phat, p_hat, "d.p"), (self.pl_qhat, q_hat, "d.q"),
-                              (self.pl_rhat, r_hat, "d.r")):
-            pl.locate(rate)
-            dyn_out = dyn_out or pl.below or pl.above
-            k = n + B[key] + pl.index
-            f = pl.fraction
-            keys += (k, k + 1)
-            wts += (1.0 - f, f)
+        self.pl_alpha_dyn.locate(a_deg)
+        dyn_out |= self._add_pair(self.pl_phat, p_hat, self._k_dyn_p, keys, wts)
+        dyn_out |= self._add_pair(self.pl_qhat, q_hat, self._k_dyn_q, keys, wts)
+        dyn_out |= self._add_pair(self.pl_rhat, r_hat, self._k_dyn_r, keys, wts)
         pw, pbw = self.pl_what, self.pl_beta_w
         pw.locate(w_hat)
         pbw.locate(b_deg)
         nbw = self._stride_beta_w
         wf, bf = pw.fraction, pbw.fraction
-        k = n + B["d.w"] + pw.index * nbw + pbw.index
+        k = self._k_dyn_w + pw.index * nbw + pbw.index
         keys += (k, k + 1, k + nbw, k + nbw + 1)
         wts += ((1.0 - wf) * (1.0 - bf), (1.0 - wf) * bf, wf * (1.0 - bf), wf * bf)
         lo, hi = self._dyn_alpha_range
@@ -487,14 +457,40 @@ class T2Model:
             flags |= _RATE
         self._keys = keys
         self._wts = wts
-        self._sum(pa, self.pl_beta, pbm, pu, True)
-        flat = self.flat
+        self._sum(True, self.flat)
+        flat = self._flat
         fd = self._flap_derivatives
         f0, f1, f2, f3 = s.flaps
         for j in range(6):
             flat[42 + j] = f0 * fd[j] + f1 * fd[6 + j] + f2 * fd[12 + j] + f3 * fd[18 + j]
         self.flags = flags
         return flags
+
+    def _add_pair(self, pl: PreLookup, d: float, k, keys: list, wts: list) -> bool:
+        """Locate ``d`` on ``pl`` and add its two (key, weight) pairs from key ``k`` (term * n + the
+        block's slab row); whether ``d`` is beyond the breakpoints."""
+        pl.locate(d)
+        i = k + pl.index
+        f = pl.fraction
+        keys += (i, i + 1)
+        wts += (1.0 - f, f)
+        return pl.below or pl.above
+
+    def _add_elevator(self, k, d: float, si, sf: float, keys: list, wts: list) -> bool:
+        """The six (key, weight) pairs of one elevator block (key ``k``: term * n + its slab row) at
+        deflection ``d`` in the located stabilizer cell ``si``, ``sf``: 0.25 M_i (ele(stab, d) -
+        E0), the share and arms in the slab; whether ``d`` is beyond the breakpoints."""
+        pl_elev = self.pl_elev
+        pl_elev.locate(d)
+        ne = self._stride_elev
+        ei, ef = pl_elev.index, pl_elev.fraction
+        row0 = k + si * ne
+        row1 = row0 + ne
+        e_zero = self._elev_zero
+        g0, g1 = 1.0 - sf, sf
+        keys += (row0 + ei, row0 + ei + 1, row0 + e_zero, row1 + ei, row1 + ei + 1, row1 + e_zero)
+        wts += (g0 * (1.0 - ef), g0 * ef, -g0, g1 * (1.0 - ef), g1 * ef, -g1)
+        return pl_elev.below or pl_elev.above
 
     def nondimensional_rates(self, split: KalvisteSplit, V: float) -> tuple[float, float, float, float]:
         """(Omega^, p^, q^, r^) of a split at TAS ``V`` [m/s] with this model's span and chord."""
@@ -540,35 +536,50 @@ class T2Model:
         rows[1] = np.nan
         return rows
 
-    def zero_sideslip_flat(self, out: array) -> None:
-        """:meth:`zero_sideslip_rows` into ``out`` (60 floats, row-major; the dynamic row 0 there)."""
-        pb, pbm = self.pl_beta, self.pl_beta_mirror
-        pb.locate(0.0)
-        pbm.locate(-0.0)
-        flat = self.flat
-        self._sum(self.pl_alpha, pb, pbm, self.pl_alpha_dyn, False, out)
+    def zero_sideslip_flat(self, out) -> None:
+        """:meth:`zero_sideslip_rows` into ``out`` (a float64 buffer of 60, row-major; the dynamic row
+        0 there)."""
+        self.pl_beta.locate(0.0)
+        self.pl_beta_mirror.locate(-0.0)
+        flat = self._flat
+        self._sum(False, out)
         for j in range(42, 48):
             out[j] = flat[j]
 
-    def _sum(self, pa: PreLookup, pb: PreLookup, pbm: PreLookup, pu: PreLookup, dynamic: bool,
-             out: array | None = None) -> None:
-        """The term rows of the collected triples into ``out`` (default :attr:`flat`): the slabs
+    def _sum(self, dynamic: bool, out) -> None:
+        """The term rows of the collected triples into ``out`` (a float64 buffer of 60): the slabs
         interpolated at the located alpha and beta (mirrored: -beta) and the dynamic slab's alpha;
         without the dynamic row (left 0) unless ``dynamic``."""
+        pa, pb, pbm, pu = self.pl_alpha, self.pl_beta, self.pl_beta_mirror, self.pl_alpha_dyn
         ma = self._stride_main_alpha
         xa = self._stride_mirror_alpha
-        _sum_terms(self.flat if out is None else out, self._keys, self._wts, self._n_rows, self._n_main,
-                   self._n_main + self._n_mirror, dynamic,
-                   self._main_data, pa.index * ma + pb.index * 6 * self._n_main, ma, 6 * self._n_main,
-                   pa.fraction, pb.fraction,
-                   self._mirror_data, pa.index * xa + pbm.index * 6 * self._n_mirror, xa,
-                   6 * self._n_mirror, pbm.fraction,
-                   self._dyn_data, pu.index * 6 * self._n_dyn, 6 * self._n_dyn, pu.fraction)
+        n_main = self._n_main
+        n_mirror = self._n_mirror
+        main_cell = pa.index * ma + pb.index * 6 * n_main
+        mirror_cell = pa.index * xa + pbm.index * 6 * n_mirror
+        n_dyn = self._n_dyn
+        if COMPILED:
+            _sum_terms(out, self._keys, self._wts, self._n_rows, n_main, n_main + n_mirror, dynamic,
+                       self._main_data, main_cell, ma, 6 * n_main, pa.fraction, pb.fraction,
+                       self._mirror_data, mirror_cell, xa, 6 * n_mirror, pbm.fraction,
+                       self._dyn_data, pu.index * 6 * n_dyn, 6 * n_dyn, pu.fraction)
+        else:
+            _sum_terms_numpy(out, self._keys, self._wts, self._n_rows, n_main, n_main + n_mirror, dynamic,
+                             self._main_data, main_cell, ma, 6 * n_main, pa.fraction, pb.fraction,
+                             self._mirror_data, mirror_cell, xa, 6 * n_mirror, pbm.fraction,
+                             self._dyn_data, pu.index * 6 * n_dyn, 6 * n_dyn, pu.fraction)
 
 
 def _flat_array(data: np.ndarray) -> array:
     """A table's data as one flat float64 array (grid point, output; row-major)."""
     return array("d", np.ascontiguousarray(data, dtype=np.float64).reshape(-1).tolist())
+
+
+#: Compiled (``upset build``): ``_sum_terms`` is a typed C loop (t2_build_up.pxd); in pure Python the
+#: same sums run as numpy array operations (:func:`_sum_terms_numpy`, the same order of operations).
+COMPILED = not __file__.endswith(".py")
+#: The 6 outputs of a slab row (offsets added to a row's flat start).
+_SIX = np.arange(6)
 
 
 def _sum_terms(out, keys, wts, n, n_main, end_mirror, dynamic,
@@ -613,3 +624,41 @@ def _sum_terms(out, keys, wts, n, n_main, end_mirror, dynamic,
             c = dyn_cell + 6 * (row - end_mirror)
             for j in range(6):
                 out[o + j] += w * (gu * dyn[c + j] + fu * dyn[c + dyn_alpha + j])
+
+
+def _sum_terms_numpy(out, keys, wts, n, n_main, end_mirror, dynamic,
+                     main, main_cell, main_alpha, main_beta, fa: float, fb: float,
+                     mirror, mirror_cell, mirror_alpha, mirror_beta, fbm: float,
+                     dyn, dyn_cell, dyn_alpha, fu: float) -> None:
+    """:func:`_sum_terms` as numpy array operations (the pure-Python path): each pair's interpolated
+    slab row formed with the same products and sums in the same order, then added into its term row
+    in the order of the pairs (``np.add.at`` is unbuffered and sequential), so the bits are those of
+    the element loop that the compiled module runs."""
+    key = np.asarray(keys)
+    w = np.asarray(wts)
+    term = key // n
+    row = key - term * n
+    if not dynamic:
+        keep = term != 1
+        w, term, row = w[keep], term[keep], row[keep]
+    vals = np.empty((row.size, 6))
+    ga = 1.0 - fa
+    in_main = row < n_main
+    in_dyn = row >= end_mirror
+    in_mirror = ~(in_main | in_dyn)
+    c = (main_cell + 6 * row[in_main])[:, None] + _SIX
+    m = np.frombuffer(main, dtype=np.float64)
+    vals[in_main] = w[in_main, None] * (ga * (1.0 - fb) * m[c] + ga * fb * m[c + main_beta]
+                                        + fa * (1.0 - fb) * m[c + main_alpha]
+                                        + fa * fb * m[c + main_alpha + main_beta])
+    c = (mirror_cell + 6 * (row[in_mirror] - n_main))[:, None] + _SIX
+    m = np.frombuffer(mirror, dtype=np.float64)
+    vals[in_mirror] = w[in_mirror, None] * (ga * (1.0 - fbm) * m[c] + ga * fbm * m[c + mirror_beta]
+                                            + fa * (1.0 - fbm) * m[c + mirror_alpha]
+                                            + fa * fbm * m[c + mirror_alpha + mirror_beta])
+    c = (dyn_cell + 6 * (row[in_dyn] - end_mirror))[:, None] + _SIX
+    m = np.frombuffer(dyn, dtype=np.float64)
+    vals[in_dyn] = w[in_dyn, None] * ((1.0 - fu) * m[c] + fu * m[c + dyn_alpha])
+    rows = np.frombuffer(out, dtype=np.float64).reshape(N_TERMS, 6)
+    rows[...] = 0.0
+    np.add.at(rows, term, vals)
