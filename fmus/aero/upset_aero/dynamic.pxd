@@ -1,13 +1,44 @@
 # Cython declarations augmenting dynamic.py when upset build compiles it (pure-Python mode: the .py
-# runs unchanged without them): the B-747 value-buffer slots as C integers and the damping terms read
-# from the buffer as a typed memoryview.
+# runs unchanged without them): EnhancedDynamic as an extension type with C fields (its lookups' kept
+# forms typed, the shared pre-lookups called at C level), the B-747 value-buffer slots as C integers
+# and the damping terms read from the buffer as a typed memoryview.
 
 cimport cython
+
+from . cimport pseudo_codes
+from .tables cimport KeptLookup, PreLookup, PreLookups
 
 cdef Py_ssize_t _S_dCLalphadot, _S_dCLqdot_0, _S_dCLqdot_1, _S_Cyp_0, _S_Cyp_1, _S_Cyp_2, _S_Cyp_3
 cdef Py_ssize_t _S_Cyr_0, _S_Cyr_1, _S_Clp_0, _S_Clp_1, _S_Clr, _S_dClraeroelastic, _S_dCmrateaoa_0
 cdef Py_ssize_t _S_dCmrateaoa_1, _S_Cmq, _S_Cnb_rate_0, _S_Cnb_rate_1, _S_Cnp_0, _S_Cnp_1, _S_Cnp_2
 cdef Py_ssize_t _S_Cnp_3, _S_Cnp_4, _S_Cnp_5, _S_Cnr_0, _S_Cnr_1, _S_Cnr_2
+
+
+cdef class EnhancedDynamic:
+    cdef public bint roll, pitch_fo_hold
+    cdef public PreLookups _pl
+    cdef public dict shape, b747_q
+    cdef public tuple _shape_rate_pls
+    cdef public list _q_ref
+    cdef public object _t2_q, _t2_q_raw, _t2_p
+    cdef public double _clq_cg, _q_lift_ref, _q_pitch_ref
+    cdef public KeptLookup _shape_q, _shape_p, _shape_r, _t2_q_kept, _t2_q_raw_kept, _t2_p_kept
+    cdef public KeptLookup _clq_kept, _cmq_kept
+
+    @cython.locals(pl=PreLookup)
+    cpdef bint rate_beyond_shapes(self)
+    @cython.locals(clq_b=double, cmq_b=double, t2=list, b747=list, j=Py_ssize_t)
+    cpdef list term(self, double ff, object st, double a_deg, double ca, double sa, object v,
+                    object t2_dynamic_body, double p_hat_osc, double q_hat_osc, double k_clp)
+    cpdef tuple b747_pitch_derivatives(self, object state)
+    @cython.locals(pl=PreLookups, q_raw=list, q_used=list, k_lift=double, k_pitch=double, body=list,
+                   out=list, fo_p=list, j=Py_ssize_t)
+    cpdef list t2_term(self, object t2_dynamic_body, double a_deg, double ca, double sa, double clq_b,
+                       double cmq_b, double p_hat_osc, double q_hat_osc, double k_clp)
+    @cython.locals(ci2v=double, bi2v=double, q_hat=double, p_s=double, r_s=double, p_hat=double,
+                   r_hat=double, pl=PreLookups, s_q=list, s_p=list, s_r=list)
+    cpdef list b747_term(self, object v, object st, double ca, double sa)
+
 
 cdef tuple _b747_pitch_of_values(double[::1] v)
 

@@ -23,9 +23,9 @@ from typing import NamedTuple
 from upset_common.frames import body_to_stability_coefficients, body_to_stability_rates
 from upset_common.physics import KNOT
 
+from . import pseudo_codes
 from .b747_build_up import B_REF, CBAR_REF, CG_REF_FRAC, TABLE_KEYS, density_altitude_ft
 from .database import AeroDatabase
-from .pseudo_codes import pseudo_code_1
 from .state import AeroState
 from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table
 
@@ -128,6 +128,12 @@ class EnhancedDynamic:
         self._clq_cg = float(q_tables["dCLqdot#0"].lookup(100.0 * CG_REF_FRAC)[0])   # B-747 at 25 % MAC
         self.b747_q = {k: SharedLookup(q_tables[k], tuple(names[v] for v in b747_tables[k].variables), reg)
                        for k in ("dCLqdot#1", "Cmq")}
+        # the lookups' kept forms (typed when compiled: dynamic.pxd)
+        self._shape_q, self._shape_p, self._shape_r = (self.shape[r].kept for r in "qpr")
+        self._t2_q_kept, self._t2_q_raw_kept, self._t2_p_kept = (
+            lk.kept for lk in (self._t2_q, self._t2_q_raw, self._t2_p))
+        self._clq_kept, self._cmq_kept = self.b747_q["dCLqdot#1"].kept, self.b747_q["Cmq"].kept
+        self._q_lift_ref, self._q_pitch_ref = self._q_ref[0], self._q_ref[2]
 
     def lookups(self) -> list[SharedLookup]:
         """Every table lookup of the dynamic term."""
@@ -135,7 +141,10 @@ class EnhancedDynamic:
 
     def rate_beyond_shapes(self) -> bool:
         """The last :meth:`b747_term` located a rate beyond the T2 forced-oscillation shapes."""
-        return any(pl.below or pl.above for pl in self._shape_rate_pls)
+        for pl in self._shape_rate_pls:       # noqa: SIM110 (a loop over typed pre-lookups when compiled)
+            if pl.below or pl.above:
+                return True
+        return False
 
     def term(self, ff: float, st: AeroState, a_deg: float, ca: float, sa: float, v,
              t2_dynamic_body: Sequence[float], p_hat_osc: float, q_hat_osc: float,
@@ -144,16 +153,20 @@ class EnhancedDynamic:
         (:attr:`~upset_aero.b747_build_up.B747Original.value_buffer`; None where the B-747 build-up
         was skipped: FF = 0), ``t2_dynamic_body`` the T2 Hybrid
         Kalviste row in body axes, ``k_clp`` the roll variant's Cl_p multiplier."""
-        clq_b, cmq_b = _b747_pitch_of_values(v) if v is not None else self.b747_pitch_derivatives(st)
+        if v is not None:
+            clq_b, cmq_b = _b747_pitch_of_values(v)
+        else:
+            clq_b, cmq_b = self.b747_pitch_derivatives(st)
         t2 = self.t2_term(t2_dynamic_body, a_deg, ca, sa, clq_b, cmq_b, p_hat_osc, q_hat_osc, k_clp)
-        b747 = self.b747_term(v, st, ca, sa) if v is not None else (0.0,) * 6
-        return [pseudo_code_1(ff, b, t) for b, t in zip(b747, t2, strict=True)]
+        if v is None:
+            return [pseudo_codes.pseudo_code_1_scalar(ff, 0.0, t) for t in t2]
+        b747 = self.b747_term(v, st, ca, sa)
+        return [pseudo_codes.pseudo_code_1_scalar(ff, b747[j], t2[j]) for j in range(6)]
 
     def b747_pitch_derivatives(self, state: AeroState) -> tuple[float, float]:
         """B-747 CL_q (graph 2.0-14 with its CG factor, at 25 % MAC) and Cm_q (4.0-16), per rad."""
         self._pl.set("rho_alt", density_altitude_ft(state.rho))      # mach is located already
-        t = self.b747_q
-        return self._clq_cg * t["dCLqdot#1"].get()[0], t["Cmq"].get()[0]
+        return self._clq_cg * self._clq_kept.get()[0], self._cmq_kept.get()[0]
 
     def t2_term(self, t2_dynamic_body: Sequence[float], a_deg: float, ca: float, sa: float, clq_b: float,
                 cmq_b: float, p_hat_osc: float, q_hat_osc: float, k_clp: float) -> list[float]:
@@ -161,22 +174,21 @@ class EnhancedDynamic:
         CL_q, Cm_q over T2's at 25 deg (fig 3.13), and the roll variant's Cl_p multiplier."""
         pl = self._pl
         pl.set("q_hat_osc", q_hat_osc)
-        q_raw = self._t2_q_raw.get()
+        q_raw = self._t2_q_raw_kept.get()
         if self.pitch_fo_hold and a_deg > PITCH_FO_ALPHA_MAX:
             pl.set("alpha_q", PITCH_FO_ALPHA_MAX)
-            q_used = self._t2_q.get()
+            q_used = self._t2_q_kept.get()
         else:
             q_used = q_raw
-        ref = self._q_ref
-        k_lift, k_pitch = clq_b / ref[0], cmq_b / ref[2]
-        body = [d - q for d, q in zip(t2_dynamic_body, q_raw, strict=True)]
+        k_lift, k_pitch = clq_b / self._q_lift_ref, cmq_b / self._q_pitch_ref
+        body = [t2_dynamic_body[j] - q_raw[j] for j in range(6)]
         body[0] += k_lift * q_used[0]
         body[2] += k_lift * q_used[2]
         body[4] += k_pitch * q_used[4]
         out = body_to_stability_coefficients(body, ca, sa)
         if self.roll:
             pl.set("p_hat_osc", p_hat_osc)
-            fo_p = self._t2_p.get()
+            fo_p = self._t2_p_kept.get()
             out[3] += (k_clp - 1.0) * body_to_stability_coefficients(fo_p, ca, sa)[3]
         return out
 
@@ -193,9 +205,9 @@ class EnhancedDynamic:
         pl.set("q_hat_s", q_hat)
         pl.set("p_hat_s", p_hat)
         pl.set("r_hat_s", r_hat)
-        s_q = self.shape["q"].get()                            # CL CD Cm
-        s_p = self.shape["p"].get()                            # CY Cl Cn
-        s_r = self.shape["r"].get()
+        s_q = self._shape_q.get()                              # CL CD Cm
+        s_p = self._shape_p.get()                              # CY Cl Cn
+        s_r = self._shape_r.get()
         return _b747_damping(v, ci2v, bi2v, st.alpha_dot, st.beta_dot, s_q, s_p, s_r)
 
 

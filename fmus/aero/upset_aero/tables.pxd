@@ -1,6 +1,6 @@
 # Cython declarations augmenting tables.py when upset build compiles it (pure-Python mode: the .py
-# runs unchanged without them). PreLookup, KeptLookup and TablePlan become extension types with C
-# fields; KeptLookup's interpolation is a typed loop over its flat corner array, and TablePlan's run
+# runs unchanged without them). PreLookup, PreLookups, KeptLookup and TablePlan become extension types
+# with C fields; KeptLookup's interpolation is a typed loop over its flat corner array, and TablePlan's run
 # locates its axes and sums its tables' corners over C int/double arrays only.
 
 cimport cython
@@ -20,6 +20,13 @@ cdef class PreLookup:
     cdef public double value
     @cython.locals(i=Py_ssize_t, lo=double)
     cpdef locate(self, double x)
+
+
+cdef class PreLookups:
+    cdef public dict _by_key
+    cdef public dict _by_name
+    @cython.locals(pl=PreLookup)
+    cpdef void set(self, str name, double value)
 
 
 cdef class KeptLookup:

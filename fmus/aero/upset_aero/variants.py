@@ -76,6 +76,7 @@ ENHANCED_ROWS = ("basic", "dynamic", "elevator", "stabilizer", "aileron", "spoil
 #: B-747 flags kept in the enhanced model (its alpha/beta envelope is extended, not left).
 B747_FLAGS_KEPT = OutOfDatabase.MACH | OutOfDatabase.ALTITUDE | OutOfDatabase.CONTROL
 _RATE = int(OutOfDatabase.RATE)
+_B747_KEPT = int(B747_FLAGS_KEPT)
 #: Control groups blended by Pseudo Codes #1/#2: (name, T2 term row of t2_build_up.TERM_ROWS).
 CONTROL_ROWS = (("elevator", 2), ("stabilizer", 3), ("aileron", 4), ("spoiler", 5), ("rudder", 6),
                 ("gear", 8))
@@ -214,11 +215,11 @@ class EnhancedOptions:
 
 
 class EnhancedB747:
-    """Variants ``enhanced`` and ``roll`` (module doc); ``coefficients(state) -> AeroTerms``."""
+    """Variants ``enhanced`` and ``roll`` (module doc); ``coefficients(state) -> AeroTerms``.
 
-    #: Take :meth:`_b747_regime` where FF = fb = 1; False evaluates every term everywhere (the
-    #: reference the shortcut is tested against).
-    b747_regime_shortcut: bool = True
+    Compiled, an extension type with C fields (variants.pxd): its buffers typed views, its lookups'
+    kept forms and the shared pre-lookups called at C level.
+    """
 
     def __init__(self, data_dir: Path, variant: str = "enhanced", cg_frac_mac: float = CG_REF_FRAC,
                  aero_asym: int = 0, options: EnhancedOptions | None = None) -> None:
@@ -230,10 +231,19 @@ class EnhancedB747:
             raise ValueError("aero_asym applies to the 'roll' variant only")
         data_dir = Path(data_dir)
         self.variant = variant
+        #: take :meth:`_b747_regime` where FF = fb = 1; False evaluates every term everywhere (the
+        #: reference the shortcut is tested against)
+        self.b747_regime_shortcut = True
         self.roll = variant == "roll"
         self.aero_asym = int(aero_asym)
         self.cg_frac_mac = float(cg_frac_mac)
         self.options = options or EnhancedOptions()
+        bands = self.options.bands
+        #: the bands as floats [deg] (Bands.band_alpha: alpha + the offset where on_wing_alpha)
+        self._alpha_lo, self._alpha_hi = bands.alpha
+        self._beta_lo, self._beta_hi = bands.beta
+        self._alpha_offset = bands.alpha_offset_deg if bands.on_wing_alpha else 0.0
+        self._ratio_lo, self._ratio_hi = self.options.lateral_ratio_band
         self.b747 = B747Original(data_dir / f"{B747_DATABASE}.npz", OutOfRange.HOLD, cg_frac_mac=CG_REF_FRAC)
         t2db = AeroDatabase.load(data_dir, T2_DATABASE)
         self.db = db = AeroDatabase.load(data_dir, ENHANCED_DATABASE)
@@ -271,6 +281,15 @@ class EnhancedB747:
             raise ValueError("graph 5.0-9 (Clb#4) is not 1 at zero sideslip; the Pseudo Code #3 slope "
                              "would need its value there")
         self.last_weights = (1.0, 1.0)
+        # the lookups' kept forms (typed when compiled)
+        (self._k_fit_flaps, self._k_fit_up, self._k_stall_down, self._k_stall_up, self._k_switch,
+         self._k_clb_pre, self._k_clb_post, self._k_alpha_1d, self._k_t2_beta0) = (
+            lk.kept for lk in self._static())
+
+    def _static(self) -> list[SharedLookup]:
+        """The lookups of the basic static term (:meth:`_static_lookups`)."""
+        return [self._fit_flaps, self._fit_up, self._stall_down, self._stall_up, self._switch, self._clb_pre,
+                self._clb_post, self._alpha_1d, self._t2_beta0]
 
     def _static_lookups(self, db: AeroDatabase, t2db: AeroDatabase) -> None:
         """The lookups of the basic static term on the shared pre-lookups."""
@@ -297,8 +316,7 @@ class EnhancedB747:
 
     def lookups(self) -> list[SharedLookup]:
         """Every table lookup on the shared pre-lookups (static and dynamic terms)."""
-        own = [x for x in vars(self).values() if isinstance(x, SharedLookup)]
-        return own + self.dynamic.lookups()
+        return self._static() + self.dynamic.lookups()
 
     # ------------------------------------------------------------------ evaluation
     def coefficients(self, state: AeroState) -> AeroTerms:
@@ -325,13 +343,10 @@ class EnhancedB747:
         """The breakdown rows (:data:`GROUPS`) and the total into ``self._out`` (the AeroResult
         layout of this module, stability axes, float math); the flags."""
         state.validate()
-        bands = self.options.bands
         a_deg = state.alpha / RAD_PER_DEG
         b_deg = state.beta / RAD_PER_DEG
-        lo, hi = bands.alpha
-        ff = pseudo_codes.blend_weight_scalar(bands.band_alpha(a_deg), lo, hi)
-        lo, hi = bands.beta
-        fb = pseudo_codes.blend_weight_scalar(abs(b_deg), lo, hi)
+        ff = pseudo_codes.blend_weight_scalar(a_deg + self._alpha_offset, self._alpha_lo, self._alpha_hi)
+        fb = pseudo_codes.blend_weight_scalar(abs(b_deg), self._beta_lo, self._beta_hi)
         self.last_weights = (ff, fb)
         ca, sa = math.cos(state.alpha), math.sin(state.alpha)
         if ff == 1.0 and fb == 1.0 and self.b747_regime_shortcut:
@@ -347,7 +362,7 @@ class EnhancedB747:
         if use_b747:
             b_flags = self.b747.evaluate_buffers(state)
             bterm, v = self._b747_terms, self._b747_values            # b747 TERM_GROUPS rows, table slots
-            flags |= b_flags & int(B747_FLAGS_KEPT)
+            flags |= b_flags & _B747_KEPT
         pl = self._pl
         pl.set("alpha", a_deg)
         pl.set("flaps", state.flaps / RAD_PER_DEG)
@@ -363,7 +378,7 @@ class EnhancedB747:
             zero = self._t2_zero
             to_stability_rows(z_body, 0, zero, 0, N_TERMS, ca, sa)
         _controls(out, t2s, zero, bterm, self._control_rows, ff, fb)
-        k_clp = self._alpha_1d.get()[5]
+        k_clp = self._k_alpha_1d.get()[5]
         dyn = self.dynamic.term(ff, state, a_deg, ca, sa, v, t2_body[6:12], p_hat_osc, q_hat_osc, k_clp)
         for j in range(6):
             out[_DYNAMIC + j] = dyn[j]
@@ -380,14 +395,14 @@ class EnhancedB747:
         """The basic static row (thesis 3.4.1; module doc) into ``out``: alpha, flaps, Mach and beta
         located; ``t2s`` the T2 term rows in stability axes (row 0: basic), ``bterm`` the B-747 term
         buffer (zeros where FF = 0), ``v`` its value buffer (None where FF = 0)."""
-        dn, up = self._switch.get()
-        fit_dn, fit_cm = self._fit_flaps.get()
-        fit_cl = dn * fit_dn + up * self._fit_up.get()[0]
-        st_dn, st_up = self._stall_down.get(), self._stall_up.get()
+        dn, up = self._k_switch.get()
+        fit_dn, fit_cm = self._k_fit_flaps.get()
+        fit_cl = dn * fit_dn + up * self._k_fit_up.get()[0]
+        st_dn, st_up = self._k_stall_down.get(), self._k_stall_up.get()
         alpha_stall = dn * st_dn[0] + up * st_up[0]
         cl_max = dn * st_dn[1] + up * st_up[1]
-        slope_t2_cy, slope_t2_cl, slope_t2_cn, k_clb, k_cnb, _, asym = self._alpha_1d.get()
-        b0 = self._t2_beta0.get()                                # T2 basic at beta 0, body axes
+        slope_t2_cy, slope_t2_cl, slope_t2_cn, k_clb, k_cnb, _, asym = self._k_alpha_1d.get()
+        b0 = self._k_t2_beta0.get()                              # T2 basic at beta 0, body axes
         t2_b0_cd = -b0[0] * ca - b0[2] * sa                      # eq 3.16
         b_cl, b_cd, b_cm = _b747_lift_drag_pitch(bterm)
         d_cd_b747, d_cm_b747 = _b747_sideslip_drag_pitch(v) if v is not None else (0.0, 0.0)
@@ -395,10 +410,10 @@ class EnhancedB747:
         x = cl0 / cl_max
         if a_deg < alpha_stall:
             self._pl.set("x_pre", x)
-            d_cl_t2 = cl_max * self._clb_pre.get()[0]
+            d_cl_t2 = cl_max * self._k_clb_pre.get()[0]
         else:
             self._pl.set("x_post", x)
-            d_cl_t2 = cl_max * self._clb_post.get()[0]
+            d_cl_t2 = cl_max * self._k_clb_post.get()[0]
         o = _BASIC
         out[o] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_cl, 0.0, fit_cl + d_cl_t2, d_cl_t2)
         d_cd_t2 = t2s[1] - t2_b0_cd
@@ -412,9 +427,8 @@ class EnhancedB747:
             t2_cl = raw_cl * k_clb
             t2_cn = raw_cn * k_cnb
         if v is not None:
-            lo, hi = self.options.lateral_ratio_band
             cy, cl, cn = _scaled_lateral(raw_cy, raw_cl, raw_cn, slope_t2_cy, slope_t2_cl, slope_t2_cn, v,
-                                         gear, bterm, lo, hi)
+                                         gear, bterm, self._ratio_lo, self._ratio_hi)
         else:
             cy, cl, cn = 0.0, 0.0, 0.0
         out[o + 2] = pseudo_codes.pseudo_code_1_scalar(ff, cy, t2_cy)
@@ -437,9 +451,9 @@ class EnhancedB747:
         b_flags = self.b747.evaluate_buffers(state)
         bterm, v = self._b747_terms, self._b747_values
         t2_b, flags = self.t2.basic_row(state.alpha, state.beta)
-        flags |= b_flags & int(B747_FLAGS_KEPT)
+        flags |= b_flags & _B747_KEPT
         self._pl.set("alpha", a_deg)
-        slope_t2_cy, slope_t2_cl, slope_t2_cn, _, _, _, asym = self._alpha_1d.get()
+        slope_t2_cy, slope_t2_cl, slope_t2_cn, _, _, _, asym = self._k_alpha_1d.get()
         t2s = self._t2s
         body = self._t2_zero_body                                # scratch: the row as a buffer
         for j in range(6):
@@ -448,9 +462,9 @@ class EnhancedB747:
         out = self._out
         _b747_rows(out, bterm, self._control_rows)    # basic (CL, CD, Cm: no T2 sideslip part), controls
         o = _BASIC
-        lo, hi = self.options.lateral_ratio_band
         out[o + 2], out[o + 3], out[o + 5] = _scaled_lateral(t2s[2], t2s[3], t2s[5], slope_t2_cy, slope_t2_cl,
-                                                             slope_t2_cn, v, state.gear, bterm, lo, hi)
+                                                             slope_t2_cn, v, state.gear, bterm,
+                                                             self._ratio_lo, self._ratio_hi)
         if self.roll and self.aero_asym:
             out[o + 3] += self.aero_asym * asym
         dyn = self.dynamic.b747_term(v, state, ca, sa)
