@@ -270,6 +270,37 @@ def test_t2_zero_sideslip_rows_equal_a_full_evaluation_at_zero_sideslip(folder):
         assert got[rows].tolist() == want[rows].tolist()
 
 
+def test_t2_term_sums_of_numpy_equal_the_element_loop_bit_for_bit(folder, monkeypatch):
+    """The pure-Python T2 term sums (numpy operations, t2_build_up._sum_terms_numpy) give the bits
+    of the element loop that the compiled module runs (_sum_terms, here run uncompiled), in every
+    term row of random states and at zero sideslip."""
+    from upset_aero import t2_build_up
+    from upset_aero.database import AeroDatabase
+
+    models = {flag: t2_build_up.T2Model(AeroDatabase.load(folder, "t2")) for flag in (True, False)}
+    rng = np.random.default_rng(5)
+    for st in trajectory(rng, 40):
+        rows = {}
+        for flag, model in models.items():
+            monkeypatch.setattr(t2_build_up, "COMPILED", flag)
+            full = model.evaluate(st)[0].tolist()
+            rows[flag] = (full, model.zero_sideslip_rows()[[0, *range(2, 10)]].tolist())
+        assert rows[True] == rows[False]
+
+
+def test_a_state_over_a_dict_reads_its_current_entries():
+    """AeroState.over (the aero facade's input view) reads the dict it was made over, as it is now."""
+    fields = {name: 0.5 for name in AeroState.__dataclass_fields__}
+    fields["spoilers"] = (0.0,) * 12
+    state = AeroState.over(fields)
+    state.validate()
+    fields["alpha"] = 0.25
+    fields["V_tas"] = math.nan
+    assert state.alpha == 0.25
+    with pytest.raises(ValueError, match="V_tas"):
+        state.validate()
+
+
 def b747_regime_states(rng: np.random.Generator, n: int) -> list[AeroState]:
     """Random states with alpha below the blend band and |beta| below 5 deg (FF = fb = 1), rates,
     deflections and alpha inside the T2 dynamic data (from alpha 0: below it the T2 rotary data
