@@ -16,7 +16,7 @@ cdef class T2Model:
     cdef public PreLookup pl_rud, pl_spo, pl_gear, pl_phat, pl_qhat, pl_rhat, pl_what, pl_beta_w
     cdef public PreLookup pl_alpha_dyn
     cdef public int flags
-    cdef public list _keys, _wts
+    cdef public Py_ssize_t _n_keys
     cdef public tuple _k_ele_seg
     cdef public Py_ssize_t _elev_zero, _n_main, _n_mirror, _n_dyn, _n_rows, _stride_main_alpha
     cdef public Py_ssize_t _stride_mirror_alpha, _stride_elev, _stride_beta_w
@@ -28,8 +28,11 @@ cdef class T2Model:
     cdef double[::1] _mirror_data
     cdef double[::1] _dyn_data
     cdef double[::1] _flap_derivatives
+    cdef int[::1] _key_buf
+    cdef double[::1] _wt_buf
 
-    @cython.locals(a_deg=double, b_deg=double, flags=int, keys=list, wts=list, pl_stab=PreLookup,
+    @cython.locals(a_deg=double, b_deg=double, flags=int, keys="int[::1]", wts="double[::1]", n=Py_ssize_t,
+                   pl_stab=PreLookup,
                    pl_ail=PreLookup, pl_spo=PreLookup, pl_rud=PreLookup, pw=PreLookup, pbw=PreLookup,
                    out_of_range=bint, si=Py_ssize_t, sf=double, j=Py_ssize_t, k=Py_ssize_t,
                    kx=Py_ssize_t, d=double, f_lo=double, f_hi=double, w_hat=double, p_hat=double,
@@ -37,11 +40,12 @@ cdef class T2Model:
                    lo=double, hi=double, flat="double[::1]", fd="double[::1]", f0=double, f1=double,
                    f2=double, f3=double)
     cpdef int build_up(self, double alpha, double beta, double V, double p, double q, double r, object s)
-    @cython.locals(i=Py_ssize_t, f=double)
-    cdef bint _add_pair(self, PreLookup pl, double d, Py_ssize_t k, list keys, list wts)
+    @cython.locals(i=Py_ssize_t, f=double, n=Py_ssize_t, keys="int[::1]", wts="double[::1]")
+    cdef bint _add_pair(self, PreLookup pl, double d, Py_ssize_t k)
     @cython.locals(pl_elev=PreLookup, ne=Py_ssize_t, ei=Py_ssize_t, ef=double, row0=Py_ssize_t,
-                   row1=Py_ssize_t, e_zero=Py_ssize_t, g0=double, g1=double)
-    cdef bint _add_elevator(self, Py_ssize_t k, double d, Py_ssize_t si, double sf, list keys, list wts)
+                   row1=Py_ssize_t, e_zero=Py_ssize_t, g0=double, g1=double, n=Py_ssize_t, keys="int[::1]",
+                   wts="double[::1]")
+    cdef bint _add_elevator(self, Py_ssize_t k, double d, Py_ssize_t si, double sf)
     @cython.locals(pa=PreLookup, pb=PreLookup, flags=int)
     cpdef int _locate_alpha_beta(self, double alpha_deg, double beta_deg)
     @cython.locals(j=Py_ssize_t, flat="double[::1]")
@@ -55,7 +59,8 @@ cdef class T2Model:
 @cython.locals(i=Py_ssize_t, k=Py_ssize_t, j=Py_ssize_t, key=Py_ssize_t, term=Py_ssize_t, row=Py_ssize_t,
                o=Py_ssize_t, c=Py_ssize_t, w=double, ga=double, gu=double, w00=double, w01=double,
                w10=double, w11=double, x00=double, x01=double, x10=double, x11=double)
-cdef void _sum_terms(double[::1] out, list keys, list wts, Py_ssize_t n, Py_ssize_t n_main,
+cdef void _sum_terms(double[::1] out, int[::1] keys, double[::1] wts, Py_ssize_t n_keys, Py_ssize_t n,
+                     Py_ssize_t n_main,
                      Py_ssize_t end_mirror, bint dynamic,
                      double[::1] main, Py_ssize_t main_cell, Py_ssize_t main_alpha, Py_ssize_t main_beta,
                      double fa, double fb,

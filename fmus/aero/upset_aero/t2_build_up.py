@@ -171,6 +171,9 @@ _ALPHA_LOW, _ALPHA_HIGH, _BETA, _CONTROL, _FLAPS, _RATE = (
 TERM_ROWS = ("basic", "dynamic", "elevator", "stabilizer", "aileron", "spoiler", "rudder", "flaps",
              "gear", "other")
 N_TERMS = len(TERM_ROWS)
+#: Room for the (key, weight) pairs of one build-up: basic 1, stabilizer 2, four elevator segments 6
+#: each, ailerons 4, spoilers 8, rudders 4, gear 2, forced oscillation 6, rotary 4.
+_MAX_PAIRS = 64
 
 
 class _Slab:
@@ -339,8 +342,11 @@ class T2Model:
         self._dyn_data = _flat_array(self.t_dyn.data)
         self._stride_main_alpha = n_b * 6 * main.rows
         self._stride_mirror_alpha = n_b * 6 * mirror.rows
-        self._keys: list[int] = []
-        self._wts: list[float] = []
+        #: the (key, weight) pairs the last build-up collected (key = term * slab rows + slab row):
+        #: the first ``_n_keys`` entries of these buffers
+        self._key_buf = array("i", bytes(4 * _MAX_PAIRS))
+        self._wt_buf = array("d", bytes(8 * _MAX_PAIRS))
+        self._n_keys = 0
         self._stride_elev = len(self.t_ele.axes[3])
         self._stride_beta_w = len(self.t_w.axes[2])
         # ranges for the out-of-database bits
@@ -389,28 +395,30 @@ class T2Model:
         flags = self._locate_alpha_beta(a_deg, b_deg)
         self.pl_beta_mirror.locate(-b_deg)
         # keys = term * n + slab row (the offsets _k_* hold term * n + block start); weights alongside
-        keys: list[int] = [self._k_basic]
-        wts: list[float] = [1.0]
+        keys, wts = self._key_buf, self._wt_buf
+        keys[0] = self._k_basic
+        wts[0] = 1.0
+        self._n_keys = 1
         # stabilizer E0 = ele(stab, 0); elevator segments 0.25 M_i (ele(stab, d_i) - E0)
         pl_stab = self.pl_stab
-        out_of_range = self._add_pair(pl_stab, s.stabilizer, self._k_ele0, keys, wts)
+        out_of_range = self._add_pair(pl_stab, s.stabilizer, self._k_ele0)
         si, sf = pl_stab.index, pl_stab.fraction
         elevs = s.elevator
         if elevs[0] == elevs[1] == elevs[2] == elevs[3]:
-            out_of_range |= self._add_elevator(self._k_ele_all, elevs[0], si, sf, keys, wts)
+            out_of_range |= self._add_elevator(self._k_ele_all, elevs[0], si, sf)
         else:
             for j in range(4):
-                out_of_range |= self._add_elevator(self._k_ele_seg[j], elevs[j], si, sf, keys, wts)
+                out_of_range |= self._add_elevator(self._k_ele_seg[j], elevs[j], si, sf)
         # ailerons: right from the +beta slab, left from the mirrored -beta slab
         pl_ail = self.pl_ail
-        out_of_range |= self._add_pair(pl_ail, s.aileron_right, self._k_ail, keys, wts)
-        out_of_range |= self._add_pair(pl_ail, s.aileron_left, self._kx_ail, keys, wts)
+        out_of_range |= self._add_pair(pl_ail, s.aileron_right, self._k_ail)
+        out_of_range |= self._add_pair(pl_ail, s.aileron_left, self._kx_ail)
         # spoilers (split gains are in the slab)
         pl_spo = self.pl_spo
         for k, d in ((self._k_spo_in, s.spoiler_right_inboard), (self._k_spo_out, s.spoiler_right_outboard),
                      (self._kx_spo_in, s.spoiler_left_inboard), (self._kx_spo_out, s.spoiler_left_outboard)):
             if d != 0.0:
-                out_of_range |= self._add_pair(pl_spo, d, k, keys, wts)
+                out_of_range |= self._add_pair(pl_spo, d, k)
         # rudder: negative-only table; delta >= 0 uses the mirrored slab at -delta
         pl_rud = self.pl_rud
         if s.rudder_upper == s.rudder_lower:
@@ -420,10 +428,10 @@ class T2Model:
                        (self._k_rud_l, self._kx_rud_l, s.rudder_lower))
         for k, kx, d in rudders:
             if d >= 0.0:
-                out_of_range |= self._add_pair(pl_rud, -d, kx, keys, wts)
+                out_of_range |= self._add_pair(pl_rud, -d, kx)
             else:
-                out_of_range |= self._add_pair(pl_rud, d, k, keys, wts)
-        out_of_range |= self._add_pair(self.pl_gear, s.gear, self._k_gear, keys, wts)
+                out_of_range |= self._add_pair(pl_rud, d, k)
+        out_of_range |= self._add_pair(self.pl_gear, s.gear, self._k_gear)
         if out_of_range:
             flags |= _CONTROL
         f_lo, f_hi = FLAP_RANGE
@@ -441,22 +449,23 @@ class T2Model:
         elif w_hat < -OMEGA_HAT_MAX:
             w_hat, dyn_out = -OMEGA_HAT_MAX, True
         self.pl_alpha_dyn.locate(a_deg)
-        dyn_out |= self._add_pair(self.pl_phat, p_hat, self._k_dyn_p, keys, wts)
-        dyn_out |= self._add_pair(self.pl_qhat, q_hat, self._k_dyn_q, keys, wts)
-        dyn_out |= self._add_pair(self.pl_rhat, r_hat, self._k_dyn_r, keys, wts)
+        dyn_out |= self._add_pair(self.pl_phat, p_hat, self._k_dyn_p)
+        dyn_out |= self._add_pair(self.pl_qhat, q_hat, self._k_dyn_q)
+        dyn_out |= self._add_pair(self.pl_rhat, r_hat, self._k_dyn_r)
         pw, pbw = self.pl_what, self.pl_beta_w
         pw.locate(w_hat)
         pbw.locate(b_deg)
         nbw = self._stride_beta_w
         wf, bf = pw.fraction, pbw.fraction
         k = self._k_dyn_w + pw.index * nbw + pbw.index
-        keys += (k, k + 1, k + nbw, k + nbw + 1)
-        wts += ((1.0 - wf) * (1.0 - bf), (1.0 - wf) * bf, wf * (1.0 - bf), wf * bf)
+        n = self._n_keys
+        keys[n], keys[n + 1], keys[n + 2], keys[n + 3] = k, k + 1, k + nbw, k + nbw + 1
+        wts[n], wts[n + 1], wts[n + 2], wts[n + 3] = ((1.0 - wf) * (1.0 - bf), (1.0 - wf) * bf,
+                                                      wf * (1.0 - bf), wf * bf)
+        self._n_keys = n + 4
         lo, hi = self._dyn_alpha_range
         if dyn_out or pbw.below or pbw.above or a_deg < lo or a_deg > hi:
             flags |= _RATE
-        self._keys = keys
-        self._wts = wts
         self._sum(True, self.flat)
         flat = self._flat
         fd = self._flap_derivatives
@@ -466,17 +475,20 @@ class T2Model:
         self.flags = flags
         return flags
 
-    def _add_pair(self, pl: PreLookup, d: float, k, keys: list, wts: list) -> bool:
+    def _add_pair(self, pl: PreLookup, d: float, k) -> bool:
         """Locate ``d`` on ``pl`` and add its two (key, weight) pairs from key ``k`` (term * n + the
         block's slab row); whether ``d`` is beyond the breakpoints."""
         pl.locate(d)
         i = k + pl.index
         f = pl.fraction
-        keys += (i, i + 1)
-        wts += (1.0 - f, f)
+        n = self._n_keys
+        keys, wts = self._key_buf, self._wt_buf
+        keys[n], keys[n + 1] = i, i + 1
+        wts[n], wts[n + 1] = 1.0 - f, f
+        self._n_keys = n + 2
         return pl.below or pl.above
 
-    def _add_elevator(self, k, d: float, si, sf: float, keys: list, wts: list) -> bool:
+    def _add_elevator(self, k, d: float, si, sf: float) -> bool:
         """The six (key, weight) pairs of one elevator block (key ``k``: term * n + its slab row) at
         deflection ``d`` in the located stabilizer cell ``si``, ``sf``: 0.25 M_i (ele(stab, d) -
         E0), the share and arms in the slab; whether ``d`` is beyond the breakpoints."""
@@ -488,8 +500,13 @@ class T2Model:
         row1 = row0 + ne
         e_zero = self._elev_zero
         g0, g1 = 1.0 - sf, sf
-        keys += (row0 + ei, row0 + ei + 1, row0 + e_zero, row1 + ei, row1 + ei + 1, row1 + e_zero)
-        wts += (g0 * (1.0 - ef), g0 * ef, -g0, g1 * (1.0 - ef), g1 * ef, -g1)
+        n = self._n_keys
+        keys, wts = self._key_buf, self._wt_buf
+        keys[n], keys[n + 1], keys[n + 2] = row0 + ei, row0 + ei + 1, row0 + e_zero
+        keys[n + 3], keys[n + 4], keys[n + 5] = row1 + ei, row1 + ei + 1, row1 + e_zero
+        wts[n], wts[n + 1], wts[n + 2] = g0 * (1.0 - ef), g0 * ef, -g0
+        wts[n + 3], wts[n + 4], wts[n + 5] = g1 * (1.0 - ef), g1 * ef, -g1
+        self._n_keys = n + 6
         return pl_elev.below or pl_elev.above
 
     def nondimensional_rates(self, split: KalvisteSplit, V: float) -> tuple[float, float, float, float]:
@@ -559,12 +576,14 @@ class T2Model:
         mirror_cell = pa.index * xa + pbm.index * 6 * n_mirror
         n_dyn = self._n_dyn
         if COMPILED:
-            _sum_terms(out, self._keys, self._wts, self._n_rows, n_main, n_main + n_mirror, dynamic,
+            _sum_terms(out, self._key_buf, self._wt_buf, self._n_keys, self._n_rows, n_main,
+                       n_main + n_mirror, dynamic,
                        self._main_data, main_cell, ma, 6 * n_main, pa.fraction, pb.fraction,
                        self._mirror_data, mirror_cell, xa, 6 * n_mirror, pbm.fraction,
                        self._dyn_data, pu.index * 6 * n_dyn, 6 * n_dyn, pu.fraction)
         else:
-            _sum_terms_numpy(out, self._keys, self._wts, self._n_rows, n_main, n_main + n_mirror, dynamic,
+            _sum_terms_numpy(out, self._key_buf, self._wt_buf, self._n_keys, self._n_rows, n_main,
+                             n_main + n_mirror, dynamic,
                              self._main_data, main_cell, ma, 6 * n_main, pa.fraction, pb.fraction,
                              self._mirror_data, mirror_cell, xa, 6 * n_mirror, pbm.fraction,
                              self._dyn_data, pu.index * 6 * n_dyn, 6 * n_dyn, pu.fraction)
@@ -582,7 +601,7 @@ COMPILED = not __file__.endswith(".py")
 _SIX = np.arange(6)
 
 
-def _sum_terms(out, keys, wts, n, n_main, end_mirror, dynamic,
+def _sum_terms(out, keys, wts, n_keys, n, n_main, end_mirror, dynamic,
                main, main_cell, main_alpha, main_beta, fa: float, fb: float,
                mirror, mirror_cell, mirror_alpha, mirror_beta, fbm: float,
                dyn, dyn_cell, dyn_alpha, fu: float) -> None:
@@ -593,14 +612,15 @@ def _sum_terms(out, keys, wts, n, n_main, end_mirror, dynamic,
     ``*_cell`` the flat offset of the cell's lower corner, ``*_alpha``/``*_beta`` the strides of
     one alpha/beta step, ``fa``, ``fb``, ``fbm``, ``fu`` the located fractions. Types (C when
     compiled, ``t2_build_up.pxd``): ``out``, ``main``, ``mirror``, ``dyn`` float64 buffers
-    (``array("d")``), ``keys`` a list of ints, ``wts`` of floats, the offsets and counts ints."""
+    (``array("d")``), ``keys`` an int32 buffer (``array("i")``) and ``wts`` a float64 buffer whose
+    first ``n_keys`` entries are the pairs, the offsets and counts ints."""
     for i in range(6 * N_TERMS):
         out[i] = 0.0
     ga = 1.0 - fa
     w00, w01, w10, w11 = ga * (1.0 - fb), ga * fb, fa * (1.0 - fb), fa * fb
     x00, x01, x10, x11 = ga * (1.0 - fbm), ga * fbm, fa * (1.0 - fbm), fa * fbm
     gu = 1.0 - fu
-    for k in range(len(keys)):
+    for k in range(n_keys):
         key = keys[k]
         w = wts[k]
         term = key // n
@@ -626,7 +646,7 @@ def _sum_terms(out, keys, wts, n, n_main, end_mirror, dynamic,
                 out[o + j] += w * (gu * dyn[c + j] + fu * dyn[c + dyn_alpha + j])
 
 
-def _sum_terms_numpy(out, keys, wts, n, n_main, end_mirror, dynamic,
+def _sum_terms_numpy(out, keys, wts, n_keys, n, n_main, end_mirror, dynamic,
                      main, main_cell, main_alpha, main_beta, fa: float, fb: float,
                      mirror, mirror_cell, mirror_alpha, mirror_beta, fbm: float,
                      dyn, dyn_cell, dyn_alpha, fu: float) -> None:
@@ -634,8 +654,8 @@ def _sum_terms_numpy(out, keys, wts, n, n_main, end_mirror, dynamic,
     slab row formed with the same products and sums in the same order, then added into its term row
     in the order of the pairs (``np.add.at`` is unbuffered and sequential), so the bits are those of
     the element loop that the compiled module runs."""
-    key = np.asarray(keys)
-    w = np.asarray(wts)
+    key = np.frombuffer(keys, dtype=np.int32)[:n_keys].astype(np.intp)
+    w = np.frombuffer(wts, dtype=np.float64)[:n_keys]
     term = key // n
     row = key - term * n
     if not dynamic:
