@@ -1,7 +1,7 @@
 # Cython declarations augmenting facade.py when upset build compiles it (pure-Python mode: the .py
-# runs unchanged without them). The prepared get and set plans become extension types with typed
-# fields, and their loops over the values run in C: one dict access per value, a C comparison per
-# checked bound, no intermediate tuple or list.
+# runs unchanged without them). The prepared get and set plans and the per-facade fast path become
+# extension types with typed fields, and their loops over the values run in C: one dict access per
+# value, a C comparison per checked bound, no intermediate tuple or list.
 
 cimport cython
 
@@ -13,7 +13,10 @@ cdef class _GetPlan:
     cdef public tuple names
     cdef public Py_ssize_t n
     cdef public object pick
+    @cython.locals(i=Py_ssize_t, out=list)
     cpdef list values(self, dict attributes)
+    @cython.locals(i=Py_ssize_t, out=list)
+    cpdef list integers(self, dict attributes)
     @cython.locals(i=Py_ssize_t, value=double)
     cpdef Py_ssize_t first_not_finite(self, dict attributes) except? -2
 
@@ -29,3 +32,19 @@ cdef class _SetPlan:
     cdef public tuple ranged
     @cython.locals(i=Py_ssize_t, item=object, value=double, low=double, high=double, position=Py_ssize_t)
     cpdef Py_ssize_t apply(self, dict attributes, list values) except? -2
+
+
+cdef class _FastPath:
+    cdef public object slave
+    cdef public dict attributes
+    cdef public dict set_plans
+    cdef public list last_set_vrs
+    cdef public _SetPlan last_set
+    cdef public dict real_getters
+    cdef public list last_get_vrs
+    cdef public _GetPlan last_get
+    cdef public dict int_getters
+    cdef public list last_int_vrs
+    cdef public _GetPlan last_int
+    cdef public _GetPlan output_check
+    cdef public bint inputs_unchecked

@@ -133,10 +133,22 @@ class _GetPlan:
     def values(self, attributes: dict) -> list:
         """The values under ``names``, in order, as a new list (the list pythonfmu's bridge reads)."""
         if _COMPILED:
-            return [attributes[name] for name in self.names]
+            out = [None] * self.n
+            for i in range(self.n):
+                out[i] = attributes[self.names[i]]
+            return out
         if self.pick is None:
             return [attributes[name] for name in self.names]
         return list(self.pick(attributes))
+
+    def integers(self, attributes: dict) -> list:
+        """The values under ``names`` as Python ints, in order, as a new list."""
+        if _COMPILED:
+            out = [None] * self.n
+            for i in range(self.n):
+                out[i] = int(attributes[self.names[i]])
+            return out
+        return [int(attributes[name]) for name in self.names]
 
     def first_not_finite(self, attributes: dict) -> int:
         """Position of the first value under ``names`` that is NaN or infinite, or -1."""
@@ -208,6 +220,117 @@ class _SetPlan:
         return self.kinds[:position].count(_PARAMETER)
 
 
+#: the FMI calls a facade serves through its ``_FastPath`` unless its class overrides them
+FAST_CALLS = ("get_real", "set_real", "get_integer", "do_step")
+
+
+class _FastPath:
+    """The per-call work of one facade's ``get_real``, ``set_real``, ``get_integer`` and ``do_step``.
+
+    pythonfmu's bridge looks each call up by name on the facade instance; the base puts this
+    object's bound methods into the instance ``__dict__`` (for the calls its class does not
+    override), so a call reaches them without binding a method, and the state they use is in
+    fields of this object (compiled: C fields) instead of instance attributes. The values and
+    the flags shared with the unit's hooks (``_dirty``, ``_initializing``, ``_has_feedthrough``,
+    ``parameter_version``) stay in the instance ``__dict__``, read and written here directly.
+    """
+
+    def __init__(self, slave: UnitSlave) -> None:
+        self.slave = slave
+        self.attributes = slave.__dict__
+        #: tuple of vrs -> plan, and the last plan used with the list of its vrs (a master asks for
+        #: the same block every step); the set plans are those of the ranges in force
+        self.set_plans: dict[tuple[int, ...], _SetPlan] = {}
+        self.last_set_vrs: list | None = None
+        self.last_set: _SetPlan | None = None
+        self.real_getters: dict[tuple[int, ...], _GetPlan] = {}
+        self.last_get_vrs: list | None = None
+        self.last_get: _GetPlan | None = None
+        self.int_getters: dict[tuple[int, ...], _GetPlan] = {}
+        self.last_int_vrs: list | None = None
+        self.last_int: _GetPlan | None = None
+        #: every Real output (built at the first check), and whether the inputs' ranges apply yet
+        self.output_check: _GetPlan | None = None
+        self.inputs_unchecked = True
+
+    def forget_set_plans(self) -> None:
+        """Drop the prepared set plans (the ranges in force changed)."""
+        self.set_plans = {}
+        self.last_set_vrs = None
+        self.last_set = None
+
+    def set_real(self, vrs, values) -> None:
+        """``UnitSlave.set_real``."""
+        plan: _SetPlan = self.last_set
+        if type(vrs) is not list or plan is None or vrs != self.last_set_vrs:
+            key = vrs if type(vrs) is tuple else tuple(vrs)
+            plan = self.set_plans.get(key)
+            if plan is None:
+                plan = self.slave._prepare_set(key)
+                self.set_plans[key] = plan
+            self.last_set_vrs = list(key)
+            self.last_set = plan
+        if type(values) is not list:
+            values = list(values)
+        if len(values) != plan.n:
+            raise ValueError(f"{self.slave.unit_name}: set_real of {plan.n} value references "
+                             f"got {len(values)} values")
+        attributes: dict = self.attributes
+        position = plan.apply(attributes, values)
+        if position >= 0:
+            attributes["parameter_version"] += plan.parameters_before(position)
+            self.slave._reject(plan.names[position], values[position], plan.lows[position],
+                               plan.highs[position])
+        if plan.parameters:
+            attributes["parameter_version"] += plan.parameters
+        attributes["_dirty"] = True
+
+    def get_real(self, vrs) -> list:
+        """``UnitSlave.get_real``."""
+        attributes: dict = self.attributes
+        if attributes["_dirty"] and (attributes["_has_feedthrough"] or attributes["_initializing"]):
+            self.slave._refresh()
+        plan: _GetPlan = self.last_get
+        if type(vrs) is not list or plan is None or vrs != self.last_get_vrs:
+            key = vrs if type(vrs) is tuple else tuple(vrs)
+            plan = self.real_getters.get(key)
+            if plan is None:
+                plan = self.slave._prepare_get(key)
+                self.real_getters[key] = plan
+            self.last_get_vrs = list(key)
+            self.last_get = plan
+        return plan.values(attributes)
+
+    def get_integer(self, vrs) -> list:
+        """``UnitSlave.get_integer``."""
+        attributes: dict = self.attributes
+        if attributes["_dirty"] and (attributes["_has_feedthrough"] or attributes["_initializing"]):
+            self.slave._refresh()
+        plan: _GetPlan = self.last_int
+        if type(vrs) is not list or plan is None or vrs != self.last_int_vrs:
+            key = vrs if type(vrs) is tuple else tuple(vrs)
+            plan = self.int_getters.get(key)
+            if plan is None:
+                plan = self.slave._prepare_integer(key)
+                if plan is None:   # declared elsewhere (or not Integer: TypeError)
+                    return Fmi2Slave.get_integer(self.slave, key)
+                self.int_getters[key] = plan
+            self.last_int_vrs = list(key)
+            self.last_int = plan
+        return plan.integers(attributes)
+
+    def do_step(self, current_time, step_size) -> bool:
+        """``UnitSlave.do_step``."""
+        slave = self.slave
+        if self.inputs_unchecked:
+            slave._check_inputs()
+        slave.step(current_time, step_size)
+        check: _GetPlan = self.output_check
+        if check is None or check.first_not_finite(self.attributes) >= 0:
+            slave._check_outputs()
+        return True
+
+
 class UnitSlave(Fmi2Slave):
     """Base facade: declare variables, implement ``start`` and ``step`` (and ``evaluate``)."""
 
@@ -229,26 +352,21 @@ class UnitSlave(Fmi2Slave):
         self._ranged_plan: dict[int, tuple[str, float | None, float | None, bool]] = {}
         self._lenient_plan: dict[int, tuple[str, float | None, float | None, bool]] = {}
         self._set_plan = self._lenient_plan
-        #: tuple of vrs -> _SetPlan under the plan in force (emptied when it changes), and the
-        #: last one used with its vrs (a master sets the same block every step)
-        self._set_plans: dict[tuple[int, ...], _SetPlan] = {}
-        self._last_set: tuple[list[int] | None, _SetPlan | None] = (None, None)
-        self._inputs_unchecked = True
         self._core_logged = False
         self._initializing = False
-        self._output_check: _GetPlan | None = None
         #: settings dataclass -> the parameter names declared from its fields
         self._settings_fields: dict[type, tuple[str, ...]] = {}
         #: Integer vr -> attribute name, for the Integer variables declared through this base.
         self._int_names: dict[int, str] = {}
-        #: tuple of vrs -> _GetPlan (see get_real / get_integer), and the last Real one used
-        self._real_getters: dict[tuple[int, ...], _GetPlan] = {}
-        self._int_getters: dict[tuple[int, ...], _GetPlan] = {}
-        self._last_get: tuple[list[int] | None, _GetPlan | None] = (None, None)
         #: Bumped whenever a parameter is set (compare with a saved value to detect changes).
         self.parameter_version = 0
         self._dirty = True
         self._has_feedthrough = False
+        #: the fast FMI calls (see _FastPath): its methods serve those this class does not override
+        self._fast = _FastPath(self)
+        for call in FAST_CALLS:
+            if getattr(type(self), call) is getattr(UnitSlave, call):
+                self.__dict__[call] = getattr(self._fast, call)
 
     # ------------------------------------------------------------------ declaration
     def add_input(
@@ -450,13 +568,7 @@ class UnitSlave(Fmi2Slave):
         self._dirty = True
 
     def do_step(self, current_time: float, step_size: float) -> bool:
-        if self._inputs_unchecked:
-            self._check_inputs()
-        self.step(current_time, step_size)
-        check = self._output_check
-        if check is None or check.first_not_finite(self.__dict__) >= 0:
-            self._check_outputs()
-        return True
+        return self._fast.do_step(current_time, step_size)
 
     @property
     def initializing(self) -> bool:
@@ -482,16 +594,16 @@ class UnitSlave(Fmi2Slave):
             if (value - value) or not low <= value <= high:
                 self._reject(name, value, low, high)
         self._set_plan = self._ranged_plan
-        self._set_plans = {}
-        self._last_set = (None, None)
-        self._inputs_unchecked = False
+        self._fast.forget_set_plans()
+        self._fast.inputs_unchecked = False
 
     def _check_outputs(self) -> None:
         """Fail naming the first Real output that is NaN or infinite."""
-        if self._output_check is None:
-            self._output_check = _GetPlan(tuple(name for name in self._real_names.values()
-                                                if self._meta[name].causality == "output"))
-        check = self._output_check
+        fast = self._fast
+        if fast.output_check is None:
+            fast.output_check = _GetPlan(tuple(name for name in self._real_names.values()
+                                               if self._meta[name].causality == "output"))
+        check = fast.output_check
         position = check.first_not_finite(self.__dict__)
         if position >= 0:
             name = check.names[position]
@@ -504,26 +616,7 @@ class UnitSlave(Fmi2Slave):
 
     # ------------------------------------------------------------------ fast access
     def set_real(self, vrs: Iterable[int], values: Iterable[float]) -> None:
-        last_vrs, plan = self._last_set
-        if type(vrs) is not list or vrs != last_vrs:
-            key = vrs if type(vrs) is tuple else tuple(vrs)
-            plan = self._set_plans.get(key)
-            if plan is None:
-                plan = self._prepare_set(key)
-            self._last_set = (list(key), plan)
-        if type(values) is not list:
-            values = list(values)
-        if len(values) != plan.n:
-            raise ValueError(f"{self.unit_name}: set_real of {plan.n} value references "
-                             f"got {len(values)} values")
-        position = plan.apply(self.__dict__, values)
-        if position >= 0:
-            self.parameter_version += plan.parameters_before(position)
-            name = plan.names[position]
-            self._reject(name, values[position], plan.lows[position], plan.highs[position])
-        if plan.parameters:
-            self.parameter_version += plan.parameters
-        self._dirty = True
+        self._fast.set_real(vrs, values)
 
     def _prepare_set(self, key: tuple[int, ...]) -> _SetPlan:
         """The set plan of the value references ``key`` under the plan in force."""
@@ -542,9 +635,7 @@ class UnitSlave(Fmi2Slave):
                 kinds.append(_PARAMETER if is_parameter else _INPUT)
                 lows.append(low)
                 highs.append(high)
-        plan = _SetPlan(tuple(names), bytes(kinds), tuple(lows), tuple(highs))
-        self._set_plans[key] = plan
-        return plan
+        return _SetPlan(tuple(names), bytes(kinds), tuple(lows), tuple(highs))
 
     def _reject(self, name: str, value: float, low: float, high: float) -> None:
         meta = self._meta[name]
@@ -555,35 +646,24 @@ class UnitSlave(Fmi2Slave):
             f"outside its physical range [{low:g}, {high:g}]")
 
     def get_real(self, vrs: Iterable[int]) -> list[float]:
-        if self._dirty and (self._has_feedthrough or self._initializing):
-            self._refresh()
-        last_vrs, plan = self._last_get
-        if type(vrs) is not list or vrs != last_vrs:
-            key = vrs if type(vrs) is tuple else tuple(vrs)
-            plan = self._real_getters.get(key)
-            if plan is None:
-                plan = self._prepare_get(key)
-            self._last_get = (list(key), plan)
-        return plan.values(self.__dict__)
+        return self._fast.get_real(vrs)
 
     def _prepare_get(self, key: tuple[int, ...]) -> _GetPlan:
+        """The get plan of the Real value references ``key``."""
         names = self._real_names
         unknown = [vr for vr in key if vr not in names]
         if unknown:
             raise UnitInputError(f"{self.unit_name}: value reference {unknown[0]} is not a Real variable")
-        plan = self._real_getters[key] = _GetPlan(tuple(names[vr] for vr in key))
-        return plan
+        return _GetPlan(tuple(names[vr] for vr in key))
 
     def get_integer(self, vrs: Iterable[int]) -> list[int]:
-        if self._dirty and (self._has_feedthrough or self._initializing):
-            self._refresh()
-        key = vrs if type(vrs) is tuple else tuple(vrs)
-        plan = self._int_getters.get(key)
-        if plan is None:
-            if not all(vr in self._int_names for vr in key):
-                return super().get_integer(key)  # declared elsewhere (or not Integer: TypeError)
-            plan = self._int_getters[key] = _GetPlan(tuple(self._int_names[vr] for vr in key))
-        return [int(v) for v in plan.values(self.__dict__)]
+        return self._fast.get_integer(vrs)
+
+    def _prepare_integer(self, key: tuple[int, ...]) -> _GetPlan | None:
+        """The get plan of the Integer value references ``key``, None unless all were declared here."""
+        if not all(vr in self._int_names for vr in key):
+            return None
+        return _GetPlan(tuple(self._int_names[vr] for vr in key))
 
     def evaluate(self) -> None:
         """Recompute direct-feedthrough outputs from the current inputs (override)."""
