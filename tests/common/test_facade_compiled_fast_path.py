@@ -151,6 +151,28 @@ def test_a_reused_reference_list_changed_in_place_gets_its_own_plan(facade):
     assert probe.get_real(block) == [3.0, -0.5]
 
 
+def test_the_outputs_read_after_a_step_are_their_values_at_the_read(facade):
+    """The outputs read (and checked) at the end of a step are handed to the next read of every
+    output only while nothing changed since: a value written after the step is the one read, and
+    each read returns a list of its own."""
+    probe = make_probe(facade)
+    outputs = refs(probe, "y", "z")
+    probe.do_step(0.01, 0.01)
+    first = probe.get_real(outputs)
+    assert first == [probe.y, 2.0 * probe.k]
+    first[1] = -1.0                                   # the caller's list: no effect on the next read
+    assert probe.get_real(outputs) == [probe.y, 4.0]
+    probe.do_step(0.02, 0.01)
+    probe.z = 7.5                                     # written after the step, before the read
+    assert probe.get_real(outputs) == [probe.y, 7.5]
+    probe.do_step(0.03, 0.01)
+    probe.set_real(refs(probe, "k"), [1.0])           # a set after the step changes no output
+    assert probe.get_real(outputs) == [probe.y, 8.0]
+    probe.do_step(0.04, 0.01)
+    assert probe.get_real(refs(probe, "z")) == [5.0]  # another block: read at the call
+    assert probe.get_real(outputs) == [probe.y, 5.0]
+
+
 def test_the_compiled_module_is_the_source_beside_it(compiled_facade):
     assert Path(compiled_facade.__file__).suffix == ".so"
     assert (Path(compiled_facade.__file__).parent / "facade.py").read_bytes() == \

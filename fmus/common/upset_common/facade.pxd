@@ -8,6 +8,21 @@ cimport cython
 cdef bint _COMPILED
 cdef int _OUTPUT, _INPUT, _PARAMETER
 
+cdef extern from *:
+    """
+    /* The version of a dict, changed by CPython with every modification (PEP 509; a field of
+       PyDictObject before 3.12). Elsewhere the fast path takes no output snapshot. */
+    #if PY_VERSION_HEX < 0x030C0000
+    #define UPSET_DICT_VERSIONED 1
+    #define upset_dict_version(d) (((PyDictObject *)(d))->ma_version_tag)
+    #else
+    #define UPSET_DICT_VERSIONED 0
+    #define upset_dict_version(d) 0
+    #endif
+    """
+    const bint _DICT_VERSIONED "UPSET_DICT_VERSIONED"
+    unsigned long long _dict_version "upset_dict_version" (dict d)
+
 
 cdef class _GetPlan:
     cdef public tuple names
@@ -17,6 +32,8 @@ cdef class _GetPlan:
     cpdef list values(self, dict attributes)
     @cython.locals(i=Py_ssize_t, out=list)
     cpdef list integers(self, dict attributes)
+    @cython.locals(i=Py_ssize_t, out=list, item=object, value=double)
+    cpdef list checked_values(self, dict attributes)
     @cython.locals(i=Py_ssize_t, value=double)
     cpdef Py_ssize_t first_not_finite(self, dict attributes) except? -2
 
@@ -48,3 +65,5 @@ cdef class _FastPath:
     cdef public _GetPlan last_int
     cdef public _GetPlan output_check
     cdef public bint inputs_unchecked
+    cdef public list snapshot
+    cdef public unsigned long long snapshot_version

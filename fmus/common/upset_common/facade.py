@@ -150,6 +150,17 @@ class _GetPlan:
             return out
         return [int(attributes[name]) for name in self.names]
 
+    def checked_values(self, attributes: dict) -> list | None:
+        """``values``, or None if one of them is NaN or infinite (compiled path only)."""
+        out = [None] * self.n
+        for i in range(self.n):
+            item = attributes[self.names[i]]
+            value = item
+            if value - value != 0.0:     # NaN for NaN and infinities
+                return None
+            out[i] = item
+        return out
+
     def first_not_finite(self, attributes: dict) -> int:
         """Position of the first value under ``names`` that is NaN or infinite, or -1."""
         if _COMPILED:
@@ -235,7 +246,7 @@ class _FastPath:
     ``parameter_version``) stay in the instance ``__dict__``, read and written here directly.
     """
 
-    def __init__(self, slave: UnitSlave) -> None:
+    def __init__(self, slave: Fmi2Slave) -> None:
         self.slave = slave
         self.attributes = slave.__dict__
         #: tuple of vrs -> plan, and the last plan used with the list of its vrs (a master asks for
@@ -252,6 +263,12 @@ class _FastPath:
         #: every Real output (built at the first check), and whether the inputs' ranges apply yet
         self.output_check: _GetPlan | None = None
         self.inputs_unchecked = True
+        #: compiled: the values of ``output_check`` read (and checked) at the end of the last
+        #: ``do_step``, and the version of the instance ``__dict__`` then (CPython changes it with
+        #: every modification): the next ``get_real`` of every output returns that list as long as
+        #: the ``__dict__`` is unchanged since, instead of reading the values again
+        self.snapshot: list | None = None
+        self.snapshot_version = 0
 
     def forget_set_plans(self) -> None:
         """Drop the prepared set plans (the ranges in force changed)."""
@@ -299,6 +316,12 @@ class _FastPath:
                 self.real_getters[key] = plan
             self.last_get_vrs = list(key)
             self.last_get = plan
+        snapshot = self.snapshot
+        if snapshot is not None:
+            self.snapshot = None   # handed out once: the caller owns the list
+            if (plan.names is self.output_check.names
+                    and _dict_version(attributes) == self.snapshot_version):  # noqa: F821 (facade.pxd)
+                return snapshot
         return plan.values(attributes)
 
     def get_integer(self, vrs) -> list:
@@ -326,7 +349,13 @@ class _FastPath:
             slave._check_inputs()
         slave.step(current_time, step_size)
         check: _GetPlan = self.output_check
-        if check is None or check.first_not_finite(self.attributes) >= 0:
+        if check is not None and _COMPILED and _DICT_VERSIONED:  # noqa: F821 (facade.pxd)
+            snapshot = check.checked_values(self.attributes)
+            if snapshot is None:
+                slave._check_outputs()
+            self.snapshot = snapshot
+            self.snapshot_version = _dict_version(self.attributes)  # noqa: F821 (facade.pxd)
+        elif check is None or check.first_not_finite(self.attributes) >= 0:
             slave._check_outputs()
         return True
 
@@ -362,6 +391,7 @@ class UnitSlave(Fmi2Slave):
         self.parameter_version = 0
         self._dirty = True
         self._has_feedthrough = False
+        self._output_names: tuple[str, ...] | None = None
         #: the fast FMI calls (see _FastPath): its methods serve those this class does not override
         self._fast = _FastPath(self)
         for call in FAST_CALLS:
@@ -601,8 +631,7 @@ class UnitSlave(Fmi2Slave):
         """Fail naming the first Real output that is NaN or infinite."""
         fast = self._fast
         if fast.output_check is None:
-            fast.output_check = _GetPlan(tuple(name for name in self._real_names.values()
-                                               if self._meta[name].causality == "output"))
+            fast.output_check = _GetPlan(self._real_output_names())
         check = fast.output_check
         position = check.first_not_finite(self.__dict__)
         if position >= 0:
@@ -654,7 +683,17 @@ class UnitSlave(Fmi2Slave):
         unknown = [vr for vr in key if vr not in names]
         if unknown:
             raise UnitInputError(f"{self.unit_name}: value reference {unknown[0]} is not a Real variable")
-        return _GetPlan(tuple(names[vr] for vr in key))
+        plan_names = tuple(names[vr] for vr in key)
+        outputs = self._real_output_names()
+        return _GetPlan(outputs if plan_names == outputs else plan_names)
+
+    def _real_output_names(self) -> tuple[str, ...]:
+        """The names of every Real output in value-reference order, one tuple for the instance
+        (a get plan of exactly these shares it: see ``_FastPath.get_real``)."""
+        if self._output_names is None:
+            self._output_names = tuple(name for name in self._real_names.values()
+                                       if self._meta[name].causality == "output")
+        return self._output_names
 
     def get_integer(self, vrs: Iterable[int]) -> list[int]:
         return self._fast.get_integer(vrs)
