@@ -21,7 +21,9 @@ What the base class does for every unit:
   value-reference tuple; a master asks for the same block every step): an
   ``operator.itemgetter`` over the instance ``__dict__`` for a get; for a set the
   names, one ``sum`` that is finite only when every value is, and a chained
-  comparison for each value with a finite range, then one ``__dict__.update``;
+  comparison for each value with a finite range, then one ``__dict__.update``; the calls a
+  facade class does not override are the bound methods of its ``_FastPath``, put into the
+  instance ``__dict__`` (where pythonfmu's bridge finds them by name);
 * counts parameter changes in ``parameter_version`` (bumped by every set of a
   Real, Integer or String parameter), so a unit can rebuild a model only when a
   parameter changed instead of comparing all parameters every step;
@@ -30,7 +32,8 @@ What the base class does for every unit:
   fmi2Fatal with the message in the FMU log); parameters are range-checked when
   set, inputs from the first ``doStep`` on (in initialization mode a master may
   hold linked inputs at 0 until the values propagate);
-* checks after ``start`` and every ``step`` that each Real output is finite;
+* checks after ``start`` and every ``step`` that each Real output is finite (compiled: into the
+  list that the next ``get_real`` of every output returns while nothing changed since the step);
 * re-evaluates direct-feedthrough outputs lazily: after an input changed, the
   next ``get_real`` calls ``evaluate()`` first, so a Gauss-Seidel master sees
   outputs consistent with the inputs of the current communication point;
@@ -305,7 +308,7 @@ class _FastPath:
     def get_real(self, vrs) -> list:
         """``UnitSlave.get_real``."""
         attributes: dict = self.attributes
-        if attributes["_dirty"] and (attributes["_has_feedthrough"] or attributes["_initializing"]):
+        if (attributes["_has_feedthrough"] or attributes["_initializing"]) and attributes["_dirty"]:
             self.slave._refresh()
         plan: _GetPlan = self.last_get
         if type(vrs) is not list or plan is None or vrs != self.last_get_vrs:
@@ -327,7 +330,7 @@ class _FastPath:
     def get_integer(self, vrs) -> list:
         """``UnitSlave.get_integer``."""
         attributes: dict = self.attributes
-        if attributes["_dirty"] and (attributes["_has_feedthrough"] or attributes["_initializing"]):
+        if (attributes["_has_feedthrough"] or attributes["_initializing"]) and attributes["_dirty"]:
             self.slave._refresh()
         plan: _GetPlan = self.last_int
         if type(vrs) is not list or plan is None or vrs != self.last_int_vrs:
