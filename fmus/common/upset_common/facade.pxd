@@ -1,19 +1,39 @@
 # Cython declarations augmenting facade.py when upset build compiles it (pure-Python mode: the .py
-# runs unchanged without them). The prepared get and set plans become extension types with typed
-# fields, and their loops over the values run in C: one dict access per value, a C comparison per
-# checked bound, no intermediate tuple or list.
+# runs unchanged without them). The prepared get and set plans and the per-facade fast path become
+# extension types with typed fields, and their loops over the values run in C: one dict access per
+# value, a C comparison per checked bound, no intermediate tuple or list.
 
 cimport cython
 
 cdef bint _COMPILED
 cdef int _OUTPUT, _INPUT, _PARAMETER
 
+cdef extern from *:
+    """
+    /* The version of a dict, changed by CPython with every modification (PEP 509; a field of
+       PyDictObject before 3.12). Elsewhere the fast path takes no output snapshot. */
+    #if PY_VERSION_HEX < 0x030C0000
+    #define UPSET_DICT_VERSIONED 1
+    #define upset_dict_version(d) (((PyDictObject *)(d))->ma_version_tag)
+    #else
+    #define UPSET_DICT_VERSIONED 0
+    #define upset_dict_version(d) 0
+    #endif
+    """
+    const bint _DICT_VERSIONED "UPSET_DICT_VERSIONED"
+    unsigned long long _dict_version "upset_dict_version" (dict d)
+
 
 cdef class _GetPlan:
     cdef public tuple names
     cdef public Py_ssize_t n
     cdef public object pick
+    @cython.locals(i=Py_ssize_t, out=list)
     cpdef list values(self, dict attributes)
+    @cython.locals(i=Py_ssize_t, out=list)
+    cpdef list integers(self, dict attributes)
+    @cython.locals(i=Py_ssize_t, out=list, item=object, value=double)
+    cpdef list checked_values(self, dict attributes)
     @cython.locals(i=Py_ssize_t, value=double)
     cpdef Py_ssize_t first_not_finite(self, dict attributes) except? -2
 
@@ -29,3 +49,21 @@ cdef class _SetPlan:
     cdef public tuple ranged
     @cython.locals(i=Py_ssize_t, item=object, value=double, low=double, high=double, position=Py_ssize_t)
     cpdef Py_ssize_t apply(self, dict attributes, list values) except? -2
+
+
+cdef class _FastPath:
+    cdef public object slave
+    cdef public dict attributes
+    cdef public dict set_plans
+    cdef public list last_set_vrs
+    cdef public _SetPlan last_set
+    cdef public dict real_getters
+    cdef public list last_get_vrs
+    cdef public _GetPlan last_get
+    cdef public dict int_getters
+    cdef public list last_int_vrs
+    cdef public _GetPlan last_int
+    cdef public _GetPlan output_check
+    cdef public bint inputs_unchecked
+    cdef public list snapshot
+    cdef public unsigned long long snapshot_version
