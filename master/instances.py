@@ -34,6 +34,7 @@ import shutil
 import sys
 import tempfile
 from collections import deque
+from collections.abc import Iterator
 from pathlib import Path
 
 from master.interface import FmuInterface
@@ -194,7 +195,8 @@ def new_instance(name: str, info: FmuInterface, logging_on: bool = True):
                       modelIdentifier=info.model_identifier, instanceName=name)
     _LIBRARIES.add(slave.dll._name)
     pythonfmu = info.generation_tool.startswith("PythonFMU")
-    slave.instantiate(callbacks=fmu_callbacks(expand_arguments=not pythonfmu), loggingOn=logging_on)
+    with own_bundled_modules(unzipped):
+        slave.instantiate(callbacks=fmu_callbacks(expand_arguments=not pythonfmu), loggingOn=logging_on)
     return slave
 
 
@@ -234,6 +236,45 @@ def forget_removed_modules(unzipdir: str) -> list[str]:
     for name in stale:
         del sys.modules[name]
     return stale
+
+
+#: bundled packages that stay shared: pythonfmu's own runtime, whose ``Fmi2Slave`` every slave class
+#: of the process derives from (the host's copy where it has one, as pythonfmu expects)
+SHARED_RUNTIME_PACKAGES = frozenset({"pythonfmu"})
+
+
+def bundled_module_names(unzipdir: str) -> set[str]:
+    """Top-level names of the Python modules and packages a pythonfmu FMU bundles in ``resources/``
+    (none for other FMUs), its shared runtime (:data:`SHARED_RUNTIME_PACKAGES`) left out."""
+    resources = Path(unzipdir) / "resources"
+    if not (resources / "slavemodule.txt").is_file():
+        return set()
+    names = set()
+    for entry in resources.iterdir():
+        if entry.is_dir() and any(entry.glob("__init__.*")):
+            names.add(entry.name)
+        elif entry.is_file() and entry.suffix in (".py", ".so", ".pyd"):
+            names.add(entry.name.split(".", 1)[0])
+    return names - SHARED_RUNTIME_PACKAGES
+
+
+@contextlib.contextmanager
+def own_bundled_modules(unzipdir: str) -> Iterator[dict[str, object]]:
+    """While a pythonfmu FMU instantiates, hide the process's copies of the modules it bundles
+    that were imported from elsewhere (a source tree, another FMU's folder), so the instance
+    imports its own copy (its compiled modules, its version); then put them back, so the host's
+    imports do not change. Yields the hidden modules by name."""
+    folder = Path(unzipdir) / "resources"
+    names = bundled_module_names(unzipdir)
+    hidden = {name: module for name, module in list(sys.modules.items())
+              if name.split(".", 1)[0] in names
+              and not _file_under(getattr(module, "__file__", None), folder)}
+    for name in hidden:
+        del sys.modules[name]
+    try:
+        yield hidden
+    finally:
+        sys.modules.update(hidden)
 
 
 def _file_under(file: str | None, folder: Path) -> bool:

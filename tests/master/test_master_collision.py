@@ -1,10 +1,12 @@
 """Module-name isolation: two FMUs of this project and a third-party pythonfmu FMU in one process.
 
 pythonfmu runs every FMU in the host's one interpreter and puts each FMU's resources folder on
-the same ``sys.path``; a bundled top-level package shared by name between two FMUs is imported
-once, and the second FMU silently gets the first one's module.  The project build bundles
-``upset_common`` as ``upset_<unit>_common`` in each FMU; the third-party FMU here (built with plain
-``pythonfmu build``) bundles its own, different, package literally named ``upset_common``.
+the same ``sys.path``; a bundled top-level package shared by name between two FMUs would be
+imported once, the second FMU silently getting the first one's module. The master hides the other
+copies while an FMU instantiates (``master.instances.own_bundled_modules``), and the project build
+also bundles ``upset_common`` as ``upset_<unit>_common`` in each FMU; the third-party FMU here
+(built with plain ``pythonfmu build``) bundles its own, different, package literally named
+``upset_common``.
 
 The run happens in a fresh interpreter whose ``sys.path`` does not hold the repository's
 ``fmus/common`` (as for ``upset run``), so only the FMUs' own copies can be imported.
@@ -106,16 +108,17 @@ def _run_in_fresh_interpreter(system: System, tmp_path: Path) -> dict:
     return json.loads(done.stdout)
 
 
-def test_the_trap_is_real_for_two_fmus_sharing_a_package_name(test_fmus, third_party_fmu,
-                                                              second_third_party_fmu, tmp_path):
-    # Control experiment: two third-party FMUs bundling different packages both named
-    # upset_common. The second one silently gets the first one's module (10 x, not 100 x) --
-    # what the private rename in upset.build protects this project's FMUs from.
+def test_two_third_party_fmus_sharing_a_package_name_each_run_their_own(test_fmus, third_party_fmu,
+                                                                        second_third_party_fmu, tmp_path):
+    # Two third-party FMUs bundling different packages both named upset_common (scale 10 x and
+    # 100 x). pythonfmu alone would import the name once and hand the second FMU the first one's
+    # module; the master hides the first copy while the second instantiates
+    # (master.instances.own_bundled_modules), so each runs its own.
     system = System("trap")
     system.add_component(Component("src", str(test_fmus["tsource"])))
     system.add_component(Component("first", str(third_party_fmu)))
     system.add_component(Component("second", str(second_third_party_fmu)))
     system.connections += [Connection("src", "y", "first", "u"), Connection("src", "y", "second", "u")]
     out = _run_in_fresh_interpreter(system, tmp_path)
-    assert out["second"]["y"] == pytest.approx(out["first"]["y"], abs=1e-13)
+    assert out["second"]["y"] == pytest.approx([10.0 * v for v in out["first"]["y"]], abs=1e-12)
     assert max(abs(v) for v in out["first"]["y"]) > 1.0
