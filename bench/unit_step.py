@@ -43,7 +43,7 @@ import closed_loop  # noqa: E402  (sets the BLAS threads and sys.path as a scrip
 from machine import describe  # noqa: E402
 from recording import Figures, add_record_option  # noqa: E402
 
-from master.instances import extract_once  # noqa: E402
+from master.instances import extract_once, own_bundled_modules  # noqa: E402
 from upset.build import build_all, built_common, built_core  # noqa: E402
 
 #: the units with a target (every unit other than aero)
@@ -53,15 +53,17 @@ TARGET_UNITS = ("atmosphere", "controls", "eom", "mda", "pilot", "propulsion")
 def facade_instance(simulation, name: str):
     """The unit's facade object loaded from its extracted FMU, parameters set, initialized."""
     info = simulation.fmus[name]
-    resources = Path(extract_once(info.path)) / "resources"
+    unzipped = extract_once(info.path)
+    resources = Path(unzipped) / "resources"
     script = next(resources.glob("upset_*_fmu.py"))
     sys.path.insert(0, str(resources))
     try:
-        spec = importlib.util.spec_from_file_location(f"{script.stem}_direct", script)
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-        slave = getattr(module, info.model_identifier)(instance_name=f"{name}_direct",
-                                                       resources=str(resources))
+        with own_bundled_modules(unzipped):  # its own (compiled) core, not the build's source copy
+            spec = importlib.util.spec_from_file_location(f"{script.stem}_direct", script)
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+            slave = getattr(module, info.model_identifier)(instance_name=f"{name}_direct",
+                                                           resources=str(resources))
     finally:
         sys.path.remove(str(resources))
     slave.setup_experiment(0.0, None, None)
