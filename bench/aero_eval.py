@@ -168,7 +168,9 @@ def bench_fmu(fmu_path: Path, variant: str, points, repeats: int) -> float:
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
-    import master.instances  # noqa: F401  (its atexit hook releases pythonfmu's interpreter states)
+    # master.instances: its atexit hook releases pythonfmu's interpreter states; own_bundled_modules
+    # has the FMU import its own upset_aero, not the copy this process timed as the core
+    from master.instances import own_bundled_modules
 
     md = read_model_description(str(fmu_path))
     vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -176,9 +178,11 @@ def bench_fmu(fmu_path: Path, variant: str, points, repeats: int) -> float:
     in_vrs = [vr[n] for n in names]
     out_vrs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
     flag_vr = [vr["out_of_database"]]
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu_path)),
+    unzipped = extract(str(fmu_path))
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
-    fmu.instantiate()
+    with own_bundled_modules(unzipped):
+        fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.setString([vr["variant"]], [variant])
     fmu.enterInitializationMode()
