@@ -7,20 +7,22 @@ What it does, in one process:
    (aero ``variant = "enhanced"``; when that variant cannot be trimmed or run, the run falls back to
    ``original_extrapolate`` and says so);
 2. flies the scenario for 90 s simulated at 100 Hz with the MCAP log on (no profiler), best of
-   ``--repeat`` runs: that wall time gives the real-time factor;
-3. flies it again under :mod:`cProfile` (``--profile-duration`` simulated seconds) and prints
-   where the time goes: per unit the cumulative time of the facade's ``do_step``, ``evaluate``,
-   ``get_real`` and ``set_real`` (pythonfmu runs the FMUs' Python in this interpreter), the
-   master loop's own time (including the pythonfmu C bridge and ctypes calls, which cProfile
-   cannot see separately) and the MCAP logging;
+   ``--repeat`` runs, with the default engine (``in_process``: pythonfmu FMUs called directly, see
+   :mod:`master.inprocess`): that wall time gives the real-time factor; then the same through every
+   FMU's FMI binary (engine ``fmi``);
+3. flies it again under :mod:`cProfile` (``--profile-duration`` simulated seconds, default engine)
+   and prints where the time goes: per unit the cumulative time of the facade's Python methods
+   (``do_step``, ``evaluate``, ...), the facades' compiled FMI calls (invisible to cProfile, so
+   counted in their in-process callers), the master loop's own time and the MCAP logging;
 4. steps the ``jsbsim`` package's B747 model (the PyPI wheel ships ``aircraft/B747``) for the same
    90 s at 100 Hz (``set_dt(0.01)``, from a level initial condition at the scenario's altitude and
    airspeed, engines running) and prints its real-time factor for reference.
 
 Figures (``key: value``, recorded in ``bench/results/closed_loop.json`` unless ``--no-record``):
 with ``--units``, ``unit_<name>_us`` (wall microseconds per replayed step of each unit alone); then
-``jsbsim_rtf``, ``jsbsim_ratio`` (JSBSim's real-time factor divided by the closed loop's, both measured
-in this process) and, last, ``closed_loop_rtf: <simulated seconds per wall second>``.
+``jsbsim_rtf`` (best of ``--repeat`` runs), ``closed_loop_fmi_rtf`` and ``jsbsim_ratio_fmi`` (the
+``fmi`` engine), ``jsbsim_ratio`` (JSBSim's real-time factor divided by the closed loop's, both
+measured in this process) and, last, ``closed_loop_rtf: <simulated seconds per wall second>``.
 
 Usage: ``.venv/bin/python bench/closed_loop.py [--duration 90] [--profile-duration 30] [--repeat 1]
 [--units] [--no-record]``
@@ -126,6 +128,7 @@ def breakdown(stats: pstats.Stats, steps: int) -> list[tuple[str, float]]:
     """Rows (label, microseconds per step) of where the profiled run spent its time."""
     per_unit: dict[str, dict[str, float]] = defaultdict(dict)
     master_own = 0.0
+    facade_calls = 0.0
     logging = 0.0
     loop_total = 0.0
     for (filename, _line, function), (_cc, _nc, tottime, cumtime, _callers) in stats.stats.items():
@@ -140,11 +143,13 @@ def breakdown(stats: pstats.Stats, steps: int) -> list[tuple[str, float]]:
             if key is not None:
                 per_unit[unit][key] = per_unit[unit].get(key, 0.0) + cumtime
         if filename.endswith(os.path.join("master", "runner.py")):
-            if function in ("_loop", "_get_all", "_set_all"):
+            if function in ("_loop", "_get_all", "_set_all", "_get_rest", "_set_rest"):
                 master_own += tottime
             if function == "_loop":
                 loop_total = cumtime
-        if filename.endswith(os.path.join("master", "logging.py")) and function == "write":
+        if filename.endswith(os.path.join("master", "inprocess.py")):
+            facade_calls += tottime  # a compiled facade method's time is its in-process caller's
+        if filename.endswith(os.path.join("master", "logging.py")) and function in ("write", "write_bound"):
             logging += cumtime
     rows: list[tuple[str, float]] = []
     scale = 1e6 / steps
@@ -152,8 +157,9 @@ def breakdown(stats: pstats.Stats, steps: int) -> list[tuple[str, float]]:
         methods = per_unit.get(unit, {})
         for name in sorted(methods):
             rows.append((f"{unit}.{name}", methods[name] * scale))
-    rows.append(("master loop own time (incl. C bridge + ctypes)", master_own * scale))
-    rows.append(("MCAP logging (RunLogger.write)", logging * scale))
+    rows.append(("facades' compiled FMI calls (in-process engine)", facade_calls * scale))
+    rows.append(("master loop own time", master_own * scale))
+    rows.append(("MCAP logging (RunLogger.write / write_bound)", logging * scale))
     rows.append(("whole loop under the profiler", loop_total * scale))
     return rows
 
@@ -371,11 +377,17 @@ def main() -> None:
         log_size = (log_dir / "closed_loop.mcap").stat().st_size
         steps = int(round(args.duration / scenario.step))
         rtf = args.duration / wall
-        print(f"closed loop: {wall:.2f} s wall for {args.duration:g} s simulated "
-              f"({wall / steps * 1e6:.0f} us per step, MCAP {log_size / 2**20:.1f} MiB), "
+        print(f"closed loop (engine {simulation.engine}): {wall:.2f} s wall for {args.duration:g} s "
+              f"simulated ({wall / steps * 1e6:.0f} us per step, MCAP {log_size / 2**20:.1f} MiB), "
               f"real-time factor {rtf:.2f}")
         print(f"  process CPU time of that run {cpu:.2f} s: CPU-time real-time factor "
               f"{args.duration / cpu:.2f} (the wall figure includes waiting for a core on a shared machine)")
+        engine, simulation.engine = simulation.engine, "fmi"
+        fmi_wall, _ = min(timed_run(simulation, args.duration, log_dir) for _ in range(max(1, args.repeat)))
+        simulation.engine = engine
+        fmi_rtf = args.duration / fmi_wall
+        print(f"the same through every FMU's FMI binary (engine fmi): {fmi_wall:.2f} s wall "
+              f"({fmi_wall / steps * 1e6:.0f} us per step), real-time factor {fmi_rtf:.2f}")
         if args.profile_duration > 0:
             rows = profiled_run(simulation, args.profile_duration, log_dir)
             print(f"where the time goes (cProfile, {args.profile_duration:g} s simulated, cumulative "
@@ -396,12 +408,14 @@ def main() -> None:
                 figures.add(f"unit_{name}_us", us, 1)
             print(f"  {'sum':<12s} {'':3s} {'':4s} {total:13.1f} {total_cpu:12.1f}")
 
-    jsb_rtf, jsb_what = jsbsim_rtf(args.duration, scenario.step, scenario.initial["altitude"],
-                                   scenario.initial["airspeed"])
+    jsb_rtf, jsb_what = max(jsbsim_rtf(args.duration, scenario.step, scenario.initial["altitude"],
+                                       scenario.initial["airspeed"]) for _ in range(max(1, args.repeat)))
     print(f"jsbsim reference: {jsb_what}: real-time factor {jsb_rtf:.0f}")
     if not math.isfinite(rtf):
         raise SystemExit("no figure")
     figures.add("jsbsim_rtf", jsb_rtf, 0)
+    figures.add("closed_loop_fmi_rtf", fmi_rtf)
+    figures.add("jsbsim_ratio_fmi", jsb_rtf / fmi_rtf, 1)
     figures.add("jsbsim_ratio", jsb_rtf / rtf, 1)
     figures.add("closed_loop_rtf", rtf)
     figures.finish(record=not args.no_record)

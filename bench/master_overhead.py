@@ -1,4 +1,4 @@
-"""Per-step cost of the master and the FMI bridge: 7 chained pythonfmu FMUs, 20 inputs / 20 outputs each.
+"""Per-step cost of the master and the FMI calls: 7 chained pythonfmu FMUs, 20 inputs / 20 outputs each.
 
 Each unit's ``step`` hook copies its inputs plus one to its outputs (state outputs, no
 feedthrough), inside the facade base's ``do_step`` with its input and output checks, as every unit
@@ -8,7 +8,9 @@ ctypes calls) plus the bridge (ctypes -> pythonfmu's C++ -> the facade's ``get_r
 
 Printed, per communication step (1,000 steps, best of 3):
 
-* ``ours``: our runner's step loop (``RunResult.loop_time``, no logging, no recording);
+* ``ours``: our runner's step loop (``RunResult.loop_time``, no logging, no recording), with the
+  default ``in_process`` engine (the facades called directly, :mod:`master.inprocess`) and with
+  the ``fmi`` engine (every call through pythonfmu's binary);
 * ``bare calls``: the same 7 x (getReal + setReal + doStep) C calls with prepared arrays and no
   master work at all: pythonfmu's own per-call cost, the floor for any master; split into the
   facades' Python bodies (called directly, no FMI) and pythonfmu's C++/ctypes layer;
@@ -16,8 +18,8 @@ Printed, per communication step (1,000 steps, best of 3):
   set call per connector), measured as T(1000 steps) - T(10 steps) to remove instantiation.
 
 Figures (``key: value``, recorded in ``bench/results/master_overhead.json`` unless ``--no-record``):
-``master_overhead_us_per_step: <ours>`` then ``vs_fmpy_ssp_ratio: <ours/fmpy>`` (fmpy measured in
-the same run).
+``master_overhead_fmi_us_per_step: <ours, fmi>``, ``master_overhead_us_per_step: <ours, in_process>``
+then ``vs_fmpy_ssp_ratio: <ours/fmpy>`` (fmpy measured in the same run).
 Run: ``.venv/bin/python bench/master_overhead.py [--no-record]``.
 """
 
@@ -90,10 +92,10 @@ def make_system(fmus: list[Path]) -> System:
     return system
 
 
-def ours_us(system: System) -> float:
+def ours_us(system: System, engine: str) -> float:
     best = float("inf")
     for _ in range(3):
-        result = Simulation(system, STEP).run(STEPS * STEP, record=False)
+        result = Simulation(system, STEP, engine=engine).run(STEPS * STEP, record=False)
         best = min(best, result.loop_time / result.steps)
     return best * 1e6
 
@@ -184,22 +186,26 @@ def main(argv: list[str] | None = None) -> None:
     with tempfile.TemporaryDirectory(prefix="bench_master_") as tmp:
         root = Path(tmp)
         system = make_system(build_units(root))
-        ours = ours_us(system)
+        ours = ours_us(system, "in_process")
+        ours_fmi = ours_us(system, "fmi")
         bare = bare_calls_us(system)
         facade = facade_python_us(root)
         theirs = fmpy_us(system, root)
     calls = UNITS * 3
     print(f"system: {UNITS} pythonfmu FMUs x {SIGNALS} inputs / {SIGNALS} outputs, chained ring, "
           f"{STEPS} steps")
-    print(f"ours (master + bridge):        {ours:8.1f} us/step")
+    print(f"ours, in_process engine:       {ours:8.1f} us/step (master + the facades, called directly)")
+    print(f"  master's own share:           {ours - facade:8.1f} us/step")
+    print(f"ours, fmi engine:              {ours_fmi:8.1f} us/step (master + pythonfmu's bridge)")
     print(f"bare FMI calls (bridge only):  {bare:8.1f} us/step  ({calls} calls, "
           f"{bare / calls:.2f} us per pythonfmu call)")
     print(f"  of which the facades' Python: {facade:8.1f} us/step (get_real/set_real/do_step bodies)")
     print(f"  of which pythonfmu C++/ctypes:{bare - facade:8.1f} us/step "
           f"({(bare - facade) / calls:.2f} us per call: GIL, list building, method lookup)")
-    print(f"master's own share:            {ours - bare:8.1f} us/step")
+    print(f"  master's own share:           {ours_fmi - bare:8.1f} us/step")
     print(f"fmpy.ssp.simulate_ssp:         {theirs:8.1f} us/step")
     figures = Figures("master_overhead")
+    figures.add("master_overhead_fmi_us_per_step", ours_fmi, 1)
     figures.add("master_overhead_us_per_step", ours, 1)
     figures.add("vs_fmpy_ssp_ratio", ours / theirs, 4)
     figures.finish(record=not args.no_record)

@@ -42,7 +42,7 @@ REQUEST = TrimRequest(altitude=3000.0, airspeed=130.0)
 class NeverKeeps(InstancePool):
     """A pool that parks nothing: every run instantiates its FMUs (the behaviour before the pool)."""
 
-    def park(self, name, info, slave) -> bool:
+    def park(self, name, info, slave, engine="fmi") -> bool:
         return False
 
 

@@ -37,6 +37,7 @@ from collections import deque
 from collections.abc import Iterator
 from pathlib import Path
 
+from master.inprocess import InProcessSlave, runs_in_process
 from master.interface import FmuInterface
 
 #: instance name -> the message store of the simulation that owns it (see fmu_callbacks).
@@ -174,12 +175,40 @@ def extract_once(fmu: Path) -> str:
     return _EXTRACTED[key]
 
 
-def new_instance(name: str, info: FmuInterface, logging_on: bool = True):
+#: how FMUs run: ``in_process`` calls a pythonfmu FMU's Python slave directly
+#: (:mod:`master.inprocess`; every other FMU through its binary), ``fmi`` calls every FMU through
+#: its FMI binary
+ENGINES = ("in_process", "fmi")
+#: environment variable choosing the engine of runs that do not name one (default ``in_process``)
+ENGINE_ENV = "FMI_MASTER_ENGINE"
+
+
+def default_engine() -> str:
+    """The engine of runs that name none: ``$FMI_MASTER_ENGINE``, else ``in_process``."""
+    return check_engine(os.environ.get(ENGINE_ENV) or ENGINES[0], ENGINE_ENV)
+
+
+def check_engine(engine: str, where: str = "engine") -> str:
+    """``engine`` if it is one of :data:`ENGINES`; raises ValueError naming ``where`` otherwise."""
+    if engine not in ENGINES:
+        raise ValueError(f"{where}: engine {engine!r} is not one of {', '.join(ENGINES)}")
+    return engine
+
+
+def new_instance(name: str, info: FmuInterface, logging_on: bool = True, engine: str = "fmi"):
     """A freshly instantiated fmpy ``FMU2Slave`` (``FMU3Slave`` for FMI 3.0) of ``info``'s FMU
-    named ``name`` (raises on failure). An FMI 3.0 instance runs without event mode and without
-    early return."""
+    named ``name`` (raises on failure); with ``engine="in_process"``, an
+    :class:`master.inprocess.InProcessSlave` for a pythonfmu FMU. An FMI 3.0 instance runs without
+    event mode and without early return."""
     unzipped = extract_once(info.path)
     _check_binary(info, Path(unzipped))
+    if check_engine(engine) == "in_process" and info.fmi_version == "2.0" \
+            and runs_in_process(info.generation_tool, unzipped):
+        forget_removed_modules(unzipped)
+        slave = InProcessSlave(unzipped, name, lambda status, text: _store(name, status, text), logging_on)
+        with own_bundled_modules(unzipped):
+            slave.instantiate()
+        return slave
     if info.fmi_version == "3.0":
         from fmpy.fmi3 import FMU3Slave
 
@@ -353,16 +382,17 @@ class InstancePool:
         self._parked: dict[tuple[str, str, str], object] = {}
 
     @staticmethod
-    def _key(name: str, info: FmuInterface) -> tuple[str, str, str]:
-        return name, str(info.path), info.guid
+    def _key(name: str, info: FmuInterface, engine: str) -> tuple[str, str, str, str]:
+        return name, str(info.path), info.guid, engine
 
-    def take(self, name: str, info: FmuInterface):
-        """A parked instance of ``name`` from ``info``'s FMU, or None. The caller resets it."""
-        return self._parked.pop(self._key(name, info), None)
+    def take(self, name: str, info: FmuInterface, engine: str = "fmi"):
+        """A parked instance of ``name`` from ``info``'s FMU run by ``engine``, or None. The caller
+        resets it."""
+        return self._parked.pop(self._key(name, info, engine), None)
 
-    def park(self, name: str, info: FmuInterface, slave) -> bool:
-        """Keep a terminated ``slave``; False (not kept) when the place is taken."""
-        key = self._key(name, info)
+    def park(self, name: str, info: FmuInterface, slave, engine: str = "fmi") -> bool:
+        """Keep a terminated ``slave`` (run by ``engine``); False (not kept) when the place is taken."""
+        key = self._key(name, info, engine)
         if key in self._parked:
             return False
         self._parked[key] = slave

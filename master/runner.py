@@ -63,7 +63,15 @@ from master.checks import (
     closest,
     convert_parameter_units,
 )
-from master.instances import LOG_SINKS, InstancePool, free_instance, new_instance
+from master.inprocess import InProcessSlave, values_view
+from master.instances import (
+    LOG_SINKS,
+    InstancePool,
+    check_engine,
+    default_engine,
+    free_instance,
+    new_instance,
+)
 from master.interface import FmuInterface, read_interface
 from master.logging import RunLogger
 from master.ordering import Schedule, schedule
@@ -75,8 +83,6 @@ _STATUS = ["ok", "warning", "discard", "error", "fatal", "pending"]
 INITIALIZATION_SWEEPS = (2, 12)
 INITIALIZATION_TOLERANCE = 1e-12
 _WARNING = 1
-_c_double_p = ctypes.POINTER(ctypes.c_double)
-_c_int_p = ctypes.POINTER(ctypes.c_int)
 _c_uint_p = ctypes.POINTER(ctypes.c_uint)
 
 
@@ -278,6 +284,9 @@ class _Unit:
         self.info = fmu_interface
         self.slave = slave
         self.handle = slave.component
+        #: called directly in this interpreter (:mod:`master.inprocess`): its functions take lists of
+        #: value references and ctypes arrays over the buffers (:meth:`values`), not C pointers
+        self.in_process = isinstance(slave, InProcessSlave)
         self.fmi3 = fmu_interface.fmi_version == "3.0"
         self.function_prefix = _prefix(fmu_interface)
         (_bind_fmi3 if self.fmi3 else _bind_fmi2)(self, functions)
@@ -306,6 +315,19 @@ class _Unit:
         self.str_in_names: list[str] = []
         self.terminated = False
         self.failed = False
+
+    def values(self, array: np.ndarray, kind):
+        """What this unit's get/set functions take for the numpy buffer ``array`` of C type ``kind``
+        (``c_double``, ``c_int``): a pointer to it, or for an in-process unit a ctypes array over it."""
+        return values_view(array, kind) if self.in_process else array.ctypes.data_as(ctypes.POINTER(kind))
+
+    def references(self, vrs: ctypes.Array):
+        """What this unit's get/set functions take for the value references ``vrs``."""
+        return list(vrs) if self.in_process else ctypes.cast(vrs, _c_uint_p)
+
+    def strings(self, n: int):
+        """What this unit's get/set functions take for ``n`` strings (C ``char*`` or bytes)."""
+        return [None] * n if self.in_process else (ctypes.c_char_p * n)()
 
     def function(self, operation: str) -> str:
         """The FMI function name of ``operation`` for this unit (``GetReal`` -> ``fmi3GetFloat64``)."""
@@ -411,10 +433,6 @@ def _fmi_value(variable, value: object) -> object:
     return str(value)
 
 
-def _pointer(array: np.ndarray, kind):
-    return array.ctypes.data_as(kind)
-
-
 # --------------------------------------------------------------------------- simulation
 class Simulation:
     """A system prepared for one run: checked, ordered, FMUs extracted; :meth:`run` steps it."""
@@ -423,7 +441,8 @@ class Simulation:
                  timetables: Iterable[TimeTable] = (), events: Iterable[Event] = (),
                  log_inputs: Iterable[str] = (), seed: int | None = None,
                  use: Iterable[Swap] = (), stops: Iterable[StopCondition] = (),
-                 instance_pool: InstancePool | None = None, start_time: float | None = None) -> None:
+                 instance_pool: InstancePool | None = None, start_time: float | None = None,
+                 engine: str | None = None) -> None:
         if not (step > 0 and math.isfinite(step)):
             raise SetupError(f"communication step {step!r} must be a positive number of seconds")
         swaps = {s.component: s for s in use}
@@ -434,6 +453,8 @@ class Simulation:
         self.seed = seed
         #: where runs take their FMU instances from and leave them (None: instantiate and free)
         self.instance_pool = instance_pool
+        #: how the FMUs run (:data:`master.instances.ENGINES`): the same log either way
+        self.engine = default_engine() if engine is None else check_engine(engine)
         self.parameters = parameters or {}
         # any objects with these attributes (an application's own time tables and events) are accepted
         self.timetables = [TimeTable(t.component, _rename(swaps, t.component, t.variable), list(t.times),
@@ -559,7 +580,8 @@ class Simulation:
         """A parked instance of component ``name`` after fmi2Reset, else a new one."""
         info, t0 = self.fmus[name], self.system.start_time
         LOG_SINKS[name] = self.messages
-        slave = self.instance_pool.take(name, info) if self.instance_pool is not None else None
+        pool = self.instance_pool
+        slave = pool.take(name, info, self.engine) if pool is not None else None
         if slave is not None:
             try:
                 slave.reset()
@@ -569,7 +591,7 @@ class Simulation:
             self.reused.append(name)
             return slave
         try:
-            slave = new_instance(name, info)
+            slave = new_instance(name, info, engine=self.engine)
         except Exception as exc:
             function = "fmi3InstantiateCoSimulation" if info.fmi_version == "3.0" else "fmi2Instantiate"
             raise RunError(name, t0, f"{function} failed: {exc}", self._fmu_message(name)) from exc
@@ -679,7 +701,7 @@ class Simulation:
         unit.n_in = len(names)
         unit.in_idx = np.array([sources[n][0] for n in names], dtype=np.intp)
         unit.in_vals = np.zeros(len(names))
-        unit.p_in = _pointer(unit.in_vals, _c_double_p)
+        unit.p_in = unit.values(unit.in_vals, ctypes.c_double)
         scale = np.array([sources[n][1] for n in names])
         offset = np.array([sources[n][2] for n in names])
         unit.in_scale = None if np.all(scale == 1.0) else scale
@@ -690,15 +712,15 @@ class Simulation:
         unit.int_in_vr = (ctypes.c_uint * len(int_names))(*[variables[n].value_reference for n in int_names])
         unit.int_in_idx = np.array([int_sources[n] for n in int_names], dtype=np.intp)
         unit.int_in_vals = np.zeros(len(int_names), dtype=np.int32)
-        unit.p_int_in = _pointer(unit.int_in_vals, _c_int_p)
+        unit.p_int_in = unit.values(unit.int_in_vals, ctypes.c_int)
         unit.out_view = self.values[unit.out_offset:unit.out_offset + unit.n_out]
-        unit.p_out = _pointer(unit.out_view, _c_double_p)
+        unit.p_out = unit.values(unit.out_view, ctypes.c_double)
         unit.int_out_view = self.ints[unit.int_out_offset:unit.int_out_offset + unit.n_int_out]
-        unit.p_int_out = _pointer(unit.int_out_view, _c_int_p)
-        unit.p_out_vr = ctypes.cast(unit.out_vr, _c_uint_p)
-        unit.p_int_out_vr = ctypes.cast(unit.int_out_vr, _c_uint_p)
-        unit.p_in_vr = ctypes.cast(unit.in_vr, _c_uint_p)
-        unit.p_int_in_vr = ctypes.cast(unit.int_in_vr, _c_uint_p)
+        unit.p_int_out = unit.values(unit.int_out_view, ctypes.c_int)
+        unit.p_out_vr = unit.references(unit.out_vr)
+        unit.p_int_out_vr = unit.references(unit.int_out_vr)
+        unit.p_in_vr = unit.references(unit.in_vr)
+        unit.p_int_in_vr = unit.references(unit.int_in_vr)
 
     def _discrete_buffers(self, unit: _Unit, bool_sources: dict[str, int],
                           str_sources: dict[str, int]) -> None:
@@ -707,21 +729,21 @@ class Simulation:
         unit.bool_in_names = list(bool_sources)
         unit.n_bool_in = len(bool_sources)
         unit.bool_in_vr = _vrs([variables[n] for n in bool_sources])
-        unit.p_bool_in_vr = ctypes.cast(unit.bool_in_vr, _c_uint_p)
+        unit.p_bool_in_vr = unit.references(unit.bool_in_vr)
         unit.bool_in_idx = np.array(list(bool_sources.values()), dtype=np.intp)
         unit.bool_in_vals = np.zeros(unit.n_bool_in, dtype=np.int32)
-        unit.p_bool_in = _pointer(unit.bool_in_vals, _c_int_p)
+        unit.p_bool_in = unit.values(unit.bool_in_vals, ctypes.c_int)
         unit.bool_out_view = self.bools[unit.bool_out_offset:unit.bool_out_offset + unit.n_bool_out]
-        unit.p_bool_out = _pointer(unit.bool_out_view, _c_int_p)
-        unit.p_bool_out_vr = ctypes.cast(unit.bool_out_vr, _c_uint_p)
+        unit.p_bool_out = unit.values(unit.bool_out_view, ctypes.c_int)
+        unit.p_bool_out_vr = unit.references(unit.bool_out_vr)
         unit.str_in_names = list(str_sources)
         unit.n_str_in = len(str_sources)
         unit.str_in_vr = _vrs([variables[n] for n in str_sources])
-        unit.p_str_in_vr = ctypes.cast(unit.str_in_vr, _c_uint_p)
+        unit.p_str_in_vr = unit.references(unit.str_in_vr)
         unit.str_in_idx = list(str_sources.values())
-        unit.str_in_vals = (ctypes.c_char_p * unit.n_str_in)()
-        unit.str_out_vals = (ctypes.c_char_p * unit.n_str_out)()
-        unit.p_str_out_vr = ctypes.cast(unit.str_out_vr, _c_uint_p)
+        unit.str_in_vals = unit.strings(unit.n_str_in)
+        unit.str_out_vals = unit.strings(unit.n_str_out)
+        unit.p_str_out_vr = unit.references(unit.str_out_vr)
         unit.str_logged = None
         unit.discrete_in = bool(unit.n_bool_in or unit.n_str_in)
         unit.discrete_out = bool(unit.n_bool_out or unit.n_str_out)
@@ -1144,7 +1166,7 @@ class Simulation:
         """fmi2GetBooleanStatus(fmi2Terminated) of ``u`` (False when the FMU cannot tell)."""
         value = ctypes.c_int(0)
         fmi2_terminated = 3  # fmi2StatusKind
-        status = u.slave._functions["fmi2GetBooleanStatus"](u.handle, fmi2_terminated, ctypes.byref(value))
+        status = u.slave._functions["fmi2GetBooleanStatus"](u.handle, fmi2_terminated, ctypes.pointer(value))
         return status <= _WARNING and bool(value.value)
 
     def _log_strings(self, u: _Unit, t: float, logger) -> None:
@@ -1205,7 +1227,7 @@ class Simulation:
             except Exception as exc:  # noqa: BLE001 - report, keep freeing the others
                 unit.failed = True
                 problems.append(f"{name}: {unit.function_prefix}Terminate failed: {exc}")
-            if not unit.failed and pool is not None and pool.park(name, unit.info, unit.slave):
+            if not unit.failed and pool is not None and pool.park(name, unit.info, unit.slave, self.engine):
                 continue
             try:
                 free_instance(unit.slave, unit.info, unit.failed)

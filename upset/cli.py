@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import ast
 import json
+import os
 import signal
 import sys
 import tomllib
@@ -36,6 +37,7 @@ from importlib import metadata as importlib_metadata
 from pathlib import Path
 
 from master.checks import SystemCheckError, check_input_policy, check_system, missing_binaries
+from master.instances import ENGINE_ENV, ENGINES
 from master.interface import InterfaceError, read_interface
 from master.logging import LogError
 from master.ordering import AlgebraicLoopError, schedule
@@ -462,6 +464,10 @@ def make_parser() -> argparse.ArgumentParser:
     loudness.add_argument("-v", "--verbose", dest="verbosity", action="store_const", const=VERBOSE,
                           help="also print the traceback of an error")
     parser.set_defaults(verbosity=NORMAL)
+    parser.add_argument("--engine", choices=ENGINES, default=None,
+                        help="how the FMUs run: in_process (the default) calls pythonfmu FMUs' Python "
+                             "directly, fmi calls every FMU through its FMI binary; the same logs either "
+                             f"way (sets ${ENGINE_ENV} for this command and its workers)")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("build", help="build every unit FMU (only what changed) and the default .ssp")
     p.add_argument("--force", action="store_true", help="rebuild even when sources are unchanged")
@@ -563,6 +569,8 @@ def make_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``upset`` command."""
     args = make_parser().parse_args(argv)
+    if args.engine is not None:
+        os.environ[ENGINE_ENV] = args.engine
     expected: tuple[type[BaseException], ...] = (SystemCheckError, InterfaceError, AlgebraicLoopError,
                                                  RunError, SetupError, SspError, ScenarioError,
                                                  BuildError, TrimError, CampaignTrimError, ReplayError,

@@ -9,6 +9,8 @@ behaviour so the tests can check the master's results against closed forms:
 * ``tgain``: ``y = k*u`` (direct feedthrough), ``k`` tunable.
 * ``tlag``: first-order lag ``x' = (u - x)/tau``, exact zero-order-hold step (state output).
 * ``tfail``: passes ``u`` through to ``y`` (state output) and fails at ``time >= fail_time``.
+* ``tstop``: passes ``u`` through to ``y`` (state output); at ``time >= stop_time`` it logs a message
+  (with its String parameter ``note``) and asks to end the simulation (``do_step`` returns False).
 * ``tunits``: input ``u_ft`` [ft] echoed as ``y_ft`` [ft] (feedthrough), input ``u_s`` [s].
 """
 
@@ -106,6 +108,24 @@ class Tfail(UnitSlave):
         if current_time >= self.fail_time - 1e-12:
             self.fail(f"deliberate failure at t={current_time:g} s")
         self.y = self.u
+        return True
+''',
+    "tstop": '''
+class Tstop(UnitSlave):
+    unit_name = "tstop"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.add_input("u", 0.0, "m")
+        self.add_parameter("stop_time", 0.3, "s")
+        self.add_output("y", 0.0, "m")
+        self.add_string_parameter("note", "held")
+
+    def do_step(self, current_time, step_size):
+        self.y = self.u
+        if current_time >= self.stop_time - 1e-12:
+            self.log(f"tstop: {self.note} at t={current_time:g} s")
+            return False
         return True
 ''',
     "tunits": '''

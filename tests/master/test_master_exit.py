@@ -6,7 +6,8 @@ destructor (``onLibraryUnload`` -> ``finalizePythonInterpreter``) releases the d
 second time, decrementing a reference count inside a freed heap chunk. glibc then aborts in a
 later ``free`` (``free(): corrupted unsorted chunks``, in libgfortran's ``close_units``) in most
 runs. The master empties that state at interpreter exit
-(:func:`master.instances.release_fmu_library_states`), so both releases find it empty.
+(:func:`master.instances.release_fmu_library_states`), so both releases find it empty. These runs
+use the ``fmi`` engine: the in-process engine loads no FMU library.
 """
 
 from __future__ import annotations
@@ -20,8 +21,8 @@ from pathlib import Path
 
 import pytest
 
-from master.instances import loaded_fmu_libraries, release_fmu_library_states
-from master.runner import run_system
+from master.instances import ENGINE_ENV, loaded_fmu_libraries, release_fmu_library_states
+from master.runner import Simulation
 from master.ssp import Component, Connection, System
 from upset.build import PROJECT_ROOT
 from upset.system_file import DEFAULT_SSD
@@ -66,7 +67,7 @@ def default_ssd(build_fmu) -> Path:
 
 def _start(script: Path, way: str, ssd: Path, out: Path) -> subprocess.Popen:
     out.mkdir()
-    env = dict(os.environ, PYTHONPATH=str(PROJECT_ROOT))
+    env = dict(os.environ, PYTHONPATH=str(PROJECT_ROOT), **{ENGINE_ENV: "fmi"})  # the binaries' exit
     return subprocess.Popen([sys.executable, str(script), way, str(ssd), str(out), str(SCENARIO)], cwd=out,
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
@@ -90,10 +91,10 @@ def test_the_exit_release_finds_the_fmu_libraries_and_runs_stay_correct_after_it
     system.add_component(Component("src", str(test_fmus["tsource"])))
     system.add_component(Component("gain", str(test_fmus["tgain"])))
     system.connections.append(Connection("src", "y", "gain", "u"))
-    before = run_system(system, 0.5, 0.1)
+    before = Simulation(system, 0.1, engine="fmi").run(0.5)
     libraries = loaded_fmu_libraries()
     assert any(Path(p).name == "Tsource.so" for p in libraries), libraries
     assert release_fmu_library_states() >= 2
     # a later instantiation builds a fresh interpreter state: the next run is the same
-    after = run_system(system, 0.5, 0.1)
+    after = Simulation(system, 0.1, engine="fmi").run(0.5)
     assert (after.series("gain", "y") == before.series("gain", "y")).all()

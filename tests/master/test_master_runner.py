@@ -147,9 +147,10 @@ def test_a_unit_that_failed_is_not_parked(test_fmus):
         simulation = Simulation(_failing_system(test_fmus), 0.1, instance_pool=pool)
         with pytest.raises(RunError):
             simulation.run(1.0)
-        assert len(pool) == 1 and pool.take("bad", simulation.fmus["bad"]) is None
-        kept = pool.take("src", simulation.fmus["src"])
-        assert kept is not None and pool.park("src", simulation.fmus["src"], kept)  # freed by close()
+        engine = simulation.engine
+        assert len(pool) == 1 and pool.take("bad", simulation.fmus["bad"], engine) is None
+        kept = pool.take("src", simulation.fmus["src"], engine)
+        assert kept is not None and pool.park("src", simulation.fmus["src"], kept, engine)  # freed by close()
 
 
 def test_an_instance_that_cannot_be_reset_is_a_run_error_naming_the_unit(chain):
@@ -158,7 +159,7 @@ def test_an_instance_that_cannot_be_reset_is_a_run_error_naming_the_unit(chain):
             raise RuntimeError("fmi2Reset returned error")
 
     class Pool(InstancePool):
-        def take(self, name, info):
+        def take(self, name, info, engine):
             return BrokenReset() if name == "lag" else None
 
     simulation = Simulation(chain, 0.01, instance_pool=Pool())

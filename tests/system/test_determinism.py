@@ -1,4 +1,5 @@
-"""Determinism of a whole run: the same scenario and seed give the same log; another seed does not."""
+"""Determinism of a whole run: the same scenario and seed give the same log whichever engine runs the
+FMUs; another seed does not."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from master.instances import ENGINE_ENV
 from master.logging import read_log, read_metadata
 from upset import api
 
@@ -29,3 +31,15 @@ def test_same_scenario_and_seed_give_the_same_log_and_another_seed_does_not(defa
     wind = [f"wind_{axis}" for axis in ("north", "east", "down") if f"wind_{axis}" in first["atmosphere"]]
     assert wind, "atmosphere channel has no wind outputs"
     assert not np.array_equal(first["atmosphere"][wind].to_numpy(), other["atmosphere"][wind].to_numpy())
+
+
+def test_both_engines_fly_a_scenario_to_the_same_log_byte_for_byte(default_ssd, tmp_path, monkeypatch):
+    """Scenario 1 with turbulence, every unit: pythonfmu's binary (``fmi``) and the in-process
+    engine write the same file."""
+    logs = {}
+    for engine in ("fmi", "in_process"):
+        monkeypatch.setenv(ENGINE_ENV, engine)
+        log = tmp_path / f"{engine}.mcap"
+        api.run(S1, log, values=VALUES, seed=5, duration=3.0)
+        logs[engine] = log.read_bytes()
+    assert logs["in_process"] == logs["fmi"]

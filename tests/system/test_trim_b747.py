@@ -209,15 +209,15 @@ def test_the_trim_instantiates_each_unit_once_and_matches_fresh_instances(defaul
     import master.runner
 
     class NeverKeeps(InstancePool):
-        def park(self, name, info, slave) -> bool:
+        def park(self, name, info, slave, engine) -> bool:
             return False
 
     request = TrimRequest(altitude=3000.0, airspeed=130.0)
     created: list[str] = []
 
-    def counting(name, info, logging_on=True):
+    def counting(name, info, logging_on=True, engine="fmi"):
         created.append(name)
-        return new_instance(name, info, logging_on)
+        return new_instance(name, info, logging_on, engine)
 
     monkeypatch.setattr(master.runner, "new_instance", counting)
     simulation = Simulation(read_ssd(default_ssd), 0.01, {"aero": {"variant": VARIANT}})

@@ -1,4 +1,4 @@
-"""The command line's own options: --version, -q / -v, --variant choices, the files a run lists."""
+"""The command line's own options: --version, -q / -v, --engine, --variant choices, the files a run lists."""
 
 from __future__ import annotations
 
@@ -56,6 +56,24 @@ def test_quiet_drops_the_progress_line_and_the_summary(monkeypatch, tmp_path, fl
     monkeypatch.setattr("upset.report_run.report_scenario_run", fake_report)
     assert cli.main([*flags, "run", str(SCENARIO), "--duration", "1", "--out", str(tmp_path)]) == 0
     assert seen == {"progress": progress, "summary": summary}
+
+
+def test_engine_option_chooses_how_the_run_and_its_workers_run_the_fmus(monkeypatch, tmp_path):
+    from master.instances import ENGINE_ENV, default_engine
+
+    seen = {}
+
+    def fake_run(scenario, log_path, **options):
+        seen["engine"] = default_engine()
+        return {"steps": 1, "wall_time": 0.0, "trim": None, "stopped": None}
+
+    monkeypatch.delenv(ENGINE_ENV, raising=False)
+    monkeypatch.setattr(cli, "run_scenario", fake_run)
+    monkeypatch.setattr("upset.report_run.report_scenario_run", lambda *args, **kwargs: 0)
+    assert cli.main(["--engine", "fmi", "run", str(SCENARIO), "--duration", "1", "--out", str(tmp_path)]) == 0
+    assert seen == {"engine": "fmi"}
+    with pytest.raises(SystemExit):
+        cli.main(["--engine", "fast", "run", str(SCENARIO)])
 
 
 def test_verbose_prints_the_traceback_of_an_error(tmp_path, capsys):
