@@ -192,16 +192,18 @@ def recorded_inputs(simulation: Simulation, duration: float) -> dict[str, tuple[
 
 
 def unit_step_cost(simulation: Simulation, name: str, inputs: list[str], rows,
-                   repeat: int = 3) -> tuple[float, float]:
+                   repeat: int = 3, engine: str = "fmi") -> tuple[float, float]:
     """Best-of-``repeat`` (wall, thread CPU) microseconds per step of one FMU replaying its inputs.
 
     Per step as in the master: one fmi2SetReal of all inputs, (feedthrough units) one fmi2GetReal,
-    one fmi2DoStep, (state units) one fmi2GetReal; called through the same prepared ctypes path.
+    one fmi2DoStep, (state units) one fmi2GetReal; called through the same prepared ctypes path
+    (``engine="in_process"``: the in-process engine's functions over the same buffers).
     """
     import ctypes
 
     import numpy as np
 
+    from master.inprocess import InProcessSlave, values_view
     from master.instances import new_instance
 
     info = simulation.fmus[name]
@@ -215,7 +217,11 @@ def unit_step_cost(simulation: Simulation, name: str, inputs: list[str], rows,
     h = simulation.step
     best = best_cpu = math.inf
     for _ in range(repeat):
-        slave = new_instance(f"{name}_replay", info, logging_on=False)
+        slave = new_instance(f"{name}_replay", info, logging_on=False, engine=engine)
+        if isinstance(slave, InProcessSlave):
+            in_vr, out_vr = list(in_vr), list(out_vr)
+            p_out = values_view(out, ctypes.c_double)
+            p_rows = [values_view(rows[k], ctypes.c_double) for k in range(rows.shape[0])]
         slave.setupExperiment(startTime=0.0)
         for variable, value in simulation._assignments(name).items():
             v = info.variables[variable]

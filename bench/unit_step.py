@@ -8,8 +8,11 @@ What it does, in one process:
 2. per unit (``--units``, default every unit other than aero), replays those inputs:
 
    * ``<unit>_fmu_us``: the FMU alone through fmpy's ``FMU2Slave`` with prepared ctypes arrays, as
-     the master calls it (one fmi2SetReal of every input, a feedthrough unit's fmi2GetReal, one
-     fmi2DoStep, a state unit's fmi2GetReal): the pythonfmu bridge, the facade base and the core;
+     the master's ``fmi`` engine calls it (one fmi2SetReal of every input, a feedthrough unit's
+     fmi2GetReal, one fmi2DoStep, a state unit's fmi2GetReal): the pythonfmu bridge, the facade
+     base and the core;
+   * ``<unit>_in_process_us``: the same calls through the master's default ``in_process`` engine
+     (:mod:`master.inprocess`): the facade base and the core, no bridge;
    * ``<unit>_core_us``: the unit's Python in this interpreter without FMI: the facade class of
      the FMU's own resources, its inputs written as attributes, then its hooks ``evaluate()``
      (feedthrough units) and ``step()``: the core's step and the publishing of its outputs.
@@ -124,11 +127,14 @@ def main(argv: list[str] | None = None) -> None:
     for name in [u.strip() for u in args.units.split(",") if u.strip()]:
         inputs, data = recorded[name]
         fmu_us, cpu_us = closed_loop.unit_step_cost(simulation, name, inputs, data, args.repeat)
+        direct_us, _ = closed_loop.unit_step_cost(simulation, name, inputs, data, args.repeat, "in_process")
         core_us = core_step_cost(simulation, name, inputs, data, args.repeat)
         core = built_core(name)
-        print(f"{name:11s} FMU {fmu_us:7.1f} us/step (CPU {cpu_us:6.1f})   core {core_us:7.1f} us/step   "
+        print(f"{name:11s} FMU {fmu_us:7.1f} us/step (CPU {cpu_us:6.1f})   "
+              f"in-process {direct_us:7.1f} us/step   core {core_us:7.1f} us/step   "
               f"[{core['core']} core; {built_common(name)}]")
         figures.add(f"{name}_fmu_us", fmu_us, 1)
+        figures.add(f"{name}_in_process_us", direct_us, 1)
         figures.add(f"{name}_core_us", core_us, 1)
     figures.finish(record=not args.no_record)
 

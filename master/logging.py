@@ -196,6 +196,13 @@ _OPCODE_MESSAGE = int(Opcode.MESSAGE)
 _FLOAT64 = np.dtype("<f8")
 _MESSAGE_FIXED = 2 + 4 + 8 + 8
 _INDEX_HEADER = struct.Struct("<BQHI")  # opcode, record length, channel, byte length of the entries
+#: the fields of a message header that change from step to step: sequence, log time, publish time
+#: [ns] and the message's first float64 (its time [s]), at _STEP_FIELDS_AT in the header
+_STEP_FIELDS = struct.Struct("<IQQd")
+_STEP_FIELDS_AT = 1 + 8 + 2
+#: zstd level of the chunks: level 1 compresses the logs' float rows as tightly as the library's
+#: default (3) within 1 % at about half the time per chunk
+ZSTD_LEVEL = 1
 
 
 class _McapFileWriter:
@@ -216,6 +223,7 @@ class _McapFileWriter:
             raise LogError("lz4 compression needs the 'lz4' package")
         self._stream = stream
         self._compression = compression
+        self._zstd = zstandard.ZstdCompressor(level=ZSTD_LEVEL) if compression == "zstd" else None
         self._records = RecordBuilder()
         self._schemas: list[Schema] = []
         self._channels: list[Channel] = []
@@ -301,6 +309,36 @@ class _McapFileWriter:
                     self._note_stamp(stamp, True)  # the next chunk starts with this step's next row
         self._message_count += len(rows)
 
+    def append_records(self, stamp: int, time: float, step: StepRecords, chunk_size: int,
+                       flush: Callable[[], None]) -> None:
+        """:meth:`append_step` of ``step``'s rows, from its prepared records: the varying header
+        fields and the row bytes are written into the records, which join the chunk in one piece.
+        A step at whose rows the chunk would end is appended row by row instead."""
+        chunk = self._chunk
+        base = len(chunk)
+        if base + step.before_last >= chunk_size:
+            self.append_step(stamp, time, step.rows, chunk_size, flush)
+            return
+        self._note_stamp(stamp, not chunk)
+        records, pack_into = step.records, _STEP_FIELDS.pack_into
+        counts, chunk_times, chunk_offsets = self._channel_counts, self._chunk_times, self._chunk_offsets
+        for state, data, head, start, end in step.layout:
+            channel_id = state.mcap_id
+            pack_into(records, head + _STEP_FIELDS_AT, state.sequence, stamp, stamp, time)
+            records[start:end] = data
+            state.sequence += 1
+            times = chunk_times.get(channel_id)
+            if times is None:  # the channel's first message in this chunk
+                times = chunk_times[channel_id] = []
+                chunk_offsets[channel_id] = []
+            chunk_offsets[channel_id].append(base + head)
+            times.append(stamp)
+            counts[channel_id] += 1
+        chunk += records
+        self._message_count += len(step.layout)
+        if len(chunk) >= chunk_size:
+            flush()
+
     def _index(self, channel_id: int, stamp: int) -> None:
         """Index the message of ``channel_id`` at ``stamp`` [ns] about to be appended to the chunk."""
         times = self._chunk_times.get(channel_id)
@@ -332,7 +370,7 @@ class _McapFileWriter:
             return
         raw = bytes(self._chunk)
         if self._compression == "zstd":
-            data = zstandard.compress(raw)
+            data = self._zstd.compress(raw)
         elif self._compression == "lz4":
             data = lz4_frame.compress(raw)
         else:
@@ -435,15 +473,38 @@ class _RawChannel:
         self.sequence = 0
 
 
+class StepRecords:
+    """The ros1 message records of one step of bound rows, laid out once: every record's header
+    with its fixed fields (opcode, record length, channel) and room for its varying fields and its
+    row's bytes; ``layout`` holds per row (channel state, row bytes, header offset, data start,
+    data end) and ``before_last`` the size of every record but the last."""
+
+    __slots__ = ("rows", "records", "layout", "before_last")
+
+    def __init__(self, rows: list[tuple[_Channel, np.ndarray, memoryview]]) -> None:
+        self.rows = rows
+        self.records = bytearray()
+        self.layout = []
+        for state, _values, data in rows:
+            head = len(self.records)
+            self.records += _TIMED_MESSAGE_HEADER.pack(_OPCODE_MESSAGE, state.record_length, state.mcap_id,
+                                                       0, 0, 0, 0.0)
+            start = len(self.records)
+            self.records += bytes(len(data))
+            self.layout.append((state, data, head, start, len(self.records)))
+        self.before_last = self.layout[-1][2] if self.layout else 0
+
+
 class BoundRows:
     """Rows bound once for :meth:`RunLogger.write_bound`: ``(channel state, float64 row, its bytes
-    as a memoryview)`` triples."""
+    as a memoryview)`` triples, and for ros1 their :class:`StepRecords`."""
 
-    __slots__ = ("rows", "ros1")
+    __slots__ = ("rows", "ros1", "step")
 
     def __init__(self, rows: list[tuple[_Channel, np.ndarray, memoryview]], ros1: bool) -> None:
         self.rows = rows
         self.ros1 = ros1
+        self.step = StepRecords(rows) if ros1 else None
 
 
 class RunLogger:
@@ -631,7 +692,7 @@ class RunLogger:
             raise LogError(f"run log {self.path} is closed")
         if not time >= 0.0:
             raise LogError(f"log time must be >= 0, got {time!r}")
-        self._writer.append_step(round(time * _NS_PER_S), time, bound.rows, self._chunk_size, self.flush)
+        self._writer.append_records(round(time * _NS_PER_S), time, bound.step, self._chunk_size, self.flush)
         self._message_count += len(bound.rows)
         self._last_time = time
 
