@@ -212,16 +212,14 @@ class InProcessSlave:
         and ``values`` a ctypes array (:func:`values_view`)."""
         fatal = self._fatal
 
-        def get(method: str, what: str) -> Callable:
-            def get_values(component, vrs, n, values) -> int:
-                try:
-                    values[:] = getattr(component, method)(vrs)
-                except Exception as exc:
-                    return fatal(what, exc)
-                if self.queue:
-                    self._drain()
-                return _OK
-            return get_values
+        def get_integers(component, vrs, n, values) -> int:
+            try:
+                values[:] = component.get_integer(vrs)
+            except Exception as exc:
+                return fatal("[getInteger] PyObject_CallMethod", exc)
+            if self.queue:
+                self._drain()
+            return _OK
 
         def get_real(component, vrs, n, values) -> int:  # the hot path: no getattr
             try:
@@ -293,7 +291,7 @@ class InProcessSlave:
 
         return {
             "fmi2GetReal": get_real, "fmi2SetReal": set_real,
-            "fmi2GetInteger": get("get_integer", "[getInteger] PyObject_CallMethod"),
+            "fmi2GetInteger": get_integers,
             "fmi2SetInteger": set_values("set_integer", "[setInteger] PyObject_CallMethod", int),
             "fmi2GetBoolean": get_booleans,
             "fmi2SetBoolean": set_values("set_boolean", "[setBoolean] PyObject_CallMethod", bool),

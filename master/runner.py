@@ -949,10 +949,11 @@ class Simulation:
     @staticmethod
     def _get_plan(units: list[_Unit]) -> list[tuple]:
         """Per unit, what getting its outputs takes, bound once: ``(unit, getReal, handle, vrs,
-        count, buffer, rest)``; ``rest`` is True for a unit with Integer, Boolean or String outputs
-        (:meth:`_get_rest`)."""
+        count, buffer, getInteger or None, its vrs, count and buffer, discrete)``; ``discrete`` is
+        True for a unit with Boolean or String outputs (:meth:`_get_discrete`)."""
         return [(u, u.get_real, u.handle, u.p_out_vr, u.n_out, u.p_out,
-                 bool(u.n_int_out or u.discrete_out)) for u in units]
+                 u.get_int if u.n_int_out else None, u.p_int_out_vr, u.n_int_out, u.p_int_out,
+                 u.discrete_out) for u in units]
 
     @staticmethod
     def _set_plan(units: list[_Unit]) -> list[tuple]:
@@ -964,13 +965,17 @@ class Simulation:
 
     def _get_all(self, plan: list[tuple], t: float) -> None:
         """Get the outputs of every unit of ``plan`` (of :meth:`_get_plan`) into the shared buffers."""
-        for u, get_real, handle, vrs, n, buffer, rest in plan:
+        for u, get_real, handle, vrs, n, buffer, get_int, int_vrs, n_int, ints, discrete in plan:
             if n:
                 status = get_real(handle, vrs, n, buffer)
                 if status > _WARNING:
                     self._fail(u, "GetReal", status, t)
-            if rest:
-                self._get_rest(u, t)
+            if get_int is not None:
+                status = get_int(handle, int_vrs, n_int, ints)
+                if status > _WARNING:
+                    self._fail(u, "GetInteger", status, t)
+            if discrete:
+                self._get_discrete(u, t)
 
     def _set_all(self, plan: list[tuple], t: float) -> None:
         """Gather and set the inputs of every unit of ``plan`` (of :meth:`_set_plan`)."""
@@ -987,15 +992,6 @@ class Simulation:
                     self._fail(u, "SetReal", status, t)
             if rest:
                 self._set_rest(u, t)
-
-    def _get_rest(self, u: _Unit, t: float) -> None:
-        """Get the Integer, Boolean and String outputs of ``u``."""
-        if u.n_int_out:
-            status = u.get_int(u.handle, u.p_int_out_vr, u.n_int_out, u.p_int_out)
-            if status > _WARNING:
-                self._fail(u, "GetInteger", status, t)
-        if u.discrete_out:
-            self._get_discrete(u, t)
 
     def _set_rest(self, u: _Unit, t: float) -> None:
         """Gather and set the Integer, Boolean and String inputs of ``u``."""
