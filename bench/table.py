@@ -50,6 +50,7 @@ TARGETS = (
     Target("aero_eval", "aero_fmu_us", 40),
     Target("master_overhead", "master_overhead_us_per_step", 120),
     *(Target("unit_step", f"{unit}_fmu_us", 10) for unit in OTHER_UNITS),
+    *(Target("unit_step", f"{unit}_in_process_us", 10) for unit in OTHER_UNITS),
     Target("mda_step", "mda_step_us", 50),
     Target("campaign_scaling", "campaign_speedup_2w", 1.8, at_most=False),
     Target("realtime", "late_step_share", 0.01),
