@@ -54,7 +54,8 @@ def test_every_target_is_a_figure_its_benchmark_records():
         source = (BENCH / f"{target.benchmark}.py").read_text(encoding="utf-8")
         assert f'Figures("{target.benchmark}")' in source, target
         per_unit = ((target.key.startswith("unit_") and 'f"unit_{name}_us"' in source)
-                    or (target.key.endswith("_fmu_us") and 'f"{name}_fmu_us"' in source))
+                    or any(target.key.endswith(suffix) and f'f"{{name}}{suffix}"' in source
+                           for suffix in ("_fmu_us", "_in_process_us")))
         assert f'"{target.key}"' in source or per_unit, target
 
 
