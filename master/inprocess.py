@@ -209,7 +209,9 @@ class InProcessSlave:
 
     def _fmi_functions(self) -> dict[str, Callable]:
         """The loop's FMI 2.0 functions: ``(component, vrs, n, values)`` with ``vrs`` a list of ints
-        and ``values`` a ctypes array (:func:`values_view`)."""
+        and ``values`` a ctypes array (:func:`values_view`; a list for strings). The four called at
+        every step (getReal, setReal, getInteger, doStep) are written out, the others share one
+        guard (``guarded``): one Python call less per step and unit."""
         fatal = self._fatal
 
         def get_integers(component, vrs, n, values) -> int:
@@ -221,7 +223,7 @@ class InProcessSlave:
                 self._drain()
             return _OK
 
-        def get_real(component, vrs, n, values) -> int:  # the hot path: no getattr
+        def get_real(component, vrs, n, values) -> int:
             try:
                 values[:] = component.get_real(vrs)
             except Exception as exc:
@@ -239,35 +241,32 @@ class InProcessSlave:
                 self._drain()
             return _OK
 
-        def set_values(method: str, what: str, convert: Callable) -> Callable:
-            def set_converted(component, vrs, n, values) -> int:
+        def guarded(what: str, body: Callable) -> Callable:
+            """``body(component, vrs, n, values)`` as an FMI function: fmi2Fatal on an exception."""
+            def call(component, vrs, n, values) -> int:
                 try:
-                    getattr(component, method)(vrs, [convert(v) for v in values[:n]])
+                    body(component, vrs, n, values)
                 except Exception as exc:
                     return fatal(what, exc)
                 if self.queue:
                     self._drain()
                 return _OK
-            return set_converted
+            return call
 
-        def get_booleans(component, vrs, n, values) -> int:
-            try:
-                values[:] = [1 if value else 0 for value in component.get_boolean(vrs)]
-            except Exception as exc:
-                return fatal("[getBoolean] PyObject_CallMethod", exc)
-            if self.queue:
-                self._drain()
-            return _OK
+        def set_integers(component, vrs, n, values) -> None:
+            component.set_integer(vrs, [int(v) for v in values[:n]])
 
-        def get_strings(component, vrs, n, values) -> int:
-            try:
-                texts = component.get_string(vrs)
-                values[:n] = [text.encode("utf-8") for text in texts[:n]]
-            except Exception as exc:
-                return fatal("[getString] PyObject_CallMethod", exc)
-            if self.queue:
-                self._drain()
-            return _OK
+        def set_booleans(component, vrs, n, values) -> None:
+            component.set_boolean(vrs, [bool(v) for v in values[:n]])
+
+        def set_strings(component, vrs, n, values) -> None:
+            component.set_string(vrs, [None if b is None else b.decode("utf-8") for b in values[:n]])
+
+        def get_booleans(component, vrs, n, values) -> None:
+            values[:] = [1 if value else 0 for value in component.get_boolean(vrs)]
+
+        def get_strings(component, vrs, n, values) -> None:
+            values[:n] = [text.encode("utf-8") for text in component.get_string(vrs)[:n]]
 
         def do_step(component, t, h, _no_set_state_prior) -> int:
             try:
@@ -290,13 +289,11 @@ class InProcessSlave:
             return _DISCARD
 
         return {
-            "fmi2GetReal": get_real, "fmi2SetReal": set_real,
-            "fmi2GetInteger": get_integers,
-            "fmi2SetInteger": set_values("set_integer", "[setInteger] PyObject_CallMethod", int),
-            "fmi2GetBoolean": get_booleans,
-            "fmi2SetBoolean": set_values("set_boolean", "[setBoolean] PyObject_CallMethod", bool),
-            "fmi2GetString": get_strings,
-            "fmi2SetString": set_values("set_string", "[setString] PyObject_CallMethod",
-                                        lambda b: None if b is None else b.decode("utf-8")),
+            "fmi2GetReal": get_real, "fmi2SetReal": set_real, "fmi2GetInteger": get_integers,
+            "fmi2SetInteger": guarded("[setInteger] PyObject_CallMethod", set_integers),
+            "fmi2GetBoolean": guarded("[getBoolean] PyObject_CallMethod", get_booleans),
+            "fmi2SetBoolean": guarded("[setBoolean] PyObject_CallMethod", set_booleans),
+            "fmi2GetString": guarded("[getString] PyObject_CallMethod", get_strings),
+            "fmi2SetString": guarded("[setString] PyObject_CallMethod", set_strings),
             "fmi2DoStep": do_step, "fmi2GetBooleanStatus": get_boolean_status,
         }

@@ -27,6 +27,16 @@ def chain(test_fmus) -> System:
     return system
 
 
+@pytest.fixture()
+def failing(test_fmus) -> System:
+    """src (tsource) -> bad (tfail, which fails at t = 0.5 s)."""
+    system = System("failing")
+    system.add_component(Component("src", str(test_fmus["tsource"])))
+    system.add_component(Component("bad", str(test_fmus["tfail"])))
+    system.connections.append(Connection("src", "y", "bad", "u"))
+    return system
+
+
 @pytest.fixture(scope="session")
 def c_lag_fmu(tmp_path_factory) -> Path:
     """The first-order lag compiled from C (not pythonfmu), names u_in / x_out."""

@@ -11,6 +11,8 @@ behaviour so the tests can check the master's results against closed forms:
 * ``tfail``: passes ``u`` through to ``y`` (state output) and fails at ``time >= fail_time``.
 * ``tstop``: passes ``u`` through to ``y`` (state output); at ``time >= stop_time`` it logs a message
   (with its String parameter ``note``) and asks to end the simulation (``do_step`` returns False).
+* ``tflags``: Boolean, String and Integer inputs and outputs (``b_out = not b_in``, ``s_out`` is
+  ``s_in`` with a mark, ``k_out = 2 k_in + steps``), counting its steps in the Real ``steps``.
 * ``tunits``: input ``u_ft`` [ft] echoed as ``y_ft`` [ft] (feedthrough), input ``u_s`` [s].
 """
 
@@ -126,6 +128,36 @@ class Tstop(UnitSlave):
         if current_time >= self.stop_time - 1e-12:
             self.log(f"tstop: {self.note} at t={current_time:g} s")
             return False
+        return True
+''',
+    "tflags": '''
+class Tflags(UnitSlave):
+    unit_name = "tflags"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        from pythonfmu import Integer, String
+        self.b_in, self.s_in, self.k_in = False, "a", 1
+        self.b_out, self.s_out, self.k_out = True, "a!", 2
+        self.register_variable(Boolean("b_in", causality=Fmi2Causality.input,
+                                       variability=Fmi2Variability.discrete))
+        self.register_variable(String("s_in", causality=Fmi2Causality.input,
+                                       variability=Fmi2Variability.discrete))
+        self.register_variable(Integer("k_in", causality=Fmi2Causality.input,
+                                       variability=Fmi2Variability.discrete))
+        self.register_variable(Boolean("b_out", causality=Fmi2Causality.output,
+                                       variability=Fmi2Variability.discrete))
+        self.register_variable(String("s_out", causality=Fmi2Causality.output,
+                                       variability=Fmi2Variability.discrete))
+        self.register_variable(Integer("k_out", causality=Fmi2Causality.output,
+                                       variability=Fmi2Variability.discrete))
+        self.add_output("steps", 0.0)
+
+    def do_step(self, current_time, step_size):
+        self.steps += 1.0
+        self.b_out = not self.b_in
+        self.s_out = self.s_in + ("!" if int(self.steps) % 3 else "?")
+        self.k_out = 2 * self.k_in + int(self.steps)
         return True
 ''',
     "tunits": '''

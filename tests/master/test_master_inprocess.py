@@ -57,20 +57,12 @@ def test_the_slave_class_is_the_one_deepest_below_fmi2slave(test_fmus):
     assert [c.__name__ for c in chosen.__mro__][1:3] == ["UnitSlave", "Fmi2Slave"]
 
 
-def _failing(test_fmus) -> System:
-    system = System("failing")
-    system.add_component(Component("src", str(test_fmus["tsource"])))
-    system.add_component(Component("bad", str(test_fmus["tfail"])))
-    system.connections.append(Connection("src", "y", "bad", "u"))
-    return system
-
-
-def test_a_unit_failing_mid_run_gives_the_same_error_and_log_under_both_engines(test_fmus, tmp_path):
+def test_a_unit_failing_mid_run_gives_the_same_error_and_log_under_both_engines(failing, tmp_path):
     errors, logs = {}, {}
     for engine in ENGINES:
         log = tmp_path / f"{engine}.mcap"
         with pytest.raises(RunError) as info:
-            Simulation(_failing(test_fmus), 0.1, engine=engine).run(1.0, log_path=log)
+            Simulation(failing, 0.1, engine=engine).run(1.0, log_path=log)
         errors[engine], logs[engine] = str(info.value), log.read_bytes()
     assert "fmi2DoStep returned fatal" in errors["fmi"] and "deliberate failure at t=0.5" in errors["fmi"]
     assert errors["in_process"] == errors["fmi"]
@@ -137,3 +129,19 @@ def test_instantiating_again_puts_the_resources_first_on_sys_path_once(test_fmus
         slave = new_instance("again", info, engine="in_process")
         assert sys.path[0] == resources and sys.path.count(resources) == 1
         free_instance(slave, info, failed=False)
+
+
+def test_boolean_string_and_integer_connections_log_the_same_under_both_engines(test_fmus, tmp_path):
+    system = System("flags")
+    for name in ("a", "b"):
+        system.add_component(Component(name, str(test_fmus["tflags"])))
+    system.connections += [Connection("a", "b_out", "b", "b_in"), Connection("a", "s_out", "b", "s_in"),
+                           Connection("a", "k_out", "b", "k_in")]
+    results = {}
+    for engine in ENGINES:
+        log = tmp_path / f"{engine}.mcap"
+        results[engine] = (Simulation(system, 0.1, engine=engine).run(0.6, log_path=log), log.read_bytes())
+    result, log = results["fmi"]
+    assert result.string_series("b", "s_out")[-1] in ("a!!", "a!?", "a?!", "a??")
+    assert set(result.series("b", "b_out")) <= {0.0, 1.0} and result.series("b", "k_out")[-1] > 6
+    assert results["in_process"][1] == log

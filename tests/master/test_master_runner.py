@@ -20,7 +20,7 @@ from master.runner import (
     progress_printer,
     run_system,
 )
-from master.ssp import Component, Connection, ParameterBinding, ParameterValue, System
+from master.ssp import ParameterBinding, ParameterValue
 
 
 def test_gauss_seidel_chain_has_no_delay_and_matches_closed_form(chain):
@@ -99,18 +99,10 @@ def test_nan_parameter_stops_with_unit_variable_and_fmu_message(chain):
     assert "unit 'lag'" in text and "'tau'" in text and "not finite" in text
 
 
-def _failing_system(test_fmus) -> System:
-    system = System("failing")
-    system.add_component(Component("src", str(test_fmus["tsource"])))
-    system.add_component(Component("bad", str(test_fmus["tfail"])))
-    system.connections.append(Connection("src", "y", "bad", "u"))
-    return system
-
-
-def test_failure_mid_run_names_unit_time_message_and_closes_the_log(test_fmus, tmp_path):
+def test_failure_mid_run_names_unit_time_message_and_closes_the_log(failing, tmp_path):
     log = tmp_path / "fail.mcap"
     with pytest.raises(RunError) as info:
-        run_system(_failing_system(test_fmus), 1.0, 0.1, log_path=log, metadata={"scenario": "t"})
+        run_system(failing, 1.0, 0.1, log_path=log, metadata={"scenario": "t"})
     error = info.value
     assert error.unit == "bad" and error.time == pytest.approx(0.5)
     assert "deliberate failure at t=0.5" in str(error) and "fmi2DoStep returned fatal" in str(error)
@@ -142,9 +134,9 @@ def test_an_instance_pool_resets_parked_instances_and_runs_stay_identical(chain)
                                atol=1e-14)
 
 
-def test_a_unit_that_failed_is_not_parked(test_fmus):
+def test_a_unit_that_failed_is_not_parked(failing):
     with InstancePool() as pool:
-        simulation = Simulation(_failing_system(test_fmus), 0.1, instance_pool=pool)
+        simulation = Simulation(failing, 0.1, instance_pool=pool)
         with pytest.raises(RunError):
             simulation.run(1.0)
         engine = simulation.engine
