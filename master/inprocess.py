@@ -20,6 +20,9 @@ bridge's cost of a few microseconds per call.
   then true;
 * after every call the slave's queued log messages go to the FMU's logger (when logging is on).
 
+A slave that offers :data:`READ_INTO` (the project's facade base does) is read through it: the
+same values written straight into the master's buffer instead of returned as a list and copied.
+
 It offers the part of fmpy's ``FMU2Slave`` the master uses (``setReal``, ``setupExperiment``, ...,
 raising fmpy's ``FMICallException`` as fmpy does), and in ``_functions`` the FMI 2.0 functions the
 master's loop calls, shaped like the C functions (``fmi2GetReal(component, vrs, n, values)``) but
@@ -43,6 +46,9 @@ PYTHONFMU_TOOL = "PythonFMU"
 SLAVE_MODULE_FILE = "slavemodule.txt"
 #: the name of pythonfmu's slave base class
 SLAVE_BASE_CLASS = "Fmi2Slave"
+#: a slave method ``(vrs, out)`` that writes what ``get_real(vrs)`` returns into ``out`` (a writable
+#: float64 buffer): where a slave has one, the engine reads its Reals through it, without a list
+READ_INTO = "get_real_into"
 
 _OK, _DISCARD, _FATAL = 0, 2, 4
 _FMI2_TERMINATED = 3  # fmi2StatusKind
@@ -106,6 +112,7 @@ class InProcessSlave:
         self._log = log
         self.component = None
         self.queue: list = []
+        self.read_into: Callable | None = None
         self.wants_to_terminate = False
         self._class: type | None = None
         self._functions = self._fmi_functions()
@@ -132,6 +139,7 @@ class InProcessSlave:
         except Exception as exc:
             return self._fatal("[initialize] PyObject_Call", exc)
         self.queue = self.component._get_log_queue()
+        self.read_into = getattr(self.component, READ_INTO, None)
         self.wants_to_terminate = False
         return _OK
 
@@ -225,7 +233,11 @@ class InProcessSlave:
 
         def get_real(component, vrs, n, values) -> int:
             try:
-                values[:] = component.get_real(vrs)
+                read_into = self.read_into
+                if read_into is not None:
+                    read_into(vrs, values)
+                else:
+                    values[:] = component.get_real(vrs)
             except Exception as exc:
                 return fatal("[getReal] PyObject_CallMethod", exc)
             if self.queue:

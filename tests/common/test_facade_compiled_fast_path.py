@@ -177,3 +177,27 @@ def test_the_compiled_module_is_the_source_beside_it(compiled_facade):
     assert Path(compiled_facade.__file__).suffix == ".so"
     assert (Path(compiled_facade.__file__).parent / "facade.py").read_bytes() == \
         (COMMON_PACKAGE / "facade.py").read_bytes()
+
+
+def test_a_read_into_a_buffer_gives_the_values_get_real_returns(facade):
+    """``get_real_into`` (the read the in-process engine uses) writes what ``get_real`` returns,
+    feedthrough refresh and the outputs read at the end of a step included."""
+    import numpy as np
+
+    from master.inprocess import READ_INTO
+
+    assert facade.READ_INTO == READ_INTO
+    probe, twin = make_probe(facade), make_probe(facade)
+    outputs, block = refs(probe, "y", "z"), refs(probe, "b", "a", "k")
+    for t, values in ((0.01, [3.0, 0.5, 4.0]), (0.02, [-2.0, -1.0, 0.0])):
+        for unit in (probe, twin):
+            unit.set_real(block, values)
+        out = np.full(2, np.nan)
+        getattr(probe, READ_INTO)(outputs, out)                  # feedthrough re-evaluated
+        assert out.tolist() == twin.get_real(outputs)
+        for unit in (probe, twin):
+            unit.do_step(t, 0.01)
+        getattr(probe, READ_INTO)(outputs, out)                  # the outputs read at the step's end
+        assert out.tolist() == twin.get_real(outputs) == [probe.y, probe.z]
+    with pytest.raises(facade.UnitInputError, match="probe: value reference 999 is not a Real variable"):
+        getattr(probe, READ_INTO)([999], np.zeros(1))

@@ -30,6 +30,10 @@ cdef class _GetPlan:
     cdef public object pick
     @cython.locals(i=Py_ssize_t, out=list)
     cpdef list values(self, dict attributes)
+    @cython.locals(i=Py_ssize_t)
+    cpdef values_into(self, dict attributes, double[:] out)
+    @cython.locals(i=Py_ssize_t)
+    cpdef copy_into(self, list values, double[:] out)
     @cython.locals(i=Py_ssize_t, out=list)
     cpdef list integers(self, dict attributes)
     @cython.locals(i=Py_ssize_t, out=list, item=object, value=double)
@@ -67,3 +71,7 @@ cdef class _FastPath:
     cdef public bint inputs_unchecked
     cdef public list snapshot
     cdef public unsigned long long snapshot_version
+    @cython.locals(plan=_GetPlan, attributes=dict)
+    cpdef _GetPlan real_plan(self, vrs)
+    @cython.locals(snapshot=list)
+    cpdef list fresh_snapshot(self, _GetPlan plan)

@@ -144,6 +144,16 @@ class _GetPlan:
             return [attributes[name] for name in self.names]
         return list(self.pick(attributes))
 
+    def values_into(self, attributes: dict, out) -> None:
+        """The values under ``names``, in order, written into ``out`` (float64, one per name)."""
+        for i in range(self.n):
+            out[i] = attributes[self.names[i]]
+
+    def copy_into(self, values: list, out) -> None:
+        """``values`` (one per name, as :meth:`values` returns them) written into ``out``."""
+        for i in range(self.n):
+            out[i] = values[i]
+
     def integers(self, attributes: dict) -> list:
         """The values under ``names`` as Python ints, in order, as a new list."""
         if _COMPILED:
@@ -236,6 +246,9 @@ class _SetPlan:
 
 #: the FMI calls a facade serves through its ``_FastPath`` unless its class overrides them
 FAST_CALLS = ("get_real", "set_real", "get_integer", "do_step")
+#: served beside a fast ``get_real``: the same read written into a float64 buffer instead of
+#: returned as a list (what a master calling the facade in its own interpreter reads through)
+READ_INTO = "get_real_into"
 
 
 class _FastPath:
@@ -305,8 +318,9 @@ class _FastPath:
             attributes["parameter_version"] += plan.parameters
         attributes["_dirty"] = True
 
-    def get_real(self, vrs) -> list:
-        """``UnitSlave.get_real``."""
+    def real_plan(self, vrs) -> _GetPlan:
+        """The get plan of the Real value references ``vrs``, after refreshing the feedthrough
+        outputs an input changed."""
         attributes: dict = self.attributes
         if (attributes["_has_feedthrough"] or attributes["_initializing"]) and attributes["_dirty"]:
             self.slave._refresh()
@@ -319,13 +333,37 @@ class _FastPath:
                 self.real_getters[key] = plan
             self.last_get_vrs = list(key)
             self.last_get = plan
+        return plan
+
+    def fresh_snapshot(self, plan: _GetPlan) -> list | None:
+        """The outputs read at the end of the last ``do_step`` if ``plan`` reads every output and
+        nothing changed since, else None; handed out once."""
         snapshot = self.snapshot
+        if snapshot is None:
+            return None
+        self.snapshot = None   # handed out once: the caller owns the list
+        if (plan.names is self.output_check.names
+                and _dict_version(self.attributes) == self.snapshot_version):  # noqa: F821 (facade.pxd)
+            return snapshot
+        return None
+
+    def get_real(self, vrs) -> list:
+        """``UnitSlave.get_real``."""
+        plan: _GetPlan = self.real_plan(vrs)
+        snapshot = self.fresh_snapshot(plan)
         if snapshot is not None:
-            self.snapshot = None   # handed out once: the caller owns the list
-            if (plan.names is self.output_check.names
-                    and _dict_version(attributes) == self.snapshot_version):  # noqa: F821 (facade.pxd)
-                return snapshot
-        return plan.values(attributes)
+            return snapshot
+        return plan.values(self.attributes)
+
+    def get_real_into(self, vrs, out) -> None:
+        """``get_real`` of ``vrs`` written into ``out``, a writable float64 buffer with one item
+        per value reference (:data:`READ_INTO`)."""
+        plan: _GetPlan = self.real_plan(vrs)
+        snapshot = self.fresh_snapshot(plan)
+        if snapshot is not None:
+            plan.copy_into(snapshot, out)
+        else:
+            plan.values_into(self.attributes, out)
 
     def get_integer(self, vrs) -> list:
         """``UnitSlave.get_integer``."""
@@ -400,6 +438,8 @@ class UnitSlave(Fmi2Slave):
         for call in FAST_CALLS:
             if getattr(type(self), call) is getattr(UnitSlave, call):
                 self.__dict__[call] = getattr(self._fast, call)
+        if "get_real" in self.__dict__:
+            self.__dict__[READ_INTO] = self._fast.get_real_into
 
     # ------------------------------------------------------------------ declaration
     def add_input(
