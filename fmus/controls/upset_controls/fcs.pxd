@@ -1,8 +1,19 @@
 # Cython declarations augmenting fcs.py when upset build compiles it (pure-Python mode: the .py runs
-# unchanged without them). ControlsModel becomes an extension type; its step takes the inputs as C
-# doubles and moves each surface with C float math.
+# unchanged without them). ControlsModel becomes an extension type: the parameters its step reads,
+# the spoiler schedule's last lookup and the failure state are C fields; its step takes the inputs as
+# C doubles, calls the gearings, the spoiler schedule and the actuators as C functions
+# (schedules.pxd, actuators.pxd) and moves each surface with C float math.
 
 cimport cython
+
+from upset_controls.actuators cimport clip, flap_traverse, rate_limited
+from upset_controls.schedules cimport _spoiler_values, aileron_command_values, elevator_command
+from upset_controls.schedules cimport outboard_aileron_gain, rudder_command
+
+cdef int FAILURE_JAM, FAILURE_RUDDER_HARDOVER, FAILURE_STAB_RUNAWAY
+cdef Py_ssize_t N_SPOILERS
+cdef double RHO_SL, KT_TO_MS, STAB_RATE_BREAK_LOW_KT, STAB_RATE_BREAK_HIGH_KT
+cdef dict _NO_JAM
 
 
 cdef class ControlsModel:
@@ -17,11 +28,23 @@ cdef class ControlsModel:
     cdef public list _command_rates
     cdef public list _command_lows
     cdef public list _command_highs
-    cdef public double _flap_low
-    cdef public double _flap_high
+    cdef public double _flap_low, _flap_high, _stab_low, _stab_high
+    # the parameters the step reads
+    cdef public double _gear_rate, _stab_trim_rate, _stab_trim_rate_high_speed, _outboard_aileron_unlock_flap
+    cdef public bint _jam_configured
+    cdef public double _jam_time, _rudder_hardover_time, _stab_runaway_time, _stab_runaway_end_time
+    cdef public double _stab_runaway_rate, _stab_runaway_stop
+    # the spoiler schedule
+    cdef public list _spoiler_handles, _spoiler_wheels, _spoiler_plan
+    cdef public double _handle_full_deg, _wheel_full_deg
+    cdef public bint _spoilers_known
+    cdef public double _last_handle, _last_wheel
+    cdef public tuple _last_spoilers
 
     @cython.locals(eas_kt=double, slope=double)
-    cpdef double _trim_rate(self, double V_tas, double rho)
+    cpdef double _trim_rate(self, double V_tas, double rho) except? -1.0
+
+    cdef tuple _spoiler_commands(self, double speedbrake_handle, double wheel)
 
     cdef dict _update_failures(self, double time)
 
@@ -38,7 +61,7 @@ cdef class ControlsModel:
     cdef _step_stabilizer(self, double dt, double stab_trim_cmd, double rate, dict jammed)
 
 
-cdef bint _active(double start_time, double time)
+cdef bint _active(double start_time, double time) noexcept
 
 @cython.locals(position=double, travel=double, delta=double)
 cdef void _actuate(dict pos, str name, double command, double rate, double low, double high, double dt) except *

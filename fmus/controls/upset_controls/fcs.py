@@ -66,6 +66,7 @@ from .constants import (
 )
 from .schedules import (
     FcsTables,
+    _spoiler_values,
     aileron_command_values,
     elevator_command,
     outboard_aileron_gain,
@@ -82,6 +83,10 @@ COMMANDED = ("elevator", *AILERONS, *SPOILERS, "rudder")
 #: The inputs ``ControlsModel.step_from`` reads (ICD names, the fields of ``ControlInputs``).
 INPUT_NAMES = ("column", "wheel", "pedal", "stab_trim_cmd", "speedbrake_handle", "flap_lever", "gear_lever",
                "V_tas", "rho")
+
+
+#: ``_update_failures`` without a jam: no jammed surface (never written to)
+_NO_JAM: dict[str, float] = {}
 
 
 def _rad(limits_deg: tuple[float, float]) -> tuple[float, float]:
@@ -234,6 +239,27 @@ class ControlsModel:
         self._command_lows = [LIMITS[name][0] for name in COMMANDED]
         self._command_highs = [LIMITS[name][1] for name in COMMANDED]
         self._flap_low, self._flap_high = LIMITS["flaps"]
+        self._stab_low, self._stab_high = LIMITS["stabilizer"]
+        #: the parameters the step reads (fixed for a model)
+        self._gear_rate = 1.0 / p.gear_transit_time
+        self._stab_trim_rate = p.stab_trim_rate
+        self._stab_trim_rate_high_speed = p.stab_trim_rate_high_speed
+        self._outboard_aileron_unlock_flap = p.outboard_aileron_unlock_flap
+        self._jam_configured = bool(p.jam_surface)
+        self._jam_time = p.jam_time
+        self._rudder_hardover_time = p.rudder_hardover_time
+        self._stab_runaway_time = p.stab_runaway_time
+        self._stab_runaway_end_time = p.stab_runaway_end_time
+        self._stab_runaway_rate = p.stab_runaway_rate
+        self._stab_runaway_stop = self._stab_low if p.stab_runaway_direction > 0 else self._stab_high
+        #: the spoiler schedule's lookups and the last (handle, wheel) and its panel commands [rad]
+        self._spoiler_handles, self._spoiler_wheels, self._spoiler_plan = tables.spoiler_lookup_plan()
+        self._handle_full_deg = tables.handle_full_deg
+        self._wheel_full_deg = tables.wheel_full_deg
+        self._spoilers_known = False
+        self._last_handle = 0.0
+        self._last_wheel = 0.0
+        self._last_spoilers = ()
 
     # ------------------------------------------------------------------ commands
     def stab_trim_rate(self, inputs: ControlInputs) -> float:
@@ -242,16 +268,15 @@ class ControlsModel:
 
     def _trim_rate(self, V_tas: float, rho: float) -> float:
         """:meth:`stab_trim_rate` at true airspeed ``V_tas`` [m/s] and density ``rho`` [kg/m3]."""
-        p = self.parameters
         eas_kt = V_tas * math.sqrt(rho / RHO_SL) / KT_TO_MS
         # numpy.interp over the two breaks, written out (same formula and clamping)
         if eas_kt <= STAB_RATE_BREAK_LOW_KT:
-            return p.stab_trim_rate
+            return self._stab_trim_rate
         if eas_kt >= STAB_RATE_BREAK_HIGH_KT:
-            return p.stab_trim_rate_high_speed
-        slope = ((p.stab_trim_rate_high_speed - p.stab_trim_rate)
+            return self._stab_trim_rate_high_speed
+        slope = ((self._stab_trim_rate_high_speed - self._stab_trim_rate)
                  / (STAB_RATE_BREAK_HIGH_KT - STAB_RATE_BREAK_LOW_KT))
-        return slope * (eas_kt - STAB_RATE_BREAK_LOW_KT) + p.stab_trim_rate
+        return slope * (eas_kt - STAB_RATE_BREAK_LOW_KT) + self._stab_trim_rate
 
     def commands(self, inputs: ControlInputs, flaps: float) -> dict[str, float]:
         """Unfailed surface commands [rad] from the pilot controls at this flap position."""
@@ -259,9 +284,9 @@ class ControlsModel:
 
     def _commands(self, column: float, wheel: float, pedal: float, speedbrake_handle: float,
                   flaps: float) -> dict[str, float]:
-        gain = outboard_aileron_gain(flaps, self.parameters.outboard_aileron_unlock_flap)
+        gain = outboard_aileron_gain(flaps, self._outboard_aileron_unlock_flap)
         left_in, left_out, right_in, right_out = aileron_command_values(wheel, gain)
-        spoilers = self.tables.spoiler_command_values(speedbrake_handle, wheel)
+        spoilers = self._spoiler_commands(speedbrake_handle, wheel)
         return {
             "elevator": elevator_command(column),
             "aileron_left_inboard": left_in,
@@ -271,6 +296,19 @@ class ControlsModel:
             **dict(zip(SPOILERS, spoilers, strict=True)),
             "rudder": rudder_command(pedal),
         }
+
+    def _spoiler_commands(self, speedbrake_handle: float, wheel: float) -> tuple:
+        """Panel 1..12 commands [rad] (:meth:`FcsTables.spoiler_command_values`), remembered for the
+        last (handle, wheel): the step asks every 10 ms and the pilot rarely moves either."""
+        if self._spoilers_known and speedbrake_handle == self._last_handle and wheel == self._last_wheel:
+            return self._last_spoilers
+        self._last_spoilers = _spoiler_values(self._spoiler_handles, self._spoiler_wheels, self._spoiler_plan,
+                                              speedbrake_handle * self._handle_full_deg,
+                                              wheel * self._wheel_full_deg)
+        self._last_handle = speedbrake_handle
+        self._last_wheel = wheel
+        self._spoilers_known = True
+        return self._last_spoilers
 
     def _jam_target_values(self) -> dict[str, float]:
         p = self.parameters
@@ -282,17 +320,16 @@ class ControlsModel:
         return {p.jam_surface: clip(p.jam_value, LIMITS[p.jam_surface])}
 
     def _update_failures(self, time: float) -> dict[str, float]:
-        p = self.parameters
         self.failure_active = 0
-        if p.jam_surface and _active(p.jam_time, time):
+        if self._jam_configured and _active(self._jam_time, time):
             if self._jam_targets is None:
                 self._jam_targets = self._jam_target_values()
             self.failure_active |= FAILURE_JAM
-        if _active(p.rudder_hardover_time, time):
+        if _active(self._rudder_hardover_time, time):
             self.failure_active |= FAILURE_RUDDER_HARDOVER
-        if _active(p.stab_runaway_time, time) and not _active(p.stab_runaway_end_time, time):
+        if _active(self._stab_runaway_time, time) and not _active(self._stab_runaway_end_time, time):
             self.failure_active |= FAILURE_STAB_RUNAWAY
-        return self._jam_targets if self.failure_active & FAILURE_JAM else {}
+        return self._jam_targets if self.failure_active & FAILURE_JAM else _NO_JAM
 
     # ------------------------------------------------------------------ life cycle
     def initialize(self, inputs: ControlInputs, time: float = 0.0) -> None:
@@ -335,7 +372,6 @@ class ControlsModel:
                 stab_trim_cmd: float, speedbrake_handle: float, flap_lever: float, gear_lever: float,
                 V_tas: float, rho: float) -> None:
         """:meth:`step` with the inputs as floats (the fields of ``ControlInputs``)."""
-        p = self.parameters
         pos = self.position
         jammed = self._update_failures(time)
 
@@ -343,16 +379,16 @@ class ControlsModel:
         flaps = min(max(flaps, self._flap_low), self._flap_high)    # clip(flaps, LIMITS["flaps"])
         pos["flaps"] = flaps
         gear_command = 1.0 if gear_lever >= 0.5 else 0.0
-        pos["gear"] = rate_limited(pos["gear"], gear_command, 1.0 / p.gear_transit_time, dt)
+        pos["gear"] = rate_limited(pos["gear"], gear_command, self._gear_rate, dt)
         self._step_stabilizer(dt, stab_trim_cmd, self._trim_rate(V_tas, rho), jammed)
 
         if jammed or self.failure_active & FAILURE_RUDDER_HARDOVER:
             self._actuate_failed(dt, self._commands(column, wheel, pedal, speedbrake_handle, flaps), jammed)
             return
         # the unfailed commands (as _commands), each surface moved at once
-        gain = outboard_aileron_gain(flaps, p.outboard_aileron_unlock_flap)
+        gain = outboard_aileron_gain(flaps, self._outboard_aileron_unlock_flap)
         left_in, left_out, right_in, right_out = aileron_command_values(wheel, gain)
-        spoilers = self.tables.spoiler_command_values(speedbrake_handle, wheel)
+        spoilers = self._spoiler_commands(speedbrake_handle, wheel)
         rates, lows, highs = self._command_rates, self._command_lows, self._command_highs
         _actuate(pos, "elevator", elevator_command(column), rates[0], lows[0], highs[0], dt)
         _actuate(pos, "aileron_left_inboard", left_in, rates[1], lows[1], highs[1], dt)
@@ -382,17 +418,15 @@ class ControlsModel:
 
     def _step_stabilizer(self, dt: float, stab_trim_cmd: float, rate: float, jammed: dict) -> None:
         """The stabilizer over dt: trim at ``rate`` [rad/s], or its failure (jam, runaway)."""
-        p = self.parameters
         stab = self.position["stabilizer"]
         if "stabilizer" in jammed:
             stab = rate_limited(stab, jammed["stabilizer"], rate, dt)
         elif self.failure_active & FAILURE_STAB_RUNAWAY:
-            low, high = LIMITS["stabilizer"]
-            stop = low if p.stab_runaway_direction > 0 else high   # nose up = trailing edge up
-            stab = rate_limited(stab, stop, p.stab_runaway_rate or rate, dt)
+            # to the stop of its direction (nose up = trailing edge up = the low stop)
+            stab = rate_limited(stab, self._stab_runaway_stop, self._stab_runaway_rate or rate, dt)
         else:
             stab -= stab_trim_cmd * rate * dt                       # +1 = nose-up trim = negative
-        self.position["stabilizer"] = clip(stab, LIMITS["stabilizer"])
+        self.position["stabilizer"] = min(max(stab, self._stab_low), self._stab_high)  # clip(stab, limits)
 
 
 def _actuate(pos: dict, name: str, command: float, rate: float, low: float, high: float, dt: float) -> None:

@@ -13,7 +13,6 @@
 
 from __future__ import annotations
 
-import bisect
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -96,14 +95,23 @@ def outboard_aileron_gain(flaps: float, unlock_flap: float) -> float:
 def _interp_index(breaks, value: float) -> tuple[int, float]:
     """Segment index and fraction for a clamped linear lookup (JSBSim table semantics).
 
-    ``breaks`` is an increasing sequence (a tuple of floats on the hot path; ``bisect_right``
-    is ``numpy.searchsorted(side="right")`` without the array call).
+    ``breaks`` is an increasing sequence (a tuple of floats on the hot path). The segment is
+    ``bisect.bisect_right(breaks, value) - 1`` (``numpy.searchsorted(side="right")``), its bisection
+    written out so that compiled it runs on C doubles.
     """
     first = breaks[0]
     last = breaks[-1]
     value = min(max(value, first), last)
-    i = bisect.bisect_right(breaks, value) - 1
-    i = min(max(i, 0), len(breaks) - 2)
+    low_index = 0
+    high_index = len(breaks)
+    while low_index < high_index:            # bisect_right: the first break above value
+        middle = (low_index + high_index) // 2
+        pivot = breaks[middle]
+        if value < pivot:
+            high_index = middle
+        else:
+            low_index = middle + 1
+    i = min(max(low_index - 1, 0), len(breaks) - 2)
     low = breaks[i]
     high = breaks[i + 1]
     return i, (value - low) / (high - low)
@@ -204,16 +212,21 @@ class FcsTables:
         last = self.__dict__.get("_last_spoilers")
         if last is not None and last[0] == key:
             return last[1]
-        handles, wheels, plan = self.__dict__.get("_lookup_plan") or self._prepare_lookups()
+        handles, wheels, plan = self.spoiler_lookup_plan()
         result = _spoiler_values(handles, wheels, plan, speedbrake_handle * self.handle_full_deg,
                                  wheel * self.wheel_full_deg)
         object.__setattr__(self, "_last_spoilers", (key, result))
         return result
 
+    def spoiler_lookup_plan(self) -> tuple[list[tuple], list[tuple], list[tuple]]:
+        """The arguments of :func:`_spoiler_values` (prepared once): (distinct handle breakpoints,
+        distinct wheel breakpoints, per panel in order (its deflections, whether they are by wheel
+        too, index of its handle breakpoints, index of its wheel breakpoints or -1))."""
+        prepared = self.__dict__.get("_lookup_plan")
+        return prepared if prepared is not None else self._prepare_lookups()
+
     def _prepare_lookups(self) -> tuple[list[tuple], list[tuple], list[tuple]]:
-        """(distinct handle breakpoints, distinct wheel breakpoints, per panel in order (its
-        deflections, whether they are by wheel too, index of its handle breakpoints, index of its
-        wheel breakpoints or -1))."""
+        """:meth:`spoiler_lookup_plan`, built and remembered."""
         handles: list[tuple] = []
         wheels: list[tuple] = []
         plan = []
@@ -236,12 +249,21 @@ class FcsTables:
 
 def _spoiler_values(handles: list, wheels: list, plan: list, handle_deg: float, wheel_deg: float) -> tuple:
     """Panel 1..12 commands [rad] at handle and wheel [deg] (:meth:`FcsTables.spoiler_command_values`):
-    one lookup per distinct breakpoint set (the panels share the handle's, and a few wheels)."""
-    at_handle = [_interp_index(breaks, handle_deg) for breaks in handles]
-    at_wheel = [_interp_index(breaks, wheel_deg) for breaks in wheels]
+    one lookup per run of panels on the same breakpoints (the panels share the handle's, and a few
+    wheels, panel after panel)."""
     values = []
+    handle_set = -1
+    wheel_set = -1
+    i, fi, j, fj = 0, 0.0, 0, 0.0
     for deg, by_wheel, h, w in plan:
-        i, fi = at_handle[h]
-        j, fj = at_wheel[w] if by_wheel else (0, 0.0)
+        if h != handle_set:
+            i, fi = _interp_index(handles[h], handle_deg)
+            handle_set = h
+        if not by_wheel:
+            j, fj = 0, 0.0
+            wheel_set = -1
+        elif w != wheel_set:
+            j, fj = _interp_index(wheels[w], wheel_deg)
+            wheel_set = w
         values.append(_table_at(deg, by_wheel, i, fi, j, fj) * DEG)
     return tuple(values)
