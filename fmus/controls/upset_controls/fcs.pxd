@@ -39,19 +39,19 @@ cdef class ControlsModel:
     cdef public double _handle_full_deg, _wheel_full_deg
     cdef public bint _spoilers_known
     cdef public double _last_handle, _last_wheel
-    cdef public tuple _last_spoilers
+    cdef double[::1] _spoiler_command
 
     @cython.locals(eas_kt=double, slope=double)
     cpdef double _trim_rate(self, double V_tas, double rho) except? -1.0
 
-    cdef tuple _spoiler_commands(self, double speedbrake_handle, double wheel)
+    cdef void _update_spoiler_commands(self, double speedbrake_handle, double wheel) except *
 
     cdef dict _update_failures(self, double time)
 
     cpdef step_from(self, double time, double dt, dict inputs)
 
     @cython.locals(pos=dict, jammed=dict, flaps=double, gear_command=double, gain=double,
-                   left_in=double, left_out=double, right_in=double, right_out=double, spoilers=tuple,
+                   left_in=double, left_out=double, right_in=double, right_out=double, spoilers=double[::1],
                    rates=list, lows=list, highs=list, k=Py_ssize_t, last=Py_ssize_t)
     cpdef advance(self, double time, double dt, double column, double wheel, double pedal,
                   double stab_trim_cmd, double speedbrake_handle, double flap_lever, double gear_lever,

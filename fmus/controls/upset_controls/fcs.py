@@ -71,6 +71,7 @@ from .schedules import (
     elevator_command,
     outboard_aileron_gain,
     rudder_command,
+    spoiler_command_buffer,
 )
 
 AILERONS = ("aileron_left_inboard", "aileron_left_outboard",
@@ -259,7 +260,7 @@ class ControlsModel:
         self._spoilers_known = False
         self._last_handle = 0.0
         self._last_wheel = 0.0
-        self._last_spoilers = ()
+        self._spoiler_command = spoiler_command_buffer()
 
     # ------------------------------------------------------------------ commands
     def stab_trim_rate(self, inputs: ControlInputs) -> float:
@@ -286,7 +287,8 @@ class ControlsModel:
                   flaps: float) -> dict[str, float]:
         gain = outboard_aileron_gain(flaps, self._outboard_aileron_unlock_flap)
         left_in, left_out, right_in, right_out = aileron_command_values(wheel, gain)
-        spoilers = self._spoiler_commands(speedbrake_handle, wheel)
+        self._update_spoiler_commands(speedbrake_handle, wheel)
+        spoilers = self._spoiler_command
         return {
             "elevator": elevator_command(column),
             "aileron_left_inboard": left_in,
@@ -297,18 +299,17 @@ class ControlsModel:
             "rudder": rudder_command(pedal),
         }
 
-    def _spoiler_commands(self, speedbrake_handle: float, wheel: float) -> tuple:
-        """Panel 1..12 commands [rad] (:meth:`FcsTables.spoiler_command_values`), remembered for the
-        last (handle, wheel): the step asks every 10 ms and the pilot rarely moves either."""
+    def _update_spoiler_commands(self, speedbrake_handle: float, wheel: float) -> None:
+        """``_spoiler_command``: the panel 1..12 commands [rad] (:meth:`FcsTables.spoiler_command_values`)
+        at this handle and wheel, computed again only when either moved."""
         if self._spoilers_known and speedbrake_handle == self._last_handle and wheel == self._last_wheel:
-            return self._last_spoilers
-        self._last_spoilers = _spoiler_values(self._spoiler_handles, self._spoiler_wheels, self._spoiler_plan,
-                                              speedbrake_handle * self._handle_full_deg,
-                                              wheel * self._wheel_full_deg)
+            return
+        _spoiler_values(self._spoiler_handles, self._spoiler_wheels, self._spoiler_plan,
+                        speedbrake_handle * self._handle_full_deg, wheel * self._wheel_full_deg,
+                        self._spoiler_command)
         self._last_handle = speedbrake_handle
         self._last_wheel = wheel
         self._spoilers_known = True
-        return self._last_spoilers
 
     def _jam_target_values(self) -> dict[str, float]:
         p = self.parameters
@@ -388,7 +389,8 @@ class ControlsModel:
         # the unfailed commands (as _commands), each surface moved at once
         gain = outboard_aileron_gain(flaps, self._outboard_aileron_unlock_flap)
         left_in, left_out, right_in, right_out = aileron_command_values(wheel, gain)
-        spoilers = self._spoiler_commands(speedbrake_handle, wheel)
+        self._update_spoiler_commands(speedbrake_handle, wheel)
+        spoilers = self._spoiler_command
         rates, lows, highs = self._command_rates, self._command_lows, self._command_highs
         _actuate(pos, "elevator", elevator_command(column), rates[0], lows[0], highs[0], dt)
         _actuate(pos, "aileron_left_inboard", left_in, rates[1], lows[1], highs[1], dt)

@@ -28,6 +28,7 @@ cpdef (Py_ssize_t, double) _interp_index(tuple breaks, double value)
                high=double)
 cpdef double _table_at(tuple d, bint by_wheel, Py_ssize_t i, double fi, Py_ssize_t j, double fj)
 
-@cython.locals(values=list, deg=tuple, by_wheel=bint, h=Py_ssize_t, w=Py_ssize_t, handle_set=Py_ssize_t,
-               wheel_set=Py_ssize_t, i=Py_ssize_t, fi=double, j=Py_ssize_t, fj=double)
-cpdef tuple _spoiler_values(list handles, list wheels, list plan, double handle_deg, double wheel_deg)
+@cython.locals(deg=tuple, by_wheel=bint, h=Py_ssize_t, w=Py_ssize_t, handle_set=Py_ssize_t,
+               wheel_set=Py_ssize_t, i=Py_ssize_t, fi=double, j=Py_ssize_t, fj=double, k=Py_ssize_t)
+cpdef void _spoiler_values(list handles, list wheels, list plan, double handle_deg, double wheel_deg,
+                           double[::1] values) except *

@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import json
+from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -213,8 +214,10 @@ class FcsTables:
         if last is not None and last[0] == key:
             return last[1]
         handles, wheels, plan = self.spoiler_lookup_plan()
-        result = _spoiler_values(handles, wheels, plan, speedbrake_handle * self.handle_full_deg,
-                                 wheel * self.wheel_full_deg)
+        values = spoiler_command_buffer()
+        _spoiler_values(handles, wheels, plan, speedbrake_handle * self.handle_full_deg,
+                        wheel * self.wheel_full_deg, values)
+        result = tuple(values)
         object.__setattr__(self, "_last_spoilers", (key, result))
         return result
 
@@ -247,15 +250,21 @@ class FcsTables:
         return np.array([table.rate_deg_s for table in self.spoilers]) * DEG
 
 
-def _spoiler_values(handles: list, wheels: list, plan: list, handle_deg: float, wheel_deg: float) -> tuple:
-    """Panel 1..12 commands [rad] at handle and wheel [deg] (:meth:`FcsTables.spoiler_command_values`):
-    one lookup per run of panels on the same breakpoints (the panels share the handle's, and a few
-    wheels, panel after panel)."""
-    values = []
+def spoiler_command_buffer() -> array:
+    """A buffer of the 12 panel commands [rad] that :func:`_spoiler_values` writes into (zeros)."""
+    return array("d", bytes(8 * N_SPOILERS))
+
+
+def _spoiler_values(handles: list, wheels: list, plan: list, handle_deg: float, wheel_deg: float,
+                    values) -> None:
+    """Panel 1..12 commands [rad] at handle and wheel [deg] (:meth:`FcsTables.spoiler_command_values`),
+    written into ``values`` (a :func:`spoiler_command_buffer`): one lookup per run of panels on the
+    same breakpoints (the panels share the handle's, and a few wheels, panel after panel)."""
     handle_set = -1
     wheel_set = -1
     i, fi, j, fj = 0, 0.0, 0, 0.0
-    for deg, by_wheel, h, w in plan:
+    for k in range(len(plan)):
+        deg, by_wheel, h, w = plan[k]
         if h != handle_set:
             i, fi = _interp_index(handles[h], handle_deg)
             handle_set = h
@@ -265,5 +274,4 @@ def _spoiler_values(handles: list, wheels: list, plan: list, handle_deg: float, 
         elif w != wheel_set:
             j, fj = _interp_index(wheels[w], wheel_deg)
             wheel_set = w
-        values.append(_table_at(deg, by_wheel, i, fi, j, fj) * DEG)
-    return tuple(values)
+        values[k] = _table_at(deg, by_wheel, i, fi, j, fj) * DEG
