@@ -11,4 +11,8 @@ cpdef double rate_limited(double position, double command, double rate, double d
 cpdef double clip(double value, (double, double) limits) noexcept
 
 @cython.locals(remaining=double, upward=bint, k=Py_ssize_t, target=double, needed=double)
-cpdef double flap_traverse(double position, double command, double dt, positions, rates) except? -1.0
+cpdef double flap_traverse(double position, double command, double dt, double[::1] positions,
+                           double[::1] rates) except? -1.0
+
+@cython.locals(low=Py_ssize_t, high=Py_ssize_t, middle=Py_ssize_t)
+cdef Py_ssize_t _bisect(double[::1] values, double value, bint right) except? -1

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import bisect
 from collections.abc import Sequence
 
 
@@ -26,20 +25,19 @@ def flap_traverse(position: float, command: float, dt: float,
 
     ``rates[k]`` [rad/s] applies between ``positions[k]`` and ``positions[k + 1]`` in
     either direction (JSBSim <kinematic> traverse, 747-400.xml fcs/flaps/pos-deg).
-    The command is clamped to the traverse range. ``positions`` increases (arrays or tuples;
-    the controls model passes tuples of floats: ``bisect`` is ``numpy.searchsorted`` without
-    the array call).
+    The command is clamped to the traverse range. ``positions`` increases. Both are buffers of
+    doubles (``array("d")`` or numpy arrays; compiled, they are C arrays).
     """
-    command = min(max(command, positions[0]), positions[-1])
+    command = min(max(command, positions[0]), positions[len(positions) - 1])
     remaining = dt
     while remaining > 0.0 and position != command:
         upward = command > position
         if upward:
-            k = bisect.bisect_right(positions, position) - 1
+            k = _bisect(positions, position, True) - 1
             k = min(max(k, 0), len(rates) - 1)
             target = min(command, positions[k + 1])
         else:
-            k = bisect.bisect_left(positions, position) - 1
+            k = _bisect(positions, position, False) - 1
             k = min(max(k, 0), len(rates) - 1)
             target = max(command, positions[k])
         needed = abs(target - position) / rates[k]
@@ -50,3 +48,22 @@ def flap_traverse(position: float, command: float, dt: float,
             position += (1.0 if upward else -1.0) * rates[k] * remaining
             remaining = 0.0
     return position
+
+
+def _bisect(values: Sequence[float], value: float, right: bool) -> int:
+    """``bisect.bisect_right`` (``right``) or ``bisect.bisect_left`` of the increasing ``values``,
+    written out so that compiled it runs on C doubles."""
+    low = 0
+    high = len(values)
+    while low < high:
+        middle = (low + high) // 2
+        if right:
+            if value < values[middle]:
+                high = middle
+            else:
+                low = middle + 1
+        elif values[middle] < value:
+            low = middle + 1
+        else:
+            high = middle
+    return low

@@ -23,11 +23,8 @@ cdef class ControlsModel:
     cdef public object _jam_targets
     cdef public int failure_active
     cdef public dict _rates
-    cdef public tuple _flap_positions
-    cdef public tuple _flap_rates
-    cdef public list _command_rates
-    cdef public list _command_lows
-    cdef public list _command_highs
+    cdef double[::1] _flap_positions, _flap_rates
+    cdef double[::1] _command_rates, _command_lows, _command_highs
     cdef public double _flap_low, _flap_high, _stab_low, _stab_high
     # the parameters the step reads
     cdef public double _gear_rate, _stab_trim_rate, _stab_trim_rate_high_speed, _outboard_aileron_unlock_flap
@@ -52,7 +49,7 @@ cdef class ControlsModel:
 
     @cython.locals(pos=dict, jammed=dict, flaps=double, gear_command=double, gain=double,
                    left_in=double, left_out=double, right_in=double, right_out=double, spoilers=double[::1],
-                   rates=list, lows=list, highs=list, k=Py_ssize_t, last=Py_ssize_t)
+                   rates=double[::1], lows=double[::1], highs=double[::1], k=Py_ssize_t, last=Py_ssize_t)
     cpdef advance(self, double time, double dt, double column, double wheel, double pedal,
                   double stab_trim_cmd, double speedbrake_handle, double flap_lever, double gear_lever,
                   double V_tas, double rho)

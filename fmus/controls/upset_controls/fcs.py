@@ -29,6 +29,7 @@ its time; a negative time disables it):
 from __future__ import annotations
 
 import math
+from array import array
 from dataclasses import dataclass
 
 from upset_common.settings import setting
@@ -233,12 +234,12 @@ class ControlsModel:
         self._rates: dict[str, float] = {
             "elevator": p.elevator_rate, "rudder": p.rudder_rate, **dict.fromkeys(AILERONS, p.aileron_rate),
             **{name: float(rate) for name, rate in zip(SPOILERS, tables.spoiler_rates, strict=True)}}
-        self._flap_positions = tuple(float(v) for v in tables.flap_positions)
-        self._flap_rates = tuple(float(v) for v in tables.flap_rates)
+        self._flap_positions = array("d", [float(v) for v in tables.flap_positions])
+        self._flap_rates = array("d", [float(v) for v in tables.flap_rates])
         #: per surface of COMMANDED: unfailed rate limit [rad/s] and position limits [rad]
-        self._command_rates = [self._rates[name] for name in COMMANDED]
-        self._command_lows = [LIMITS[name][0] for name in COMMANDED]
-        self._command_highs = [LIMITS[name][1] for name in COMMANDED]
+        self._command_rates = array("d", [self._rates[name] for name in COMMANDED])
+        self._command_lows = array("d", [LIMITS[name][0] for name in COMMANDED])
+        self._command_highs = array("d", [LIMITS[name][1] for name in COMMANDED])
         self._flap_low, self._flap_high = LIMITS["flaps"]
         self._stab_low, self._stab_high = LIMITS["stabilizer"]
         #: the parameters the step reads (fixed for a model)
