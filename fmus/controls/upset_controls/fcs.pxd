@@ -38,7 +38,7 @@ cdef class ControlsModel:
     cdef public double _last_handle, _last_wheel
     cdef double[::1] _spoiler_command
 
-    @cython.locals(eas_kt=double, slope=double)
+    @cython.locals(root_density_ratio=double, eas_kt=double, slope=double)
     cpdef double _trim_rate(self, double V_tas, double rho) except? -1.0
 
     cdef void _update_spoiler_commands(self, double speedbrake_handle, double wheel) except *

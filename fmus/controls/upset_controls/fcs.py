@@ -270,7 +270,8 @@ class ControlsModel:
 
     def _trim_rate(self, V_tas: float, rho: float) -> float:
         """:meth:`stab_trim_rate` at true airspeed ``V_tas`` [m/s] and density ``rho`` [kg/m3]."""
-        eas_kt = V_tas * math.sqrt(rho / RHO_SL) / KT_TO_MS
+        root_density_ratio = math.sqrt(rho / RHO_SL)
+        eas_kt = V_tas * root_density_ratio / KT_TO_MS
         # numpy.interp over the two breaks, written out (same formula and clamping)
         if eas_kt <= STAB_RATE_BREAK_LOW_KT:
             return self._stab_trim_rate
