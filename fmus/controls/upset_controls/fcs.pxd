@@ -7,7 +7,7 @@
 cimport cython
 
 from upset_controls.actuators cimport clip, flap_traverse, rate_limited
-from upset_controls.schedules cimport _spoiler_values, aileron_command_values, elevator_command
+from upset_controls.schedules cimport SpoilerSchedule, aileron_command_values, elevator_command
 from upset_controls.schedules cimport outboard_aileron_gain, rudder_command
 
 cdef int FAILURE_JAM, FAILURE_RUDDER_HARDOVER, FAILURE_STAB_RUNAWAY
@@ -32,7 +32,7 @@ cdef class ControlsModel:
     cdef public double _jam_time, _rudder_hardover_time, _stab_runaway_time, _stab_runaway_end_time
     cdef public double _stab_runaway_rate, _stab_runaway_stop
     # the spoiler schedule
-    cdef public list _spoiler_handles, _spoiler_wheels, _spoiler_plan
+    cdef public SpoilerSchedule _spoiler_schedule
     cdef public double _handle_full_deg, _wheel_full_deg
     cdef public bint _spoilers_known
     cdef public double _last_handle, _last_wheel

@@ -67,7 +67,6 @@ from .constants import (
 )
 from .schedules import (
     FcsTables,
-    _spoiler_values,
     aileron_command_values,
     elevator_command,
     outboard_aileron_gain,
@@ -255,7 +254,7 @@ class ControlsModel:
         self._stab_runaway_rate = p.stab_runaway_rate
         self._stab_runaway_stop = self._stab_low if p.stab_runaway_direction > 0 else self._stab_high
         #: the spoiler schedule's lookups and the last (handle, wheel) and its panel commands [rad]
-        self._spoiler_handles, self._spoiler_wheels, self._spoiler_plan = tables.spoiler_lookup_plan()
+        self._spoiler_schedule = tables.spoiler_schedule()
         self._handle_full_deg = tables.handle_full_deg
         self._wheel_full_deg = tables.wheel_full_deg
         self._spoilers_known = False
@@ -306,9 +305,8 @@ class ControlsModel:
         at this handle and wheel, computed again only when either moved."""
         if self._spoilers_known and speedbrake_handle == self._last_handle and wheel == self._last_wheel:
             return
-        _spoiler_values(self._spoiler_handles, self._spoiler_wheels, self._spoiler_plan,
-                        speedbrake_handle * self._handle_full_deg, wheel * self._wheel_full_deg,
-                        self._spoiler_command)
+        self._spoiler_schedule.commands_into(speedbrake_handle * self._handle_full_deg,
+                                             wheel * self._wheel_full_deg, self._spoiler_command)
         self._last_handle = speedbrake_handle
         self._last_wheel = wheel
         self._spoilers_known = True

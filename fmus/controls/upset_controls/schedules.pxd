@@ -20,15 +20,22 @@ cpdef double rudder_command(double pedal) except? -1.0
 
 cpdef double outboard_aileron_gain(double flaps, double unlock_flap) except? -1.0
 
-@cython.locals(i=Py_ssize_t, first=double, last=double, low=double, high=double, low_index=Py_ssize_t,
-               high_index=Py_ssize_t, middle=Py_ssize_t, pivot=double)
-cpdef (Py_ssize_t, double) _interp_index(tuple breaks, double value)
+@cython.locals(low_index=Py_ssize_t, high_index=Py_ssize_t, middle=Py_ssize_t, pivot=double, i=Py_ssize_t,
+               low=double, high=double)
+cpdef (Py_ssize_t, double) _segment(double[::1] breaks, Py_ssize_t first, Py_ssize_t count, double value)
 
 @cython.locals(row=tuple, next_row=tuple, a=double, b=double, c=double, e=double, low=double,
                high=double)
 cpdef double _table_at(tuple d, bint by_wheel, Py_ssize_t i, double fi, Py_ssize_t j, double fj)
 
-@cython.locals(deg=tuple, by_wheel=bint, h=Py_ssize_t, w=Py_ssize_t, handle_set=Py_ssize_t,
-               wheel_set=Py_ssize_t, i=Py_ssize_t, fi=double, j=Py_ssize_t, fj=double, k=Py_ssize_t)
-cpdef void _spoiler_values(list handles, list wheels, list plan, double handle_deg, double wheel_deg,
-                           double[::1] values) except *
+
+cdef class SpoilerSchedule:
+    cdef public Py_ssize_t panels
+    cdef public double[::1] breaks, deg
+    cdef public int[::1] handle_first, handle_count, wheel_first, wheel_count, deg_first, deg_width
+
+    @cython.locals(breaks=double[::1], deg=double[::1], handle_at=Py_ssize_t, wheel_at=Py_ssize_t,
+                   i=Py_ssize_t, fi=double, j=Py_ssize_t, fj=double, k=Py_ssize_t, first=Py_ssize_t,
+                   width=Py_ssize_t, row=Py_ssize_t, a=double, b=double, c=double, e=double, low=double,
+                   high=double, value=double)
+    cpdef void commands_into(self, double handle_deg, double wheel_deg, double[::1] values) except *

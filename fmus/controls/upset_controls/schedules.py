@@ -94,27 +94,30 @@ def outboard_aileron_gain(flaps: float, unlock_flap: float) -> float:
 
 # ------------------------------------------------------------------ spoilers (graph 19.0-10)
 def _interp_index(breaks, value: float) -> tuple[int, float]:
-    """Segment index and fraction for a clamped linear lookup (JSBSim table semantics).
+    """Segment index and fraction for a clamped linear lookup (JSBSim table semantics) in the
+    increasing sequence ``breaks`` (:func:`_segment` of all of it)."""
+    return _segment(array("d", breaks), 0, len(breaks), value)
 
-    ``breaks`` is an increasing sequence (a tuple of floats on the hot path). The segment is
-    ``bisect.bisect_right(breaks, value) - 1`` (``numpy.searchsorted(side="right")``), its bisection
-    written out so that compiled it runs on C doubles.
-    """
-    first = breaks[0]
-    last = breaks[-1]
-    value = min(max(value, first), last)
+
+def _segment(breaks, first, count, value: float) -> tuple[int, float]:
+    """Segment index and fraction of ``value`` clamped to the ``count`` increasing breakpoints
+    ``breaks[first:first + count]`` (a buffer of doubles; ``first`` and ``count`` ints, unhinted:
+    compiled, schedules.pxd types them as C integers). The segment is
+    ``bisect.bisect_right(those, value) - 1`` (``numpy.searchsorted(side="right")``), its bisection
+    written out so that compiled it runs on C doubles."""
+    value = min(max(value, breaks[first]), breaks[first + count - 1])
     low_index = 0
-    high_index = len(breaks)
+    high_index = count
     while low_index < high_index:            # bisect_right: the first break above value
         middle = (low_index + high_index) // 2
-        pivot = breaks[middle]
+        pivot = breaks[first + middle]
         if value < pivot:
             high_index = middle
         else:
             low_index = middle + 1
-    i = min(max(low_index - 1, 0), len(breaks) - 2)
-    low = breaks[i]
-    high = breaks[i + 1]
+    i = min(max(low_index - 1, 0), count - 2)
+    low = breaks[first + i]
+    high = breaks[first + i + 1]
     return i, (value - low) / (high - low)
 
 
@@ -207,42 +210,19 @@ class FcsTables:
         return np.array(self.spoiler_command_values(speedbrake_handle, wheel))
 
     def spoiler_command_values(self, speedbrake_handle: float, wheel: float) -> tuple[float, ...]:
-        """:meth:`spoiler_commands` as a tuple of floats, remembered for the last (handle, wheel):
-        the controls step asks every 10 ms and the pilot rarely moves either."""
-        key = (speedbrake_handle, wheel)
-        last = self.__dict__.get("_last_spoilers")
-        if last is not None and last[0] == key:
-            return last[1]
-        handles, wheels, plan = self.spoiler_lookup_plan()
+        """:meth:`spoiler_commands` as a tuple of floats (:class:`SpoilerSchedule`)."""
         values = spoiler_command_buffer()
-        _spoiler_values(handles, wheels, plan, speedbrake_handle * self.handle_full_deg,
-                        wheel * self.wheel_full_deg, values)
-        result = tuple(values)
-        object.__setattr__(self, "_last_spoilers", (key, result))
-        return result
+        self.spoiler_schedule().commands_into(speedbrake_handle * self.handle_full_deg,
+                                              wheel * self.wheel_full_deg, values)
+        return tuple(values)
 
-    def spoiler_lookup_plan(self) -> tuple[list[tuple], list[tuple], list[tuple]]:
-        """The arguments of :func:`_spoiler_values` (prepared once): (distinct handle breakpoints,
-        distinct wheel breakpoints, per panel in order (its deflections, whether they are by wheel
-        too, index of its handle breakpoints, index of its wheel breakpoints or -1))."""
-        prepared = self.__dict__.get("_lookup_plan")
-        return prepared if prepared is not None else self._prepare_lookups()
-
-    def _prepare_lookups(self) -> tuple[list[tuple], list[tuple], list[tuple]]:
-        """:meth:`spoiler_lookup_plan`, built and remembered."""
-        handles: list[tuple] = []
-        wheels: list[tuple] = []
-        plan = []
-        for table in self.spoilers:
-            if table._handle not in handles:
-                handles.append(table._handle)
-            if table._wheel is not None and table._wheel not in wheels:
-                wheels.append(table._wheel)
-            plan.append((table._deg, table._wheel is not None, handles.index(table._handle),
-                         -1 if table._wheel is None else wheels.index(table._wheel)))
-        prepared = (handles, wheels, plan)
-        object.__setattr__(self, "_lookup_plan", prepared)
-        return prepared
+    def spoiler_schedule(self) -> SpoilerSchedule:
+        """The panel tables laid out for the per-step lookup (built once)."""
+        schedule = self.__dict__.get("_spoiler_schedule")
+        if schedule is None:
+            schedule = SpoilerSchedule(self.spoilers)
+            object.__setattr__(self, "_spoiler_schedule", schedule)
+        return schedule
 
     @property
     def spoiler_rates(self) -> np.ndarray:
@@ -250,28 +230,75 @@ class FcsTables:
         return np.array([table.rate_deg_s for table in self.spoilers]) * DEG
 
 
+class SpoilerSchedule:
+    """The panels' deflection tables in flat buffers of doubles for the per-step lookup: each
+    distinct breakpoint set once in ``breaks``, each panel's deflections [deg] (row by handle
+    breakpoint, a value per wheel breakpoint) in ``deg``; per panel the offsets and lengths."""
+
+    def __init__(self, panels: tuple[SpoilerPanelTable, ...]) -> None:
+        sets: list[tuple] = []
+        breaks: list[float] = []
+        starts: list[int] = []
+        deg: list[float] = []
+        layout: list[list[int]] = [[], [], [], [], [], []]
+        for table in panels:
+            by_wheel = table._wheel is not None
+            for breakpoints in (table._handle, table._wheel if by_wheel else ()):
+                if breakpoints and breakpoints not in sets:
+                    sets.append(breakpoints)
+                    starts.append(len(breaks))
+                    breaks.extend(breakpoints)
+            wheel_set = starts[sets.index(table._wheel)] if by_wheel else -1
+            row = (starts[sets.index(table._handle)], len(table._handle), wheel_set,
+                   len(table._wheel) if by_wheel else 0, len(deg), len(table._wheel) if by_wheel else 0)
+            for column, value in zip(layout, row, strict=True):
+                column.append(value)
+            for values in table._deg:
+                deg.extend(values if by_wheel else (values,))
+        self.panels = len(panels)
+        self.breaks = array("d", breaks)
+        self.deg = array("d", deg)
+        (self.handle_first, self.handle_count, self.wheel_first, self.wheel_count, self.deg_first,
+         self.deg_width) = (array("i", column) for column in layout)
+
+    def commands_into(self, handle_deg: float, wheel_deg: float, values) -> None:
+        """Panel 1..12 commands [rad] at handle and wheel [deg] (:meth:`FcsTables.spoiler_command_values`),
+        written into ``values`` (a :func:`spoiler_command_buffer`): one lookup per run of panels on
+        the same breakpoints (the panels share the handle's, and a few wheels, panel after panel);
+        the interpolation of :meth:`SpoilerPanelTable.at`."""
+        breaks = self.breaks
+        deg = self.deg
+        handle_at = -1
+        wheel_at = -1
+        i, fi, j, fj = 0, 0.0, 0, 0.0
+        for k in range(self.panels):
+            first = self.handle_first[k]
+            if first != handle_at:
+                i, fi = _segment(breaks, first, self.handle_count[k], handle_deg)
+                handle_at = first
+            width = self.deg_width[k]
+            if width == 0:
+                row = self.deg_first[k] + i
+                a = deg[row]
+                b = deg[row + 1]
+                value = a + fi * (b - a)
+            else:
+                first = self.wheel_first[k]
+                if first != wheel_at:
+                    j, fj = _segment(breaks, first, self.wheel_count[k], wheel_deg)
+                    wheel_at = first
+                row = self.deg_first[k] + i * width + j
+                a = deg[row]
+                b = deg[row + 1]
+                c = deg[row + width]
+                e = deg[row + width + 1]
+                low = a + fj * (b - a)
+                high = c + fj * (e - c)
+                value = low + fi * (high - low)
+            values[k] = value * DEG
+
+
 def spoiler_command_buffer() -> array:
-    """A buffer of the 12 panel commands [rad] that :func:`_spoiler_values` writes into (zeros)."""
+    """A buffer of the 12 panel commands [rad] that :meth:`SpoilerSchedule.commands_into` writes into
+    (zeros)."""
     return array("d", bytes(8 * N_SPOILERS))
-
-
-def _spoiler_values(handles: list, wheels: list, plan: list, handle_deg: float, wheel_deg: float,
-                    values) -> None:
-    """Panel 1..12 commands [rad] at handle and wheel [deg] (:meth:`FcsTables.spoiler_command_values`),
-    written into ``values`` (a :func:`spoiler_command_buffer`): one lookup per run of panels on the
-    same breakpoints (the panels share the handle's, and a few wheels, panel after panel)."""
-    handle_set = -1
-    wheel_set = -1
-    i, fi, j, fj = 0, 0.0, 0, 0.0
-    for k in range(len(plan)):
-        deg, by_wheel, h, w = plan[k]
-        if h != handle_set:
-            i, fi = _interp_index(handles[h], handle_deg)
-            handle_set = h
-        if not by_wheel:
-            j, fj = 0, 0.0
-            wheel_set = -1
-        elif w != wheel_set:
-            j, fj = _interp_index(wheels[w], wheel_deg)
-            wheel_set = w
-        values[k] = _table_at(deg, by_wheel, i, fi, j, fj) * DEG
