@@ -30,7 +30,7 @@ CASES: dict[str, dict[str, object]] = {
 }
 #: per case, every Real output (float.hex) and failure_active after each 10 ms step of 5 s
 PROBE = r"""
-import json, math, sys
+import json, math, os, sys
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 path, cases = sys.argv[1], json.loads(sys.argv[2])
@@ -39,11 +39,11 @@ variables = {v.name: v for v in md.modelVariables}
 inputs = ["column", "wheel", "pedal", "stab_trim_cmd", "speedbrake_handle", "flap_lever", "gear_lever",
           "V_tas", "rho"]
 reals = [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
-unzipped = extract(path)
+# one library for every case's instance: fmpy's freeInstance would also unload the library each time
+fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
+                instanceName="probe")
 out = {}
 for case, start in cases.items():
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="probe")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     for name, value in start.items():
@@ -64,9 +64,14 @@ for case, start in cases.items():
         rows.append([x.hex() for x in fmu.getReal([variables[n].valueReference for n in reals])]
                     + fmu.getInteger([variables["failure_active"].valueReference]))
     fmu.terminate()
-    fmu.freeInstance()
+    fmu.fmi2FreeInstance(fmu.component)
     out[case] = rows
-print(json.dumps({"names": reals, "cases": out}))
+fmu.freeLibrary()
+print(json.dumps({"names": reals, "cases": out}), flush=True)
+# pythonfmu 0.7's binary reads freed memory in its exit-time finalizer (finalizePythonInterpreter,
+# after an exit handler freed a block of createInstance; valgrind shows it for any controls build), so
+# the process ends without running the exit handlers once the results are out
+os._exit(0)
 """
 
 
