@@ -336,7 +336,7 @@ def test_b747_regime_skips_the_full_t2_build_up(folder, monkeypatch):
     def no_full_build_up(*args, **kwargs):
         raise AssertionError("full T2 build-up called in the B-747 regime")
 
-    monkeypatch.setattr(t2, "build_up", no_full_build_up)
+    monkeypatch.setattr(t2, "evaluate_flat", no_full_build_up)
     for st in b747_regime_states(np.random.default_rng(2), 20):
         model.evaluate(st)
     with pytest.raises(AssertionError, match="full T2"):

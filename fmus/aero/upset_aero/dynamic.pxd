@@ -14,6 +14,19 @@ cdef Py_ssize_t _S_dCmrateaoa_1, _S_Cmq, _S_Cnb_rate_0, _S_Cnb_rate_1, _S_Cnp_0,
 cdef Py_ssize_t _S_Cnp_3, _S_Cnp_4, _S_Cnp_5, _S_Cnr_0, _S_Cnr_1, _S_Cnr_2
 
 
+cdef double _TAS_MIN, _TAS_MAX
+
+@cython.locals(ca=double, sa=double, cb=double, sb=double, omega=double, case=int, p_osc=double,
+               r_osc=double, cacb=double, omega_a=double, r_a=double, sacb=double, omega_b=double,
+               p_b=double, q_osc=double)
+cpdef (double, double, double, double, int) kalviste_parts(double p, double q, double r, double alpha,
+                                                           double beta) noexcept
+@cython.locals(half_b=double)
+cpdef (double, double, double, double) nondimensional_parts(double omega, double p_osc, double q_osc,
+                                                            double r_osc, double V, double span,
+                                                            double chord) noexcept
+
+
 cdef class EnhancedDynamic:
     cdef public bint roll, pitch_fo_hold
     cdef public PreLookups _pl

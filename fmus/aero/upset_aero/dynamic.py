@@ -32,6 +32,7 @@ from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table
 #: GTM_DesignSim clips TAS to [1, 10000] kt [m/s] before making rates nondimensional.
 TAS_MIN = 1.0 * KNOT
 TAS_MAX = 10000.0 * KNOT
+_TAS_MIN, _TAS_MAX = TAS_MIN, TAS_MAX     # typed copies (C doubles when compiled, dynamic.pxd)
 #: Rotary-balance rate clip (GTM_DesignSim "Rotary Blended" block), INVENTORY 5.2 step 4.
 OMEGA_HAT_MAX = 0.5
 #: Pitch forced-oscillation data end [deg] (gtm/INVENTORY.md 4, dC3_q), footnote 12.
@@ -66,6 +67,14 @@ def kalviste_split(p: float, q: float, r: float, alpha: float, beta: float) -> K
     accepted (e.g. p and r of opposite signs, thesis case 3) omega = 0.
     Angles in rad, rates in rad/s.
     """
+    omega, p_osc, q_osc, r_osc, case = kalviste_parts(p, q, r, alpha, beta)
+    return KalvisteSplit(omega, p_osc, q_osc, r_osc, case)
+
+
+def kalviste_parts(p: float, q: float, r: float, alpha: float,
+                   beta: float) -> tuple[float, float, float, float, int]:
+    """:func:`kalviste_split` as a plain tuple (omega, p_osc, q_osc, r_osc, case): a C tuple of
+    doubles when compiled (dynamic.pxd), for the build-up's hot path."""
     ca, sa = math.cos(alpha), math.sin(alpha)
     cb, sb = math.cos(beta), math.sin(beta)
     omega = 0.0
@@ -84,16 +93,22 @@ def kalviste_split(p: float, q: float, r: float, alpha: float, beta: float) -> K
         if abs(p_b) <= abs(p) and p_b * p >= 0.0:
             omega, p_osc, r_osc, case = omega_b, p_b, 0.0, 2
     q_osc = q - omega * sb
-    return KalvisteSplit(omega, p_osc, q_osc, r_osc, case)
+    return omega, p_osc, q_osc, r_osc, case
 
 
 def nondimensional_rates(split: KalvisteSplit, V: float, span: float,
                          chord: float) -> tuple[float, float, float, float]:
     """(Omega^, p^, q^, r^) = (Omega, p_osc, r_osc) b/2V and q_osc c/2V of a split; span, chord [m],
     TAS ``V`` [m/s] clipped to [TAS_MIN, TAS_MAX] as GTM_DesignSim."""
-    V = min(max(V, TAS_MIN), TAS_MAX)
+    return nondimensional_parts(split.omega, split.p_osc, split.q_osc, split.r_osc, V, span, chord)
+
+
+def nondimensional_parts(omega: float, p_osc: float, q_osc: float, r_osc: float, V: float, span: float,
+                         chord: float) -> tuple[float, float, float, float]:
+    """:func:`nondimensional_rates` of the split's parts (a C tuple of doubles when compiled)."""
+    V = min(max(V, _TAS_MIN), _TAS_MAX)
     half_b = 0.5 * span / V
-    return (split.omega * half_b, split.p_osc * half_b, split.q_osc * 0.5 * chord / V, split.r_osc * half_b)
+    return (omega * half_b, p_osc * half_b, q_osc * 0.5 * chord / V, r_osc * half_b)
 
 
 class EnhancedDynamic:

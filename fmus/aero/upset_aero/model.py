@@ -1,3 +1,4 @@
+# cython: boundscheck=False, wraparound=False
 """Variant dispatch of the aero unit: one coefficient set, its breakdown, forces and moments.
 
 :class:`AeroModel` evaluates the selected variant for an
@@ -31,7 +32,6 @@ from pathlib import Path
 
 import numpy as np
 
-from upset_common.frames import stability_to_body_coefficients
 from upset_common.physics import FOOT
 
 # Every variant's module is imported here, eagerly: pythonfmu may delete an FMU's extraction
@@ -50,6 +50,8 @@ from .variants import (
 )
 
 _G = {g: i for i, g in enumerate(GROUPS)}
+#: Typed copies of the result layout's offsets (C integers when compiled, model.pxd).
+_COEF, _BODY, _FORCES, _MOMENTS = COEFFICIENTS_AT, BODY_AT, FORCES_AT, MOMENTS_AT
 
 
 @dataclass(frozen=True)
@@ -100,6 +102,9 @@ class AeroResult:
 class AeroModel:
     """The aero unit's core: variant selection, CG transfer, forces and moments.
 
+    Compiled, an extension type with C fields (model.pxd): the geometry as doubles, the result's
+    buffer a typed view, the forces and moments a typed C function.
+
     ``data_dir`` is the folder with the databases the aero prebuild writes
     (``build/data/aero`` or the FMU's ``resources/aero``). ``cg_frac_mac`` is the
     CG position as a fraction of the MAC (0.25 = data reference point).
@@ -122,6 +127,8 @@ class AeroModel:
         self.geometry = geometry
         self.cg_frac_mac = float(cg_frac_mac)
         self.result = AeroResult()
+        self._values = self.result.values
+        self._area, self._span, self._chord = geometry.area, geometry.span, geometry.chord
         #: the variant's own model (:mod:`.variants`)
         self.variant_model = make_variant(
             variant, Path(data_dir), cg_frac_mac=self.cg_frac_mac, aero_asym=aero_asym, span=geometry.span,
@@ -133,24 +140,35 @@ class AeroModel:
         """Coefficients, breakdown, forces and moments for one state (SI)."""
         res = self.result
         self.variant_model.evaluate_into(state, res)
-        self._forces(state, res)
+        _forces_into(self._values, state.alpha, state.rho, state.V_tas, self._area, self._span, self._chord)
         return res
 
-    def _forces(self, state: AeroState, res: AeroResult) -> None:
-        """Body coefficients, forces [N] and moments [N.m] about the CG (module doc)."""
-        ca, sa = math.cos(state.alpha), math.sin(state.alpha)
-        v = res.values
-        c = COEFFICIENTS_AT
-        body = stability_to_body_coefficients((v[c], v[c + 1], v[c + 2], v[c + 3], v[c + 4], v[c + 5]),
-                                              ca, sa)
-        cx, cy, cz, cl_b, cm, cn_b = body
-        for i in range(6):
-            v[BODY_AT + i] = body[i]
-        g = self.geometry
-        qs = 0.5 * state.rho * state.V_tas * state.V_tas * g.area
-        v[FORCES_AT] = qs * cx
-        v[FORCES_AT + 1] = qs * cy
-        v[FORCES_AT + 2] = qs * cz
-        v[MOMENTS_AT] = qs * g.span * cl_b
-        v[MOMENTS_AT + 1] = qs * g.chord * cm
-        v[MOMENTS_AT + 2] = qs * g.span * cn_b
+
+def _forces_into(v, alpha: float, rho: float, v_tas: float, area: float, span: float, chord: float) -> None:
+    """In ``v`` (AeroResult.values): the body coefficients from the stability-axis ones (the
+    operations of ``upset_common.frames.stability_to_body_coefficients``, inverse of thesis eqs
+    3.15-3.20), the forces [N] and the moments [N.m] about the CG, body axes (module doc);
+    ``alpha`` [rad], ``rho`` [kg/m3], ``v_tas`` [m/s], ``area`` [m2], ``span``, ``chord`` [m]."""
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    c = _COEF
+    lift, drag, cy, cl, cm, cn = v[c], v[c + 1], v[c + 2], v[c + 3], v[c + 4], v[c + 5]
+    cx = lift * sa - drag * ca
+    cz = -lift * ca - drag * sa
+    cl_b = cl * ca - cn * sa
+    cn_b = cl * sa + cn * ca
+    b = _BODY
+    v[b] = cx
+    v[b + 1] = cy
+    v[b + 2] = cz
+    v[b + 3] = cl_b
+    v[b + 4] = cm
+    v[b + 5] = cn_b
+    qs = 0.5 * rho * v_tas * v_tas * area
+    f = _FORCES
+    v[f] = qs * cx
+    v[f + 1] = qs * cy
+    v[f + 2] = qs * cz
+    m = _MOMENTS
+    v[m] = qs * span * cl_b
+    v[m + 1] = qs * chord * cm
+    v[m + 2] = qs * span * cn_b

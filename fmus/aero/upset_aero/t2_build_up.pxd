@@ -5,11 +5,20 @@
 
 cimport cython
 
+from .dynamic cimport kalviste_parts, nondimensional_parts
 from .tables cimport PreLookup
+
+cdef Py_ssize_t _ELEVATOR, _STABILIZER, _AILERON_LEFT, _AILERON_RIGHT, _SPOILER_LI, _SPOILER_LO
+cdef Py_ssize_t _SPOILER_RI, _SPOILER_RO, _RUDDER_UPPER, _RUDDER_LOWER, _FLAPS_AT, _GEAR
+cdef double _DEG, _FLAP_LO, _FLAP_HI
 
 
 cdef class T2Model:
-    cdef public object options, mapping, flap_derivatives, last_split, _surfaces, _b, _basic_lookup
+    cdef public object options, mapping, flap_derivatives, _surfaces, _b, _basic_lookup
+    cdef public double _wi, _wo, _span, _chord, _omega, _p_osc, _q_osc, _r_osc, p_hat_osc, q_hat_osc
+    cdef public int _case
+    cdef public tuple _panels
+    cdef double[::1] _surface_buf
     cdef public object t_basic, t_ele, t_ail, t_rud, t_spo, t_gear, t_p, t_q, t_r, t_w
     cdef public object t_main, t_mirror, t_dyn, flat, _dyn_alpha_range
     cdef public PreLookup pl_alpha, pl_beta, pl_beta_mirror, pl_stab, pl_elev, pl_elev_zero, pl_ail
@@ -31,15 +40,20 @@ cdef class T2Model:
     cdef int[::1] _key_buf
     cdef double[::1] _wt_buf
 
+    @cython.locals(li=tuple, lo=tuple, ri=tuple, ro=tuple)
+    cpdef int evaluate_flat(self, object state) except? -1
+    cpdef int build_up(self, double alpha, double beta, double V, double p, double q, double r,
+                       object s) except? -1
     @cython.locals(a_deg=double, b_deg=double, flags=int, keys="int[::1]", wts="double[::1]", n=Py_ssize_t,
-                   pl_stab=PreLookup,
-                   pl_ail=PreLookup, pl_spo=PreLookup, pl_rud=PreLookup, pw=PreLookup, pbw=PreLookup,
-                   out_of_range=bint, si=Py_ssize_t, sf=double, j=Py_ssize_t, k=Py_ssize_t,
-                   kx=Py_ssize_t, d=double, f_lo=double, f_hi=double, w_hat=double, p_hat=double,
-                   q_hat=double, r_hat=double, dyn_out=bint, nbw=Py_ssize_t, wf=double, bf=double,
-                   lo=double, hi=double, flat="double[::1]", fd="double[::1]", f0=double, f1=double,
-                   f2=double, f3=double)
-    cpdef int build_up(self, double alpha, double beta, double V, double p, double q, double r, object s)
+                   pl_stab=PreLookup, pl_ail=PreLookup, pl_spo=PreLookup, pw=PreLookup, pbw=PreLookup,
+                   out_of_range=bint, si=Py_ssize_t, sf=double, j=Py_ssize_t, k=Py_ssize_t, e=Py_ssize_t,
+                   d=double, w_hat=double, p_hat=double, q_hat=double, r_hat=double, dyn_out=bint,
+                   nbw=Py_ssize_t, wf=double, bf=double, lo=double, hi=double, flat="double[::1]",
+                   fd="double[::1]", f0=double, f1=double, f2=double, f3=double, omega=double,
+                   p_osc=double, q_osc=double, r_osc=double, case=int)
+    cdef int _build_up(self, double alpha, double beta, double V, double p, double q, double r,
+                       double[::1] s) except? -1
+    cdef bint _add_rudder(self, double d, Py_ssize_t k, Py_ssize_t kx) except? -1
     @cython.locals(i=Py_ssize_t, f=double, n=Py_ssize_t, keys="int[::1]", wts="double[::1]")
     cdef bint _add_pair(self, PreLookup pl, double d, Py_ssize_t k)
     @cython.locals(pl_elev=PreLookup, ne=Py_ssize_t, ei=Py_ssize_t, ef=double, row0=Py_ssize_t,
@@ -54,6 +68,15 @@ cdef class T2Model:
                    n_main=Py_ssize_t, n_mirror=Py_ssize_t, n_dyn=Py_ssize_t, main_cell=Py_ssize_t,
                    mirror_cell=Py_ssize_t)
     cdef void _sum(self, bint dynamic, double[::1] out)
+
+
+@cython.locals(elevator=double, rudder=double, flaps=double, j=Py_ssize_t, spo=object)
+cpdef void map_into(double[::1] buf, object state, double wi, double wo, tuple left_inboard,
+                    tuple left_outboard, tuple right_inboard, tuple right_outboard) except *
+@cython.locals(j=Py_ssize_t)
+cpdef void surfaces_into(double[::1] buf, object s) except *
+@cython.locals(total=double, i=Py_ssize_t)
+cdef double _mean_panels(object spoilers, tuple panels) except? -1.0
 
 
 @cython.locals(i=Py_ssize_t, k=Py_ssize_t, j=Py_ssize_t, key=Py_ssize_t, term=Py_ssize_t, row=Py_ssize_t,

@@ -44,13 +44,14 @@ import numpy as np
 from upset_common.physics import DEG_PER_RAD, FOOT
 
 from .database import AeroDatabase
-from .dynamic import OMEGA_HAT_MAX, KalvisteSplit, kalviste_split, nondimensional_rates
+from .dynamic import OMEGA_HAT_MAX, KalvisteSplit, kalviste_parts, nondimensional_parts, nondimensional_rates
 from .state import OutOfDatabase
 from .tables import Axis, OutOfRange, PreLookup, Table, resample_linear, union_breakpoints
 
 #: Range of the T2 flap data [deg]: the per-degree constants hold for the 0-30 deg actuator range
 #: (INVENTORY 6); beyond it they are extrapolated and flagged.
 FLAP_RANGE = (0.0, 30.0)
+_FLAP_LO, _FLAP_HI = FLAP_RANGE     # typed copies (C doubles when compiled)
 #: Lateral-sign mirror for left-wing surfaces, [CX CY CZ Cl Cm Cn] (INVENTORY 5.1).
 MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
 #: Rudder split gains upper/lower, [CX CY CZ Cl Cm Cn] (INVENTORY 5.1, from gtm_design.mdl).
@@ -131,35 +132,87 @@ class T2Surfaces:
     gear: float = 0.0
 
 
+#: Slots of a T2 surface buffer (:func:`map_into`): the four elevator segments LOB, LIB, RIB, ROB,
+#: stabilizer, ailerons left and right, spoilers left inboard, left outboard, right inboard, right
+#: outboard, rudders upper and lower, the four flap segments LOB, LIB, RIB, ROB [deg], gear [0..1]
+#: (C integers when compiled, t2_build_up.pxd).
+(_ELEVATOR, _STABILIZER, _AILERON_LEFT, _AILERON_RIGHT, _SPOILER_LI, _SPOILER_LO, _SPOILER_RI, _SPOILER_RO,
+ _RUDDER_UPPER, _RUDDER_LOWER, _FLAPS_AT, _GEAR) = (0, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 17)
+N_SURFACE_SLOTS = 18
+_DEG = DEG_PER_RAD    # typed copy (a C double when compiled)
+
+
 def map_b747_surfaces(state, mapping: T2SurfaceMap, out: T2Surfaces | None = None) -> T2Surfaces:
     """B-747 surface positions (SI, from an AeroState) -> T2 deflections [deg] (thesis 3.4.2)."""
+    buf = array("d", bytes(8 * N_SURFACE_SLOTS))
+    map_into(buf, state, mapping.aileron_inboard_weight, mapping.aileron_outboard_weight,
+             mapping.left_inboard_panels, mapping.left_outboard_panels, mapping.right_inboard_panels,
+             mapping.right_outboard_panels)
     out = out if out is not None else T2Surfaces()
-    elevator = state.elevator * DEG_PER_RAD
-    out.elevator = (elevator, elevator, elevator, elevator)
-    out.stabilizer = state.stabilizer * DEG_PER_RAD
-    wi, wo = mapping.aileron_inboard_weight, mapping.aileron_outboard_weight
-    out.aileron_left = (wi * state.aileron_left_inboard + wo * state.aileron_left_outboard) * DEG_PER_RAD
-    out.aileron_right = (wi * state.aileron_right_inboard + wo * state.aileron_right_outboard) * DEG_PER_RAD
-    spo = state.spoilers
-    out.spoiler_left_inboard = _mean_panels(spo, mapping.left_inboard_panels)
-    out.spoiler_left_outboard = _mean_panels(spo, mapping.left_outboard_panels)
-    out.spoiler_right_inboard = _mean_panels(spo, mapping.right_inboard_panels)
-    out.spoiler_right_outboard = _mean_panels(spo, mapping.right_outboard_panels)
-    rudder = state.rudder * DEG_PER_RAD
-    out.rudder_upper = rudder
-    out.rudder_lower = rudder
-    flaps = state.flaps * DEG_PER_RAD
-    out.flaps = (flaps, flaps, flaps, flaps)
-    out.gear = state.gear
+    out.elevator = (buf[_ELEVATOR], buf[_ELEVATOR + 1], buf[_ELEVATOR + 2], buf[_ELEVATOR + 3])
+    out.stabilizer = buf[_STABILIZER]
+    out.aileron_left = buf[_AILERON_LEFT]
+    out.aileron_right = buf[_AILERON_RIGHT]
+    out.spoiler_left_inboard = buf[_SPOILER_LI]
+    out.spoiler_left_outboard = buf[_SPOILER_LO]
+    out.spoiler_right_inboard = buf[_SPOILER_RI]
+    out.spoiler_right_outboard = buf[_SPOILER_RO]
+    out.rudder_upper = buf[_RUDDER_UPPER]
+    out.rudder_lower = buf[_RUDDER_LOWER]
+    out.flaps = (buf[_FLAPS_AT], buf[_FLAPS_AT + 1], buf[_FLAPS_AT + 2], buf[_FLAPS_AT + 3])
+    out.gear = buf[_GEAR]
     return out
 
 
-def _mean_panels(spoilers, panels: tuple[int, ...]) -> float:
+def map_into(buf, state, wi: float, wo: float, left_inboard: tuple, left_outboard: tuple,
+             right_inboard: tuple, right_outboard: tuple) -> None:
+    """:func:`map_b747_surfaces` into the float64 buffer ``buf`` (slots above): ``wi``, ``wo`` the
+    aileron weights and the four panel tuples of a :class:`T2SurfaceMap`."""
+    elevator = float(state.elevator) * _DEG     # float(): a C double when compiled, the same value
+    for j in range(4):
+        buf[_ELEVATOR + j] = elevator
+    buf[_STABILIZER] = float(state.stabilizer) * _DEG
+    buf[_AILERON_LEFT] = (wi * float(state.aileron_left_inboard)
+                          + wo * float(state.aileron_left_outboard)) * _DEG
+    buf[_AILERON_RIGHT] = (wi * float(state.aileron_right_inboard)
+                           + wo * float(state.aileron_right_outboard)) * _DEG
+    spo = state.spoilers
+    buf[_SPOILER_LI] = _mean_panels(spo, left_inboard)
+    buf[_SPOILER_LO] = _mean_panels(spo, left_outboard)
+    buf[_SPOILER_RI] = _mean_panels(spo, right_inboard)
+    buf[_SPOILER_RO] = _mean_panels(spo, right_outboard)
+    rudder = float(state.rudder) * _DEG
+    buf[_RUDDER_UPPER] = rudder
+    buf[_RUDDER_LOWER] = rudder
+    flaps = float(state.flaps) * _DEG
+    for j in range(4):
+        buf[_FLAPS_AT + j] = flaps
+    buf[_GEAR] = state.gear
+
+
+def surfaces_into(buf, s: T2Surfaces) -> None:
+    """The deflections of ``s`` into the float64 buffer ``buf`` (slots of :func:`map_into`)."""
+    for j in range(4):
+        buf[_ELEVATOR + j] = s.elevator[j]
+        buf[_FLAPS_AT + j] = s.flaps[j]
+    buf[_STABILIZER] = s.stabilizer
+    buf[_AILERON_LEFT] = s.aileron_left
+    buf[_AILERON_RIGHT] = s.aileron_right
+    buf[_SPOILER_LI] = s.spoiler_left_inboard
+    buf[_SPOILER_LO] = s.spoiler_left_outboard
+    buf[_SPOILER_RI] = s.spoiler_right_inboard
+    buf[_SPOILER_RO] = s.spoiler_right_outboard
+    buf[_RUDDER_UPPER] = s.rudder_upper
+    buf[_RUDDER_LOWER] = s.rudder_lower
+    buf[_GEAR] = s.gear
+
+
+def _mean_panels(spoilers, panels: tuple) -> float:
     """Mean deflection [deg] of the given panels (numbered from 1)."""
     total = 0.0
     for i in panels:
-        total += spoilers[i - 1]
-    return total * DEG_PER_RAD / len(panels)
+        total += float(spoilers[i - 1])
+    return total * _DEG / len(panels)
 
 
 #: OutOfDatabase bits as plain ints (the fast path's flags: no IntFlag operations per call).
@@ -264,12 +317,23 @@ class T2Model:
         self.pl_what = PreLookup(self.t_w.axes[1])
         self.pl_beta_w = PreLookup(self.t_w.axes[2])
         self._surfaces = T2Surfaces()
+        m = self.mapping
+        self._wi, self._wo = float(m.aileron_inboard_weight), float(m.aileron_outboard_weight)
+        self._panels = (tuple(m.left_inboard_panels), tuple(m.left_outboard_panels),
+                        tuple(m.right_inboard_panels), tuple(m.right_outboard_panels))
+        #: the T2 surface deflections of the last build-up (slots of :func:`map_into`)
+        self._surface_buf = array("d", bytes(8 * N_SURFACE_SLOTS))
+        self._span, self._chord = float(self.options.span), float(self.options.chord)
         #: term rows of the last evaluation (:data:`TERM_ROWS` x [CX CY CZ Cl Cm Cn], row-major)
         self.flat = array("d", bytes(8 * N_TERMS * 6))
         self._flat = self.flat        # the same buffer (a typed view when compiled: t2_build_up.pxd)
         self._flap_derivatives = array("d", self.flap_derivatives.reshape(-1).tolist())
         self.flags = 0
-        self.last_split: KalvisteSplit | None = None
+        #: the Hybrid Kalviste split of the last build-up (case 0: none yet; :attr:`last_split`) and
+        #: its nondimensional oscillatory roll and pitch rates p^, q^
+        self._omega = self._p_osc = self._q_osc = self._r_osc = 0.0
+        self._case = 0
+        self.p_hat_osc = self.q_hat_osc = 0.0
         self._build_slabs()
 
     def _build_slabs(self) -> None:
@@ -373,8 +437,21 @@ class T2Model:
 
     def evaluate_flat(self, state) -> int:
         """:meth:`evaluate` into :attr:`flat` (the hot path: no array made); the OutOfDatabase bits."""
-        surfaces = map_b747_surfaces(state, self.mapping, self._surfaces)
-        return self.build_up(state.alpha, state.beta, state.V_tas, state.p, state.q, state.r, surfaces)
+        buf = self._surface_buf
+        li, lo, ri, ro = self._panels
+        map_into(buf, state, self._wi, self._wo, li, lo, ri, ro)
+        return self._build_up(state.alpha, state.beta, state.V_tas, state.p, state.q, state.r, buf)
+
+    @property
+    def last_split(self) -> KalvisteSplit | None:
+        """The Hybrid Kalviste split of the last build-up (None before the first)."""
+        if self._case == 0:
+            return None
+        return KalvisteSplit(self._omega, self._p_osc, self._q_osc, self._r_osc, self._case)
+
+    @last_split.setter
+    def last_split(self, split: KalvisteSplit) -> None:
+        self._omega, self._p_osc, self._q_osc, self._r_osc, self._case = split
 
     def evaluate_t2(self, alpha: float, beta: float, V: float, p: float, q: float, r: float,
                     s: T2Surfaces) -> tuple[np.ndarray, int]:
@@ -385,7 +462,13 @@ class T2Model:
 
     def build_up(self, alpha: float, beta: float, V: float, p: float, q: float, r: float,
                  s: T2Surfaces) -> int:
-        """:meth:`evaluate_t2` into :attr:`flat`; the OutOfDatabase bits.
+        """:meth:`evaluate_t2` into :attr:`flat`; the OutOfDatabase bits."""
+        buf = self._surface_buf
+        surfaces_into(buf, s)
+        return self._build_up(alpha, beta, V, p, q, r, buf)
+
+    def _build_up(self, alpha: float, beta: float, V: float, p: float, q: float, r: float, s) -> int:
+        """:meth:`build_up` of the surface buffer ``s`` (slots of :func:`map_into`).
 
         Collects (term, slab row, weight) triples for every interpolation, then sums each term row
         over its slab rows, each interpolated at this alpha/beta (:func:`_sum_terms`).
@@ -401,48 +484,48 @@ class T2Model:
         self._n_keys = 1
         # stabilizer E0 = ele(stab, 0); elevator segments 0.25 M_i (ele(stab, d_i) - E0)
         pl_stab = self.pl_stab
-        out_of_range = self._add_pair(pl_stab, s.stabilizer, self._k_ele0)
+        out_of_range = self._add_pair(pl_stab, s[_STABILIZER], self._k_ele0)
         si, sf = pl_stab.index, pl_stab.fraction
-        elevs = s.elevator
-        if elevs[0] == elevs[1] == elevs[2] == elevs[3]:
-            out_of_range |= self._add_elevator(self._k_ele_all, elevs[0], si, sf)
+        e = _ELEVATOR
+        if s[e] == s[e + 1] and s[e + 1] == s[e + 2] and s[e + 2] == s[e + 3]:
+            out_of_range |= self._add_elevator(self._k_ele_all, s[e], si, sf)
         else:
             for j in range(4):
-                out_of_range |= self._add_elevator(self._k_ele_seg[j], elevs[j], si, sf)
+                out_of_range |= self._add_elevator(self._k_ele_seg[j], s[e + j], si, sf)
         # ailerons: right from the +beta slab, left from the mirrored -beta slab
         pl_ail = self.pl_ail
-        out_of_range |= self._add_pair(pl_ail, s.aileron_right, self._k_ail)
-        out_of_range |= self._add_pair(pl_ail, s.aileron_left, self._kx_ail)
-        # spoilers (split gains are in the slab)
+        out_of_range |= self._add_pair(pl_ail, s[_AILERON_RIGHT], self._k_ail)
+        out_of_range |= self._add_pair(pl_ail, s[_AILERON_LEFT], self._kx_ail)
+        # spoilers (split gains are in the slab): right inboard, right outboard, left inboard, left outboard
         pl_spo = self.pl_spo
-        for k, d in ((self._k_spo_in, s.spoiler_right_inboard), (self._k_spo_out, s.spoiler_right_outboard),
-                     (self._kx_spo_in, s.spoiler_left_inboard), (self._kx_spo_out, s.spoiler_left_outboard)):
-            if d != 0.0:
-                out_of_range |= self._add_pair(pl_spo, d, k)
+        if s[_SPOILER_RI] != 0.0:
+            out_of_range |= self._add_pair(pl_spo, s[_SPOILER_RI], self._k_spo_in)
+        if s[_SPOILER_RO] != 0.0:
+            out_of_range |= self._add_pair(pl_spo, s[_SPOILER_RO], self._k_spo_out)
+        if s[_SPOILER_LI] != 0.0:
+            out_of_range |= self._add_pair(pl_spo, s[_SPOILER_LI], self._kx_spo_in)
+        if s[_SPOILER_LO] != 0.0:
+            out_of_range |= self._add_pair(pl_spo, s[_SPOILER_LO], self._kx_spo_out)
         # rudder: negative-only table; delta >= 0 uses the mirrored slab at -delta
-        pl_rud = self.pl_rud
-        if s.rudder_upper == s.rudder_lower:
-            rudders = ((self._k_rud_ul, self._kx_rud_ul, s.rudder_upper),)
+        if s[_RUDDER_UPPER] == s[_RUDDER_LOWER]:
+            out_of_range |= self._add_rudder(s[_RUDDER_UPPER], self._k_rud_ul, self._kx_rud_ul)
         else:
-            rudders = ((self._k_rud_u, self._kx_rud_u, s.rudder_upper),
-                       (self._k_rud_l, self._kx_rud_l, s.rudder_lower))
-        for k, kx, d in rudders:
-            if d >= 0.0:
-                out_of_range |= self._add_pair(pl_rud, -d, kx)
-            else:
-                out_of_range |= self._add_pair(pl_rud, d, k)
-        out_of_range |= self._add_pair(self.pl_gear, s.gear, self._k_gear)
+            out_of_range |= self._add_rudder(s[_RUDDER_UPPER], self._k_rud_u, self._kx_rud_u)
+            out_of_range |= self._add_rudder(s[_RUDDER_LOWER], self._k_rud_l, self._kx_rud_l)
+        out_of_range |= self._add_pair(self.pl_gear, s[_GEAR], self._k_gear)
         if out_of_range:
             flags |= _CONTROL
-        f_lo, f_hi = FLAP_RANGE
-        for d in s.flaps:
-            if d < f_lo or d > f_hi:
+        for j in range(4):
+            d = s[_FLAPS_AT + j]
+            if d < _FLAP_LO or d > _FLAP_HI:
                 flags |= _FLAPS
                 break
         # dynamic (Hybrid Kalviste): forced oscillation + rotary from the dynamic slab
-        split = kalviste_split(p, q, r, alpha, beta)
-        self.last_split = split
-        w_hat, p_hat, q_hat, r_hat = self.nondimensional_rates(split, V)
+        omega, p_osc, q_osc, r_osc, case = kalviste_parts(p, q, r, alpha, beta)
+        self._omega, self._p_osc, self._q_osc, self._r_osc, self._case = omega, p_osc, q_osc, r_osc, case
+        w_hat, p_hat, q_hat, r_hat = nondimensional_parts(omega, p_osc, q_osc, r_osc, V, self._span,
+                                                          self._chord)
+        self.p_hat_osc, self.q_hat_osc = p_hat, q_hat
         dyn_out = False
         if w_hat > OMEGA_HAT_MAX:
             w_hat, dyn_out = OMEGA_HAT_MAX, True
@@ -469,7 +552,7 @@ class T2Model:
         self._sum(True, self.flat)
         flat = self._flat
         fd = self._flap_derivatives
-        f0, f1, f2, f3 = s.flaps
+        f0, f1, f2, f3 = s[_FLAPS_AT], s[_FLAPS_AT + 1], s[_FLAPS_AT + 2], s[_FLAPS_AT + 3]
         for j in range(6):
             flat[42 + j] = f0 * fd[j] + f1 * fd[6 + j] + f2 * fd[12 + j] + f3 * fd[18 + j]
         self.flags = flags
@@ -487,6 +570,14 @@ class T2Model:
         wts[n], wts[n + 1] = 1.0 - f, f
         self._n_keys = n + 2
         return pl.below or pl.above
+
+    def _add_rudder(self, d: float, k, kx) -> bool:
+        """The two (key, weight) pairs of one rudder at deflection ``d`` [deg] (the negative-only table:
+        ``d >= 0`` from the mirrored slab's key ``kx`` at -d, else from key ``k``); whether ``d`` is
+        beyond the breakpoints."""
+        if d >= 0.0:
+            return self._add_pair(self.pl_rud, -d, kx)
+        return self._add_pair(self.pl_rud, d, k)
 
     def _add_elevator(self, k, d: float, si, sf: float) -> bool:
         """The six (key, weight) pairs of one elevator block (key ``k``: term * n + its slab row) at

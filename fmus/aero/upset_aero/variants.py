@@ -356,7 +356,7 @@ class EnhancedB747:
         t2_body = t2.flat
         t2s = self._t2s
         to_stability_rows(t2_body, 0, t2s, 0, N_TERMS, ca, sa)           # eqs 3.15-3.20
-        _, p_hat_osc, q_hat_osc, _ = t2.nondimensional_rates(t2.last_split, state.V_tas)
+        p_hat_osc, q_hat_osc = t2.p_hat_osc, t2.q_hat_osc      # of its Kalviste split at V_tas
         use_b747 = ff > 0.0
         bterm, v = self._zero_terms, None
         if use_b747:

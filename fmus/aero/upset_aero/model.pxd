@@ -1,0 +1,21 @@
+# Cython declarations augmenting model.py when upset build compiles it (pure-Python mode: the .py
+# runs unchanged without them): AeroModel as an extension type with C fields (the geometry as
+# doubles, the result buffer a typed view) and the forces and moments as a typed C function.
+
+cimport cython
+
+cdef Py_ssize_t _COEF, _BODY, _FORCES, _MOMENTS
+
+
+cdef class AeroModel:
+    cdef public object variant, geometry, result, variant_model
+    cdef public double cg_frac_mac
+    cdef double[::1] _values
+    cdef double _area, _span, _chord
+
+
+@cython.locals(ca=double, sa=double, c=Py_ssize_t, lift=double, drag=double, cy=double, cl=double,
+               cm=double, cn=double, cx=double, cz=double, cl_b=double, cn_b=double, b=Py_ssize_t,
+               qs=double, f=Py_ssize_t, m=Py_ssize_t)
+cdef void _forces_into(double[::1] v, double alpha, double rho, double v_tas, double area, double span,
+                       double chord) noexcept
