@@ -1,6 +1,6 @@
 """The aero hot path's flat float64 buffers against the forms they replace.
 
-The variants turn rows from body to stability axes on buffers (``variants.to_stability_rows``) and
+The variants turn rows from body to stability axes on buffers (``state.to_stability_rows``) and
 blend with the float forms of the pseudo codes (``pseudo_codes.*_scalar``); both must give the
 bits of ``upset_common.frames.body_to_stability_coefficients`` and of the generic pseudo codes
 (the offline grids' functions) for every input. ``AeroResult``'s arrays are views of its one
@@ -25,7 +25,8 @@ from upset_aero.pseudo_codes import (
     pseudo_code_3,
     pseudo_code_3_scalar,
 )
-from upset_aero.variants import GROUPS, to_stability_rows
+from upset_aero.state import to_stability_rows
+from upset_aero.variants import GROUPS
 from upset_common.frames import body_to_stability_coefficients
 
 

@@ -6,6 +6,7 @@
 cimport cython
 
 from . cimport pseudo_codes
+from .state cimport to_stability_rows
 from .tables cimport KeptLookup, PreLookup, PreLookups
 
 cdef Py_ssize_t _S_dCLalphadot, _S_dCLqdot_0, _S_dCLqdot_1, _S_Cyp_0, _S_Cyp_1, _S_Cyp_2, _S_Cyp_3
@@ -37,24 +38,28 @@ cdef class EnhancedDynamic:
     cdef public double _clq_cg, _q_lift_ref, _q_pitch_ref
     cdef public KeptLookup _shape_q, _shape_p, _shape_r, _t2_q_kept, _t2_q_raw_kept, _t2_p_kept
     cdef public KeptLookup _clq_kept, _cmq_kept
+    cdef double[::1] _body, _t2_row, _b747_row
 
     @cython.locals(pl=PreLookup)
     cpdef bint rate_beyond_shapes(self)
-    @cython.locals(clq_b=double, cmq_b=double, t2=list, b747=list, j=Py_ssize_t)
-    cpdef list term(self, double ff, object st, double a_deg, double ca, double sa, object v,
-                    object t2_dynamic_body, double p_hat_osc, double q_hat_osc, double k_clp)
+    @cython.locals(clq_b=double, cmq_b=double, t2="double[::1]", b747="double[::1]", j=Py_ssize_t)
+    cpdef void term_into(self, double[::1] out, Py_ssize_t o, double ff, object st, double a_deg, double ca,
+                         double sa, object v, double[::1] t2_flat, Py_ssize_t t2_at, double p_hat_osc,
+                         double q_hat_osc, double k_clp) except *
     cpdef tuple b747_pitch_derivatives(self, object state)
-    @cython.locals(pl=PreLookups, q_raw=list, q_used=list, k_lift=double, k_pitch=double, body=list,
-                   out=list, fo_p=list, j=Py_ssize_t)
-    cpdef list t2_term(self, object t2_dynamic_body, double a_deg, double ca, double sa, double clq_b,
-                       double cmq_b, double p_hat_osc, double q_hat_osc, double k_clp)
-    @cython.locals(ci2v=double, bi2v=double, q_hat=double, p_s=double, r_s=double, p_hat=double,
-                   r_hat=double, pl=PreLookups, s_q=list, s_p=list, s_r=list)
-    cpdef list b747_term(self, object v, object st, double ca, double sa)
+    @cython.locals(pl=PreLookups, q_raw=list, q_used=list, k_lift=double, k_pitch=double, body="double[::1]",
+                   fo_p=list, j=Py_ssize_t)
+    cpdef void t2_term_into(self, double[::1] out, double[::1] t2_flat, Py_ssize_t t2_at, double a_deg,
+                            double ca, double sa, double clq_b, double cmq_b, double p_hat_osc,
+                            double q_hat_osc, double k_clp) except *
+    @cython.locals(v_tas=double, ci2v=double, bi2v=double, q_hat=double, p_s=double, r_s=double,
+                   p_hat=double, r_hat=double, pl=PreLookups, s_q=list, s_p=list, s_r=list)
+    cpdef void b747_term_into(self, double[::1] out, Py_ssize_t o, object v, object st, double ca,
+                              double sa) except *
 
 
 cdef tuple _b747_pitch_of_values(double[::1] v)
 
 @cython.locals(clq=double, cyp=double, cyr=double, clp=double, clr=double, cnp=double, cnr=double)
-cdef list _b747_damping(double[::1] v, double ci2v, double bi2v, double alpha_dot, double beta_dot,
-                        object s_q, object s_p, object s_r)
+cdef void _b747_damping_into(double[::1] out, Py_ssize_t o, double[::1] v, double ci2v, double bi2v,
+                             double alpha_dot, double beta_dot, object s_q, object s_p, object s_r) except *

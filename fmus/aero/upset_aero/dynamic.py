@@ -17,16 +17,16 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from array import array
 from typing import NamedTuple
 
-from upset_common.frames import body_to_stability_coefficients, body_to_stability_rates
+from upset_common.frames import body_to_stability_rates
 from upset_common.physics import KNOT
 
 from . import pseudo_codes
 from .b747_build_up import B_REF, CBAR_REF, CG_REF_FRAC, TABLE_KEYS, density_altitude_ft
 from .database import AeroDatabase
-from .state import AeroState
+from .state import AeroState, to_stability_rows
 from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table
 
 #: GTM_DesignSim clips TAS to [1, 10000] kt [m/s] before making rates nondimensional.
@@ -149,6 +149,9 @@ class EnhancedDynamic:
             lk.kept for lk in (self._t2_q, self._t2_q_raw, self._t2_p))
         self._clq_kept, self._cmq_kept = self.b747_q["dCLqdot#1"].kept, self.b747_q["Cmq"].kept
         self._q_lift_ref, self._q_pitch_ref = self._q_ref[0], self._q_ref[2]
+        #: scratch rows of 6 (float64): the T2 Kalviste row less its pitch part (body axes), D_T2 and
+        #: D_B747 (stability axes)
+        self._body, self._t2_row, self._b747_row = (array("d", bytes(8 * 6)) for _ in range(3))
 
     def lookups(self) -> list[SharedLookup]:
         """Every table lookup of the dynamic term."""
@@ -161,32 +164,38 @@ class EnhancedDynamic:
                 return True
         return False
 
-    def term(self, ff: float, st: AeroState, a_deg: float, ca: float, sa: float, v,
-             t2_dynamic_body: Sequence[float], p_hat_osc: float, q_hat_osc: float,
-             k_clp: float) -> list[float]:
-        """``FF D_B747 + (1 - FF) D_T2`` (Pseudo Code #1); ``v`` the B-747 value buffer of this state
+    def term_into(self, out, o, ff: float, st: AeroState, a_deg: float, ca: float, sa: float, v, t2_flat,
+                  t2_at, p_hat_osc: float, q_hat_osc: float, k_clp: float) -> None:
+        """``FF D_B747 + (1 - FF) D_T2`` (Pseudo Code #1) into ``out[o:o + 6]`` (a float64 buffer);
+        ``v`` the B-747 value buffer of this state
         (:attr:`~upset_aero.b747_build_up.B747Original.value_buffer`; None where the B-747 build-up
-        was skipped: FF = 0), ``t2_dynamic_body`` the T2 Hybrid
-        Kalviste row in body axes, ``k_clp`` the roll variant's Cl_p multiplier."""
+        was skipped: FF = 0), ``t2_flat[t2_at:t2_at + 6]`` the T2 Hybrid Kalviste row in body axes,
+        ``k_clp`` the roll variant's Cl_p multiplier."""
         if v is not None:
             clq_b, cmq_b = _b747_pitch_of_values(v)
         else:
             clq_b, cmq_b = self.b747_pitch_derivatives(st)
-        t2 = self.t2_term(t2_dynamic_body, a_deg, ca, sa, clq_b, cmq_b, p_hat_osc, q_hat_osc, k_clp)
+        t2 = self._t2_row
+        self.t2_term_into(t2, t2_flat, t2_at, a_deg, ca, sa, clq_b, cmq_b, p_hat_osc, q_hat_osc, k_clp)
         if v is None:
-            return [pseudo_codes.pseudo_code_1_scalar(ff, 0.0, t) for t in t2]
-        b747 = self.b747_term(v, st, ca, sa)
-        return [pseudo_codes.pseudo_code_1_scalar(ff, b747[j], t2[j]) for j in range(6)]
+            for j in range(6):
+                out[o + j] = pseudo_codes.pseudo_code_1_scalar(ff, 0.0, t2[j])
+            return
+        b747 = self._b747_row
+        self.b747_term_into(b747, 0, v, st, ca, sa)
+        for j in range(6):
+            out[o + j] = pseudo_codes.pseudo_code_1_scalar(ff, b747[j], t2[j])
 
     def b747_pitch_derivatives(self, state: AeroState) -> tuple[float, float]:
         """B-747 CL_q (graph 2.0-14 with its CG factor, at 25 % MAC) and Cm_q (4.0-16), per rad."""
         self._pl.set("rho_alt", density_altitude_ft(state.rho))      # mach is located already
         return self._clq_cg * self._clq_kept.get()[0], self._cmq_kept.get()[0]
 
-    def t2_term(self, t2_dynamic_body: Sequence[float], a_deg: float, ca: float, sa: float, clq_b: float,
-                cmq_b: float, p_hat_osc: float, q_hat_osc: float, k_clp: float) -> list[float]:
-        """D_T2: the T2 Kalviste term with its pitch forced-oscillation part scaled by the B-747
-        CL_q, Cm_q over T2's at 25 deg (fig 3.13), and the roll variant's Cl_p multiplier."""
+    def t2_term_into(self, out, t2_flat, t2_at, a_deg: float, ca: float, sa: float, clq_b: float,
+                     cmq_b: float, p_hat_osc: float, q_hat_osc: float, k_clp: float) -> None:
+        """D_T2 into ``out[0:6]`` (stability axes): the T2 Kalviste term ``t2_flat[t2_at:t2_at + 6]``
+        (body axes) with its pitch forced-oscillation part scaled by the B-747 CL_q, Cm_q over T2's
+        at 25 deg (fig 3.13), and the roll variant's Cl_p multiplier."""
         pl = self._pl
         pl.set("q_hat_osc", q_hat_osc)
         q_raw = self._t2_q_raw_kept.get()
@@ -196,22 +205,25 @@ class EnhancedDynamic:
         else:
             q_used = q_raw
         k_lift, k_pitch = clq_b / self._q_lift_ref, cmq_b / self._q_pitch_ref
-        body = [t2_dynamic_body[j] - q_raw[j] for j in range(6)]
+        body = self._body
+        for j in range(6):
+            body[j] = t2_flat[t2_at + j] - q_raw[j]
         body[0] += k_lift * q_used[0]
         body[2] += k_lift * q_used[2]
         body[4] += k_pitch * q_used[4]
-        out = body_to_stability_coefficients(body, ca, sa)
+        to_stability_rows(body, 0, out, 0, 1, ca, sa)                 # eqs 3.15-3.20
         if self.roll:
             pl.set("p_hat_osc", p_hat_osc)
             fo_p = self._t2_p_kept.get()
-            out[3] += (k_clp - 1.0) * body_to_stability_coefficients(fo_p, ca, sa)[3]
-        return out
+            out[3] += (k_clp - 1.0) * (fo_p[3] * ca + fo_p[5] * sa)    # its Cl in stability axes (3.18)
 
-    def b747_term(self, v, st: AeroState, ca: float, sa: float) -> list[float]:
-        """D_B747: the B-747 damping terms (eqs 3.24-3.26) extended to large rates with the T2
-        shapes (eqs 3.27-3.29), stability axes; ``v`` the B-747 value buffer of this state."""
-        ci2v = CBAR_REF / (2.0 * st.V_tas)
-        bi2v = B_REF / (2.0 * st.V_tas)
+    def b747_term_into(self, out, o, v, st: AeroState, ca: float, sa: float) -> None:
+        """D_B747 into ``out[o:o + 6]``: the B-747 damping terms (eqs 3.24-3.26) extended to large
+        rates with the T2 shapes (eqs 3.27-3.29), stability axes; ``v`` the B-747 value buffer of
+        this state."""
+        v_tas = st.V_tas
+        ci2v = CBAR_REF / (2.0 * v_tas)
+        bi2v = B_REF / (2.0 * v_tas)
         q_hat = st.q * ci2v
         p_s, r_s = body_to_stability_rates(st.p, st.r, ca, sa)
         p_hat = p_s * bi2v                                     # eq 3.24
@@ -223,7 +235,7 @@ class EnhancedDynamic:
         s_q = self._shape_q.get()                              # CL CD Cm
         s_p = self._shape_p.get()                              # CY Cl Cn
         s_r = self._shape_r.get()
-        return _b747_damping(v, ci2v, bi2v, st.alpha_dot, st.beta_dot, s_q, s_p, s_r)
+        _b747_damping_into(out, o, v, ci2v, bi2v, st.alpha_dot, st.beta_dot, s_q, s_p, s_r)
 
 
 def _b747_pitch_of_values(v) -> tuple[float, float]:
@@ -231,11 +243,11 @@ def _b747_pitch_of_values(v) -> tuple[float, float]:
     return v[_S_dCLqdot_0] * v[_S_dCLqdot_1], v[_S_Cmq]
 
 
-def _b747_damping(v, ci2v: float, bi2v: float, alpha_dot: float, beta_dot: float, s_q, s_p,
-                  s_r) -> list[float]:
-    """D_B747 (stability axes) from the B-747 value buffer ``v``, ``ci2v`` = c/2V and ``bi2v`` = b/2V
-    [s], the alpha and beta rates [rad/s] and the T2 shapes ``s_q`` (CL CD Cm), ``s_p``, ``s_r``
-    (CY Cl Cn) at this state's rates (eqs 3.24-3.29)."""
+def _b747_damping_into(out, o, v, ci2v: float, bi2v: float, alpha_dot: float, beta_dot: float, s_q, s_p,
+                       s_r) -> None:
+    """D_B747 (stability axes) into ``out[o:o + 6]`` from the B-747 value buffer ``v``, ``ci2v`` = c/2V
+    and ``bi2v`` = b/2V [s], the alpha and beta rates [rad/s] and the T2 shapes ``s_q`` (CL CD Cm),
+    ``s_p``, ``s_r`` (CY Cl Cn) at this state's rates (eqs 3.24-3.29)."""
     clq = v[_S_dCLqdot_0] * v[_S_dCLqdot_1]
     cyp = v[_S_Cyp_0] * v[_S_Cyp_1] + v[_S_Cyp_2] * v[_S_Cyp_3]
     cyr = v[_S_Cyr_0] * v[_S_Cyr_1]
@@ -243,9 +255,9 @@ def _b747_damping(v, ci2v: float, bi2v: float, alpha_dot: float, beta_dot: float
     clr = v[_S_Clr] * v[_S_dClraeroelastic]
     cnp = v[_S_Cnp_0] * v[_S_Cnp_1] + v[_S_Cnp_2] * v[_S_Cnp_3] + v[_S_Cnp_4] * v[_S_Cnp_5]
     cnr = v[_S_Cnr_0] * v[_S_Cnr_1] * v[_S_Cnr_2]
-    return [v[_S_dCLalphadot] * ci2v * alpha_dot + clq * s_q[0],
-            0.0,                                           # no B-747 CD_q (thesis 3.4.3)
-            cyp * s_p[0] + cyr * s_r[0],
-            clp * s_p[1] + clr * s_r[1],
-            v[_S_dCmrateaoa_0] * v[_S_dCmrateaoa_1] * ci2v * alpha_dot + v[_S_Cmq] * s_q[2],
-            v[_S_Cnb_rate_0] * v[_S_Cnb_rate_1] * beta_dot * bi2v + cnp * s_p[2] + cnr * s_r[2]]
+    out[o] = v[_S_dCLalphadot] * ci2v * alpha_dot + clq * s_q[0]
+    out[o + 1] = 0.0                                       # no B-747 CD_q (thesis 3.4.3)
+    out[o + 2] = cyp * s_p[0] + cyr * s_r[0]
+    out[o + 3] = clp * s_p[1] + clr * s_r[1]
+    out[o + 4] = v[_S_dCmrateaoa_0] * v[_S_dCmrateaoa_1] * ci2v * alpha_dot + v[_S_Cmq] * s_q[2]
+    out[o + 5] = v[_S_Cnb_rate_0] * v[_S_Cnb_rate_1] * beta_dot * bi2v + cnp * s_p[2] + cnr * s_r[2]

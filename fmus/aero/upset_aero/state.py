@@ -1,3 +1,4 @@
+# cython: boundscheck=False, wraparound=False
 """Inputs and outputs of an aerodynamic model evaluation (shared by every aero variant).
 
 :class:`AeroState` is what the aero unit receives (ICD `docs/icd.md`, Aero
@@ -9,6 +10,8 @@ trailing edge left (nose-left yaw), spoilers positive up, flaps positive down.
 :class:`AeroTerms` is what a model returns: the six stability-axis coefficients
 (thesis eqs 3.7-3.12) split into named contributions (basic, dynamic, each
 control group ...) plus an out-of-database bit mask (:class:`OutOfDatabase`).
+:func:`to_stability_rows` turns rows of coefficients from body to stability axes on float64
+buffers (thesis eqs 3.15-3.20).
 """
 
 from __future__ import annotations
@@ -165,3 +168,21 @@ class AeroTerms:
         ca, sa = math.cos(alpha), math.sin(alpha)
         return np.array(stability_to_body_coefficients([float(v) for v in self.total], ca, sa))
 
+
+def to_stability_rows(src, s, dst, d, n, ca: float, sa: float) -> None:
+    """``n`` rows of 6 from ``src[s:]`` turned from body to stability axes into ``dst[d:]`` (thesis
+    eqs 3.15-3.20: the operations of ``upset_common.frames.body_to_stability_coefficients``, on
+    float64 buffers, not the same one; ``s``, ``d``, ``n`` ints)."""
+    for _ in range(n):
+        cx = src[s]
+        cz = src[s + 2]
+        cl = src[s + 3]
+        cn = src[s + 5]
+        dst[d] = cx * sa - cz * ca
+        dst[d + 1] = -cx * ca - cz * sa
+        dst[d + 2] = src[s + 1]
+        dst[d + 3] = cl * ca + cn * sa
+        dst[d + 4] = src[s + 4]
+        dst[d + 5] = -cl * sa + cn * ca
+        s += 6
+        d += 6

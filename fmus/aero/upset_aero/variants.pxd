@@ -8,6 +8,7 @@ cimport cython
 
 from . cimport pseudo_codes
 from .dynamic cimport EnhancedDynamic
+from .state cimport to_stability_rows
 from .t2_build_up cimport T2Model
 from .tables cimport KeptLookup, PreLookups
 
@@ -41,8 +42,8 @@ cdef class EnhancedB747:
 
     @cython.locals(a_deg=double, b_deg=double, ff=double, fb=double, ca=double, sa=double, flags=int,
                    b_flags=int, t2=T2Model, t2s="double[::1]", use_b747=bint, pl=PreLookups,
-                   out="double[::1]", zero="double[::1]", z_body="double[::1]", dyn=list, j=Py_ssize_t,
-                   k_clp=double, p_hat_osc=double, q_hat_osc=double)
+                   out="double[::1]", zero="double[::1]", z_body="double[::1]", t2_body="double[::1]",
+                   j=Py_ssize_t, k_clp=double, p_hat_osc=double, q_hat_osc=double)
     cpdef int _evaluate_flat(self, object state)
     @cython.locals(dn=double, up=double, fit_dn=double, fit_cm=double, fit_cl=double, st_dn=list,
                    st_up=list, alpha_stall=double, cl_max=double, slope_t2_cy=double, slope_t2_cl=double,
@@ -55,14 +56,11 @@ cdef class EnhancedB747:
                      double[::1] t2s, double[::1] bterm, object v, double gear)
     @cython.locals(b_flags=int, flags=int, t2_b=list, slope_t2_cy=double, slope_t2_cl=double,
                    slope_t2_cn=double, asym=double, t2s="double[::1]", body="double[::1]",
-                   out="double[::1]", j=Py_ssize_t, o=Py_ssize_t, dyn=list)
+                   out="double[::1]", j=Py_ssize_t, o=Py_ssize_t)
     cpdef int _b747_regime(self, object state, double a_deg, double ca, double sa)
     cdef void _with_cg_term(self, double[::1] out)
 
 
-@cython.locals(k=Py_ssize_t, cx=double, cz=double, cl=double, cn=double)
-cpdef void to_stability_rows(double[::1] src, Py_ssize_t s, double[::1] dst, Py_ssize_t d, Py_ssize_t n,
-                             double ca, double sa) noexcept
 @cython.locals(j=Py_ssize_t, t=Py_ssize_t, acc=double)
 cdef void _t2_groups(double[::1] rows, double[::1] out) noexcept
 @cython.locals(row=Py_ssize_t, b_row=Py_ssize_t, o=Py_ssize_t, t=Py_ssize_t, j=Py_ssize_t, scale=double,

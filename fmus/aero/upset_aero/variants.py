@@ -62,7 +62,7 @@ from .b747_build_up import TERM_GROUPS as B747_TERM_GROUPS
 from .database import B747_DATABASE, ENHANCED_DATABASE, T2_DATABASE, AeroDatabase
 from .dynamic import EnhancedDynamic
 from .pseudo_codes import LATERAL_RATIO_BAND, Bands
-from .state import AeroState, AeroTerms, OutOfDatabase
+from .state import AeroState, AeroTerms, OutOfDatabase, to_stability_rows
 from .t2_build_up import BODY, N_TERMS, T2Model, T2Options, T2SurfaceMap
 from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table, resample_linear, stack_tables
 
@@ -110,25 +110,6 @@ _BASIC, _DYNAMIC, _CONTROLS, _ELEVATOR = (BREAKDOWN_AT + 6 * GROUPS.index(g) for
 _FLAPS, _OTHER, _CG = (BREAKDOWN_AT + 6 * GROUPS.index(g) for g in ("flaps", "other", "cg"))
 #: Offsets of the CONTROL_ROWS groups' rows in ``AeroResult.values``.
 _CONTROL_AT = tuple(BREAKDOWN_AT + 6 * GROUPS.index(name) for name, _ in CONTROL_ROWS)
-
-
-def to_stability_rows(src, s, dst, d, n, ca: float, sa: float) -> None:
-    """``n`` rows of 6 from ``src[s:]`` turned from body to stability axes into ``dst[d:]`` (thesis
-    eqs 3.15-3.20: the operations of ``upset_common.frames.body_to_stability_coefficients``, on
-    float64 buffers, not the same one; ``s``, ``d``, ``n`` ints)."""
-    for _ in range(n):
-        cx = src[s]
-        cz = src[s + 2]
-        cl = src[s + 3]
-        cn = src[s + 5]
-        dst[d] = cx * sa - cz * ca
-        dst[d + 1] = -cx * ca - cz * sa
-        dst[d + 2] = src[s + 1]
-        dst[d + 3] = cl * ca + cn * sa
-        dst[d + 4] = src[s + 4]
-        dst[d + 5] = -cl * sa + cn * ca
-        s += 6
-        d += 6
 
 
 def with_controls_row(rows: list[list[float]]) -> list[list[float]]:
@@ -379,9 +360,8 @@ class EnhancedB747:
             to_stability_rows(z_body, 0, zero, 0, N_TERMS, ca, sa)
         _controls(out, t2s, zero, bterm, self._control_rows, ff, fb)
         k_clp = self._k_alpha_1d.get()[5]
-        dyn = self.dynamic.term(ff, state, a_deg, ca, sa, v, t2_body[6:12], p_hat_osc, q_hat_osc, k_clp)
-        for j in range(6):
-            out[_DYNAMIC + j] = dyn[j]
+        self.dynamic.term_into(out, _DYNAMIC, ff, state, a_deg, ca, sa, v, t2_body, 6, p_hat_osc, q_hat_osc,
+                               k_clp)      # row 1 of the T2 terms: the Kalviste row
         if use_b747:
             _other_row(out, bterm, ff)
         else:
@@ -467,11 +447,9 @@ class EnhancedB747:
                                                              self._ratio_lo, self._ratio_hi)
         if self.roll and self.aero_asym:
             out[o + 3] += self.aero_asym * asym
-        dyn = self.dynamic.b747_term(v, state, ca, sa)
+        self.dynamic.b747_term_into(out, _DYNAMIC, v, state, ca, sa)
         if self.dynamic.rate_beyond_shapes():
             flags |= _RATE
-        for j in range(6):
-            out[_DYNAMIC + j] = dyn[j]
         self._with_cg_term(out)
         return flags
 

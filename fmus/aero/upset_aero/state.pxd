@@ -1,0 +1,10 @@
+# Cython declarations augmenting state.py when upset build compiles it (pure-Python mode: the .py
+# runs unchanged without them): the body-to-stability rows on float64 buffers as a typed C function,
+# called at C level by the compiled modules whose .pxd cimports it.
+
+cimport cython
+
+
+@cython.locals(cx=double, cz=double, cl=double, cn=double)
+cpdef void to_stability_rows(double[::1] src, Py_ssize_t s, double[::1] dst, Py_ssize_t d, Py_ssize_t n,
+                             double ca, double sa) noexcept
