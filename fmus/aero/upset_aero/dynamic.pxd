@@ -47,13 +47,14 @@ cdef class EnhancedDynamic:
                          double sa, object v, double[::1] t2_flat, Py_ssize_t t2_at, double p_hat_osc,
                          double q_hat_osc, double k_clp) except *
     cpdef tuple b747_pitch_derivatives(self, object state)
-    @cython.locals(pl=PreLookups, q_raw=list, q_used=list, k_lift=double, k_pitch=double, body="double[::1]",
-                   fo_p=list, j=Py_ssize_t)
+    @cython.locals(pl=PreLookups, q_raw="double[::1]", q_used="double[::1]", k_lift=double, k_pitch=double,
+                   body="double[::1]", fo_p="double[::1]", j=Py_ssize_t)
     cpdef void t2_term_into(self, double[::1] out, double[::1] t2_flat, Py_ssize_t t2_at, double a_deg,
                             double ca, double sa, double clq_b, double cmq_b, double p_hat_osc,
                             double q_hat_osc, double k_clp) except *
     @cython.locals(v_tas=double, ci2v=double, bi2v=double, q_hat=double, p_s=double, r_s=double,
-                   p_hat=double, r_hat=double, pl=PreLookups, s_q=list, s_p=list, s_r=list)
+                   p_hat=double, r_hat=double, pl=PreLookups, lk=KeptLookup, s_q="double[::1]",
+                   s_p="double[::1]", s_r="double[::1]")
     cpdef void b747_term_into(self, double[::1] out, Py_ssize_t o, object v, object st, double ca,
                               double sa) except *
 
@@ -62,4 +63,5 @@ cdef tuple _b747_pitch_of_values(double[::1] v)
 
 @cython.locals(clq=double, cyp=double, cyr=double, clp=double, clr=double, cnp=double, cnr=double)
 cdef void _b747_damping_into(double[::1] out, Py_ssize_t o, double[::1] v, double ci2v, double bi2v,
-                             double alpha_dot, double beta_dot, object s_q, object s_p, object s_r) except *
+                             double alpha_dot, double beta_dot, double[::1] s_q, double[::1] s_p,
+                             double[::1] s_r) noexcept

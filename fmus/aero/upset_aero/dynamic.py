@@ -189,7 +189,9 @@ class EnhancedDynamic:
     def b747_pitch_derivatives(self, state: AeroState) -> tuple[float, float]:
         """B-747 CL_q (graph 2.0-14 with its CG factor, at 25 % MAC) and Cm_q (4.0-16), per rad."""
         self._pl.set("rho_alt", density_altitude_ft(state.rho))      # mach is located already
-        return self._clq_cg * self._clq_kept.get()[0], self._cmq_kept.get()[0]
+        self._clq_kept.update()
+        self._cmq_kept.update()
+        return self._clq_cg * self._clq_kept.vals[0], self._cmq_kept.vals[0]
 
     def t2_term_into(self, out, t2_flat, t2_at, a_deg: float, ca: float, sa: float, clq_b: float,
                      cmq_b: float, p_hat_osc: float, q_hat_osc: float, k_clp: float) -> None:
@@ -198,10 +200,12 @@ class EnhancedDynamic:
         at 25 deg (fig 3.13), and the roll variant's Cl_p multiplier."""
         pl = self._pl
         pl.set("q_hat_osc", q_hat_osc)
-        q_raw = self._t2_q_raw_kept.get()
+        self._t2_q_raw_kept.update()
+        q_raw = self._t2_q_raw_kept.vals
         if self.pitch_fo_hold and a_deg > PITCH_FO_ALPHA_MAX:
             pl.set("alpha_q", PITCH_FO_ALPHA_MAX)
-            q_used = self._t2_q_kept.get()
+            self._t2_q_kept.update()
+            q_used = self._t2_q_kept.vals
         else:
             q_used = q_raw
         k_lift, k_pitch = clq_b / self._q_lift_ref, cmq_b / self._q_pitch_ref
@@ -214,7 +218,8 @@ class EnhancedDynamic:
         to_stability_rows(body, 0, out, 0, 1, ca, sa)                 # eqs 3.15-3.20
         if self.roll:
             pl.set("p_hat_osc", p_hat_osc)
-            fo_p = self._t2_p_kept.get()
+            self._t2_p_kept.update()
+            fo_p = self._t2_p_kept.vals
             out[3] += (k_clp - 1.0) * (fo_p[3] * ca + fo_p[5] * sa)    # its Cl in stability axes (3.18)
 
     def b747_term_into(self, out, o, v, st: AeroState, ca: float, sa: float) -> None:
@@ -232,9 +237,11 @@ class EnhancedDynamic:
         pl.set("q_hat_s", q_hat)
         pl.set("p_hat_s", p_hat)
         pl.set("r_hat_s", r_hat)
-        s_q = self._shape_q.get()                              # CL CD Cm
-        s_p = self._shape_p.get()                              # CY Cl Cn
-        s_r = self._shape_r.get()
+        for lk in (self._shape_q, self._shape_p, self._shape_r):
+            lk.update()
+        s_q = self._shape_q.vals                               # CL CD Cm
+        s_p = self._shape_p.vals                               # CY Cl Cn
+        s_r = self._shape_r.vals
         _b747_damping_into(out, o, v, ci2v, bi2v, st.alpha_dot, st.beta_dot, s_q, s_p, s_r)
 
 

@@ -50,21 +50,24 @@ cdef class KeptLookup:
     cdef public list columns
     cdef public double[::1] weights
     cdef public list out
+    cdef public double[::1] vals
+    cdef public bint listed
     cdef public bint used
     cdef public tuple located_n
     cpdef list get(self)
+    cpdef void update(self) except *
     @cython.locals(p0=PreLookup, x0=double, a=double, w="double[::1]")
-    cdef list _get1(self)
+    cdef void _get1(self) except *
     @cython.locals(p0=PreLookup, p1=PreLookup, x0=double, x1=double, a=double, b=double, ga=double,
                    gb=double, w="double[::1]")
-    cdef list _get2(self)
+    cdef void _get2(self) except *
     @cython.locals(p0=PreLookup, p1=PreLookup, p2=PreLookup, x0=double, x1=double, x2=double, a=double,
                    b=double, c=double, ga=double, gb=double, gc=double, gg=double, gf=double, fg=double,
                    ff=double, w="double[::1]")
-    cdef list _get3(self)
+    cdef void _get3(self) except *
     @cython.locals(n_out=Py_ssize_t, n_corners=Py_ssize_t, w="double[::1]", corners="double[::1]",
-                   base=Py_ssize_t, j=Py_ssize_t, i=Py_ssize_t, k=Py_ssize_t, acc=double, out=list)
-    cdef list _combine(self, Py_ssize_t cell)
+                   base=Py_ssize_t, j=Py_ssize_t, i=Py_ssize_t, k=Py_ssize_t, acc=double, vals="double[::1]")
+    cdef void _combine(self, Py_ssize_t cell) except *
 
 
 @cython.final

@@ -366,11 +366,14 @@ class KeptLookup:
     right, in a typed loop when compiled (``tables.pxd``) and over tuples of the same values in pure
     Python: the same operations in the same order, so both give the same bits. Tables with more than
     three axes take :meth:`Table.__call__`.
+
+    The hot callers call :meth:`update` and read :attr:`vals`, a float64 buffer (compiled: read at C
+    level, no float objects made); :meth:`get` returns the outputs as a list.
     """
 
     __slots__ = ("table", "pls", "p0", "p1", "p2", "ndim", "n_out", "n_corners", "stride0", "stride1",
                  "ext0", "ext1", "ext2", "x0", "x1", "x2", "corners", "columns", "weights", "out", "used",
-                 "located_n")
+                 "located_n", "vals", "listed")
 
     def __init__(self, table: Table, located: Sequence[PreLookup]) -> None:
         pls = tuple(located)
@@ -393,48 +396,59 @@ class KeptLookup:
         self.columns = [tuple(tuple(col) for col in cell.T.tolist()) for cell in table._corners]
         self.weights = array("d", bytes(8 * self.n_corners))
         self.out: list = []
+        #: the outputs of the last lookup (a float64 buffer) and whether :attr:`out` holds them as a list
+        self.vals = array("d", bytes(8 * self.n_out))
+        self.listed = True
         self.used = False
         self.located_n: tuple = ()             # located values of the last lookup, > 3 axes
 
     def get(self) -> list:
         """The outputs at the located values (a list of floats; kept while they do not change)."""
-        ndim = self.ndim
-        if ndim == 2:
-            return self._get2()
-        if ndim == 1:
-            return self._get1()
-        if ndim == 3:
-            return self._get3()
-        now = tuple([pl.value for pl in self.pls])
-        if not self.used or now != self.located_n:
-            self.out = self.table(*self.pls).tolist()
-            self.located_n = now
-            self.used = True
+        self.update()
+        if not self.listed:
+            self.out = list(self.vals)
+            self.listed = True
         return self.out
 
-    def _get1(self) -> list:
+    def update(self) -> None:
+        """:attr:`vals`: the outputs at the located values (recomputed where they changed)."""
+        ndim = self.ndim
+        if ndim == 2:
+            self._get2()
+        elif ndim == 1:
+            self._get1()
+        elif ndim == 3:
+            self._get3()
+        else:
+            now = tuple([pl.value for pl in self.pls])
+            if not self.used or now != self.located_n:
+                self.out = self.table(*self.pls).tolist()
+                self.vals = array("d", self.out)
+                self.located_n = now
+                self.used = True
+
+    def _get1(self) -> None:
         p0 = self.p0
         x0 = p0.value
         if x0 == self.x0:
-            return self.out
+            return
         a = p0.fraction
         if (p0.below or p0.above) and not self.ext0:
             a = 0.0 if a < 0.0 else 1.0
         w = self.weights
         w[0] = 1.0 - a
         w[1] = a
-        self.out = self._combine(p0.index)
+        self._combine(p0.index)
         self.x0 = x0
         self.used = True
-        return self.out
 
-    def _get2(self) -> list:
+    def _get2(self) -> None:
         p0 = self.p0
         p1 = self.p1
         x0 = p0.value
         x1 = p1.value
         if x0 == self.x0 and x1 == self.x1:
-            return self.out
+            return
         a = p0.fraction
         if (p0.below or p0.above) and not self.ext0:
             a = 0.0 if a < 0.0 else 1.0
@@ -448,13 +462,12 @@ class KeptLookup:
         w[1] = ga * b
         w[2] = a * gb
         w[3] = a * b
-        self.out = self._combine(p0.index * self.stride0 + p1.index)
+        self._combine(p0.index * self.stride0 + p1.index)
         self.x0 = x0
         self.x1 = x1
         self.used = True
-        return self.out
 
-    def _get3(self) -> list:
+    def _get3(self) -> None:
         p0 = self.p0
         p1 = self.p1
         p2 = self.p2
@@ -462,7 +475,7 @@ class KeptLookup:
         x1 = p1.value
         x2 = p2.value
         if x0 == self.x0 and x1 == self.x1 and x2 == self.x2:
-            return self.out
+            return
         a = p0.fraction
         if (p0.below or p0.above) and not self.ext0:
             a = 0.0 if a < 0.0 else 1.0
@@ -488,22 +501,22 @@ class KeptLookup:
         w[5] = fg * c
         w[6] = ff * gc
         w[7] = ff * c
-        self.out = self._combine(p0.index * self.stride0 + p1.index * self.stride1 + p2.index)
+        self._combine(p0.index * self.stride0 + p1.index * self.stride1 + p2.index)
         self.x0 = x0
         self.x1 = x1
         self.x2 = x2
         self.used = True
-        return self.out
 
-    def _combine(self, cell) -> list:
-        """Each output of cell number ``cell`` (an int): the sum over its corners of weight x value,
-        left to right."""
+    def _combine(self, cell) -> None:
+        """:attr:`vals`: each output of cell number ``cell`` (an int), the sum over its corners of
+        weight x value, left to right."""
         n_out = self.n_out
         n_corners = self.n_corners
         w = self.weights
+        self.listed = False
         if COMPILED:
             corners = self.corners
-            out = []
+            vals = self.vals
             base = cell * n_corners * n_out
             for j in range(n_out):
                 acc = 0.0
@@ -511,17 +524,18 @@ class KeptLookup:
                 for i in range(n_corners):
                     acc += w[i] * corners[k]
                     k += n_out
-                out.append(acc)
-            return out
+                vals[j] = acc
+            return
         columns = self.columns[cell]
         if n_corners == 4:
             w0, w1, w2, w3 = w
-            return [w0 * c0 + w1 * c1 + w2 * c2 + w3 * c3 for c0, c1, c2, c3 in columns]
-        if n_corners == 2:
+            self.vals = array("d", [w0 * c0 + w1 * c1 + w2 * c2 + w3 * c3 for c0, c1, c2, c3 in columns])
+        elif n_corners == 2:
             w0, w1 = w
-            return [w0 * c0 + w1 * c1 for c0, c1 in columns]
-        weights = w.tolist()
-        return [sum(map(operator.mul, weights, col)) for col in columns]
+            self.vals = array("d", [w0 * c0 + w1 * c1 for c0, c1 in columns])
+        else:
+            weights = w.tolist()
+            self.vals = array("d", [sum(map(operator.mul, weights, col)) for col in columns])
 
 
 def _weights(fr: list) -> list:

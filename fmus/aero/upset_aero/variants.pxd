@@ -45,16 +45,17 @@ cdef class EnhancedB747:
                    out="double[::1]", zero="double[::1]", z_body="double[::1]", t2_body="double[::1]",
                    j=Py_ssize_t, k_clp=double, p_hat_osc=double, q_hat_osc=double)
     cpdef int _evaluate_flat(self, object state)
-    @cython.locals(dn=double, up=double, fit_dn=double, fit_cm=double, fit_cl=double, st_dn=list,
-                   st_up=list, alpha_stall=double, cl_max=double, slope_t2_cy=double, slope_t2_cl=double,
-                   slope_t2_cn=double, k_clb=double, k_cnb=double, asym=double, b0=list, t2_b0_cd=double,
+    @cython.locals(dn=double, up=double, fit_dn=double, fit_cm=double, fit_cl=double, switch=KeptLookup,
+                   fits=KeptLookup, fit_up=KeptLookup, stall_dn=KeptLookup, stall_up=KeptLookup,
+                   alpha_1d=KeptLookup, b0=KeptLookup, lk=KeptLookup, a1="double[::1]", alpha_stall=double, cl_max=double, slope_t2_cy=double, slope_t2_cl=double,
+                   slope_t2_cn=double, k_clb=double, k_cnb=double, asym=double, t2_b0_cd=double,
                    b_cl=double, b_cd=double, b_cm=double, d_cd_b747=double, d_cm_b747=double, cl0=double,
                    x=double, d_cl_t2=double, o=Py_ssize_t, d_cd_t2=double, d_cm_t2=double, raw_cy=double,
                    raw_cl=double, raw_cn=double, t2_cy=double, t2_cl=double, t2_cn=double, cy=double,
                    cl=double, cn=double)
     cdef void _basic(self, double[::1] out, double ff, double fb, double a_deg, double ca, double sa,
                      double[::1] t2s, double[::1] bterm, object v, double gear)
-    @cython.locals(b_flags=int, flags=int, t2_b=list, slope_t2_cy=double, slope_t2_cl=double,
+    @cython.locals(b_flags=int, flags=int, t2_b=list, a1d=KeptLookup, slope_t2_cy=double, slope_t2_cl=double,
                    slope_t2_cn=double, asym=double, t2s="double[::1]", body="double[::1]",
                    out="double[::1]", j=Py_ssize_t, o=Py_ssize_t)
     cpdef int _b747_regime(self, object state, double a_deg, double ca, double sa)

@@ -359,7 +359,8 @@ class EnhancedB747:
             zero = self._t2_zero
             to_stability_rows(z_body, 0, zero, 0, N_TERMS, ca, sa)
         _controls(out, t2s, zero, bterm, self._control_rows, ff, fb)
-        k_clp = self._k_alpha_1d.get()[5]
+        self._k_alpha_1d.update()
+        k_clp = self._k_alpha_1d.vals[5]
         self.dynamic.term_into(out, _DYNAMIC, ff, state, a_deg, ca, sa, v, t2_body, 6, p_hat_osc, q_hat_osc,
                                k_clp)      # row 1 of the T2 terms: the Kalviste row
         if use_b747:
@@ -375,30 +376,37 @@ class EnhancedB747:
         """The basic static row (thesis 3.4.1; module doc) into ``out``: alpha, flaps, Mach and beta
         located; ``t2s`` the T2 term rows in stability axes (row 0: basic), ``bterm`` the B-747 term
         buffer (zeros where FF = 0), ``v`` its value buffer (None where FF = 0)."""
-        dn, up = self._k_switch.get()
-        fit_dn, fit_cm = self._k_fit_flaps.get()
-        fit_cl = dn * fit_dn + up * self._k_fit_up.get()[0]
-        st_dn, st_up = self._k_stall_down.get(), self._k_stall_up.get()
-        alpha_stall = dn * st_dn[0] + up * st_up[0]
-        cl_max = dn * st_dn[1] + up * st_up[1]
-        slope_t2_cy, slope_t2_cl, slope_t2_cn, k_clb, k_cnb, _, asym = self._k_alpha_1d.get()
-        b0 = self._k_t2_beta0.get()                              # T2 basic at beta 0, body axes
-        t2_b0_cd = -b0[0] * ca - b0[2] * sa                      # eq 3.16
+        # the kept lookups' outputs (KeptLookup.update, then its vals)
+        switch, fits, fit_up = self._k_switch, self._k_fit_flaps, self._k_fit_up
+        stall_dn, stall_up = self._k_stall_down, self._k_stall_up
+        alpha_1d, b0 = self._k_alpha_1d, self._k_t2_beta0
+        for lk in (switch, fits, fit_up, stall_dn, stall_up, alpha_1d, b0):
+            lk.update()
+        dn, up = switch.vals[0], switch.vals[1]
+        fit_dn, fit_cm = fits.vals[0], fits.vals[1]
+        fit_cl = dn * fit_dn + up * fit_up.vals[0]
+        alpha_stall = dn * stall_dn.vals[0] + up * stall_up.vals[0]
+        cl_max = dn * stall_dn.vals[1] + up * stall_up.vals[1]
+        a1 = alpha_1d.vals
+        slope_t2_cy, slope_t2_cl, slope_t2_cn, k_clb, k_cnb, asym = a1[0], a1[1], a1[2], a1[3], a1[4], a1[6]
+        t2_b0_cd = -b0.vals[0] * ca - b0.vals[2] * sa            # T2 basic at beta 0, body axes: eq 3.16
         b_cl, b_cd, b_cm = _b747_lift_drag_pitch(bterm)
         d_cd_b747, d_cm_b747 = _b747_sideslip_drag_pitch(v) if v is not None else (0.0, 0.0)
         cl0 = pseudo_codes.pseudo_code_1_scalar(ff, b_cl, fit_cl)
         x = cl0 / cl_max
         if a_deg < alpha_stall:
             self._pl.set("x_pre", x)
-            d_cl_t2 = cl_max * self._k_clb_pre.get()[0]
+            self._k_clb_pre.update()
+            d_cl_t2 = cl_max * self._k_clb_pre.vals[0]
         else:
             self._pl.set("x_post", x)
-            d_cl_t2 = cl_max * self._k_clb_post.get()[0]
+            self._k_clb_post.update()
+            d_cl_t2 = cl_max * self._k_clb_post.vals[0]
         o = _BASIC
         out[o] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_cl, 0.0, fit_cl + d_cl_t2, d_cl_t2)
         d_cd_t2 = t2s[1] - t2_b0_cd
         out[o + 1] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_cd, d_cd_b747, t2s[1], d_cd_t2)
-        d_cm_t2 = t2s[4] - b0[4]
+        d_cm_t2 = t2s[4] - b0.vals[4]
         out[o + 4] = pseudo_codes.pseudo_code_2_scalar(ff, fb, b_cm, d_cm_b747, fit_cm + d_cm_t2,
                                                        d_cm_t2)
         raw_cy, raw_cl, raw_cn = t2s[2], t2s[3], t2s[5]          # CY Cl Cn, raw T2
@@ -433,7 +441,9 @@ class EnhancedB747:
         t2_b, flags = self.t2.basic_row(state.alpha, state.beta)
         flags |= b_flags & _B747_KEPT
         self._pl.set("alpha", a_deg)
-        slope_t2_cy, slope_t2_cl, slope_t2_cn, _, _, _, asym = self._k_alpha_1d.get()
+        a1d = self._k_alpha_1d
+        a1d.update()
+        slope_t2_cy, slope_t2_cl, slope_t2_cn, asym = a1d.vals[0], a1d.vals[1], a1d.vals[2], a1d.vals[6]
         t2s = self._t2s
         body = self._t2_zero_body                                # scratch: the row as a buffer
         for j in range(6):
