@@ -55,6 +55,17 @@ cdef class _Buffers:
     cdef public double[::1] terms
     cdef public double[::1] spoilers_deg
 
+
+cdef class B747Original:
+    cdef public object policy, metadata, source_tables, graphs, side_values, variables
+    cdef public bint _extrapolate
+    cdef public double rudder_drag_scale, cg_frac_mac, alpha_offset_deg
+    cdef public list _groups, _group_keys
+    cdef public dict _values
+    cdef public TablePlan _plan
+    cdef public _Buffers _buffers
+    cpdef int evaluate_buffers(self, object state) except? -1
+
 @cython.locals(r=int, t="double[::1]")
 cdef list _term_rows(_Buffers b)
 

@@ -181,7 +181,8 @@ class B747Original:
     The tables are one :class:`~.tables.TablePlan`: each table key has a fixed slot of its value
     buffer (:data:`TABLE_KEYS`, constants ``S_<key>``), each axis variable a slot of its variable
     buffer (:data:`VARIABLES`, ``V_<variable>``); :attr:`values` and :attr:`variables` are
-    read-only name views of the two buffers (figures, tests).
+    read-only name views of the two buffers (figures, tests). Compiled, an extension type with C
+    fields (b747_build_up.pxd).
     """
 
     def __init__(self, database_path: Path, policy: OutOfRange = OutOfRange.HOLD, *,
@@ -305,7 +306,8 @@ class B747Original:
     def evaluate_buffers(self, state: AeroState) -> int:
         """Eqs 3.7-3.12 of ``state`` (validated by the caller) into :attr:`term_buffer` and the table
         values into :attr:`value_buffer`, no lists or dicts built; returns the flags."""
-        return self._evaluate(state)
+        return _evaluate(self._plan, self._buffers, state, self.alpha_offset_deg, self.cg_frac_mac,
+                         self.rudder_drag_scale, self._extrapolate)
 
     def coefficients(self, state: AeroState) -> AeroTerms:
         """Stability-axis CL CD CY Cl Cm Cn of eqs 3.7-3.12 with their breakdown and flags."""
@@ -318,7 +320,7 @@ class B747Original:
         dynamic, controls, elevator, stabilizer, aileron, spoiler, rudder, flaps, gear, other, cg),
         the total and the flags, as plain floats (the fast path of the model's hot loop)."""
         state.validate()
-        flags = self._evaluate(state)
+        flags = self._evaluate_state(state)
         return _breakdown_rows(self._buffers), _total(self._buffers), flags
 
     def breakdown_into(self, state: AeroState, breakdown: np.ndarray, coefficients: np.ndarray) -> int:
@@ -326,7 +328,7 @@ class B747Original:
         :data:`upset_aero.variants.GROUPS` rows) and ``coefficients`` (float64, 6: the total);
         returns the flags. The same values, without building Python lists."""
         state.validate()
-        flags = self._evaluate(state)
+        flags = self._evaluate_state(state)
         _breakdown_into(self._buffers, breakdown.reshape(-1), coefficients)
         return flags
 
@@ -335,10 +337,10 @@ class B747Original:
         (``validate=False``: the caller has checked the state already)."""
         if validate:
             state.validate()
-        flags = self._evaluate(state)
+        flags = self._evaluate_state(state)
         return _term_rows(self._buffers), _total(self._buffers), flags
 
-    def _evaluate(self, state: AeroState) -> int:
+    def _evaluate_state(self, state: AeroState) -> int:
         """The TERM_GROUPS rows of ``state`` into the term buffer; returns the flags."""
         return _evaluate(self._plan, self._buffers, state, self.alpha_offset_deg,
                          self.cg_frac_mac, self.rudder_drag_scale, self._extrapolate)

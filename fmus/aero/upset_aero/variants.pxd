@@ -7,6 +7,7 @@
 cimport cython
 
 from . cimport pseudo_codes
+from .b747_build_up cimport B747Original
 from .dynamic cimport EnhancedDynamic
 from .state cimport to_stability_rows
 from .t2_build_up cimport T2Model
@@ -21,7 +22,7 @@ cdef int _RATE, _B747_KEPT
 
 
 cdef class EnhancedB747:
-    cdef public object variant, options, b747, db, _fit_flaps, _fit_up, _stall_down, _stall_up, _switch
+    cdef public object variant, options, db, _fit_flaps, _fit_up, _stall_down, _stall_up, _switch
     cdef public object _clb_pre, _clb_post, _alpha_1d, _t2_beta0, last_weights, _own_out
     cdef public object _b747_terms, _b747_values, _zero_terms
     cdef public bint roll, b747_regime_shortcut
@@ -29,6 +30,7 @@ cdef class EnhancedB747:
     cdef public double cg_frac_mac, _alpha_lo, _alpha_hi, _beta_lo, _beta_hi, _alpha_offset
     cdef public double _ratio_lo, _ratio_hi
     cdef public T2Model t2
+    cdef public B747Original b747
     cdef public PreLookups _pl
     cdef public EnhancedDynamic dynamic
     cdef public dict control_scale
