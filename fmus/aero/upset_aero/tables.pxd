@@ -10,6 +10,7 @@ cdef class PreLookup:
     cdef public object axis
     cdef public Py_ssize_t n
     cdef public list _bp
+    cdef public double[::1] _bpv
     cdef public Py_ssize_t _last
     cdef public double _first
     cdef public double _end
@@ -18,7 +19,8 @@ cdef class PreLookup:
     cdef public bint below
     cdef public bint above
     cdef public double value
-    @cython.locals(i=Py_ssize_t, lo=double)
+    @cython.locals(i=Py_ssize_t, lo=double, bp="double[::1]", lo_i=Py_ssize_t, hi_i=Py_ssize_t,
+                   mid=Py_ssize_t)
     cpdef locate(self, double x)
 
 

@@ -93,12 +93,14 @@ class PreLookup:
     ``below``/``above`` tell whether x was outside the breakpoints.
     """
 
-    __slots__ = ("axis", "n", "_bp", "_last", "_first", "_end", "index", "fraction", "below", "above",
-                 "value")
+    __slots__ = ("axis", "n", "_bp", "_bpv", "_last", "_first", "_end", "index", "fraction", "below",
+                 "above", "value")
 
     def __init__(self, axis: Axis) -> None:
         self.axis = axis
         self._bp: list[float] = [float(v) for v in axis.breakpoints]
+        #: the breakpoints as a float64 buffer (compiled: compared and searched in C)
+        self._bpv = array("d", self._bp)
         self.n = len(self._bp)
         self._last = self.n - 2
         self._first = self._bp[0]
@@ -121,10 +123,20 @@ class PreLookup:
             return
         if not (x == x):  # NaN
             raise TableError(f"axis '{self.axis.name}': cannot locate NaN")
-        bp = self._bp
+        bp = self._bpv
         i = self.index
         if x < bp[i] or (i < self._last and x >= bp[i + 1]):    # not in the interval located last
-            i = bisect_right(bp, x) - 1
+            if COMPILED:        # bisect_right's search, in C
+                lo_i, hi_i = 0, self.n
+                while lo_i < hi_i:
+                    mid = (lo_i + hi_i) // 2
+                    if x < bp[mid]:
+                        hi_i = mid
+                    else:
+                        lo_i = mid + 1
+                i = lo_i - 1
+            else:
+                i = bisect_right(bp, x) - 1
             if i < 0:
                 i = 0
             elif i > self._last:
