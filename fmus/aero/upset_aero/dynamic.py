@@ -115,7 +115,7 @@ class EnhancedDynamic:
     """The dynamic term of the enhanced model (module doc), stability axes.
 
     Its lookups read the enhanced model's shared pre-lookups (``registry``): the variant locates
-    ``alpha`` and ``mach`` before calling :meth:`term`. ``db`` holds the enhanced tables, ``t2``
+    ``alpha`` and ``mach`` before calling :meth:`term_into`. ``db`` holds the enhanced tables, ``t2``
     is the T2 build-up (:class:`~upset_aero.t2_build_up.T2Model`), ``b747_tables`` the B-747
     source tables (:attr:`~upset_aero.b747_build_up.B747Original.source_tables`).
     """
@@ -158,7 +158,7 @@ class EnhancedDynamic:
         return [*self.shape.values(), self._t2_q, self._t2_q_raw, self._t2_p, *self.b747_q.values()]
 
     def rate_beyond_shapes(self) -> bool:
-        """The last :meth:`b747_term` located a rate beyond the T2 forced-oscillation shapes."""
+        """The last :meth:`b747_term_into` located a rate beyond the T2 forced-oscillation shapes."""
         for pl in self._shape_rate_pls:       # noqa: SIM110 (a loop over typed pre-lookups when compiled)
             if pl.below or pl.above:
                 return True
