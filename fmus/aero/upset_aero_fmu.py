@@ -149,13 +149,14 @@ class Aero(UnitSlave):
             res = model.evaluate(self._state)
         except ValueError as error:
             self.fail(str(error))
-        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer (one list)
-        values = res.values[:N_REAL_OUTPUTS].tolist()
+        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer (one list of
+        # it all, not copied into a slice first: zip stops at the N_REAL_OUTPUTS names)
+        values = res.values.tolist()
         total = sum(values[:6])
         # total - total is NaN when a coefficient is NaN or infinite (or the sum overflows: then look)
         if total - total and not all(map(math.isfinite, values[:6])):
             self.fail(f"non-finite coefficients {values[:6]} for variant '{self.variant}'")
-        d.update(zip(OUTPUT_NAMES, values))  # noqa: B905 (N_REAL_OUTPUTS names, checked at import)
+        d.update(zip(OUTPUT_NAMES, values))  # noqa: B905 (the layout checked at import)
         self.out_of_database = res.flags
 
     def step(self, current_time: float, step_size: float) -> None:
