@@ -549,7 +549,7 @@ class T2Model:
         lo, hi = self._dyn_alpha_range
         if dyn_out or pbw.below or pbw.above or a_deg < lo or a_deg > hi:
             flags |= _RATE
-        self._sum(True, self.flat)
+        self._sum(True, self._flat)
         flat = self._flat
         fd = self._flap_derivatives
         f0, f1, f2, f3 = s[_FLAPS_AT], s[_FLAPS_AT + 1], s[_FLAPS_AT + 2], s[_FLAPS_AT + 3]

@@ -334,7 +334,7 @@ class EnhancedB747:
             return self._b747_regime(state, a_deg, ca, sa)
         t2 = self.t2
         flags = int(t2.evaluate_flat(state))
-        t2_body = t2.flat
+        t2_body = t2._flat             # the same buffer as t2.flat (typed when compiled)
         t2s = self._t2s
         to_stability_rows(t2_body, 0, t2s, 0, N_TERMS, ca, sa)           # eqs 3.15-3.20
         p_hat_osc, q_hat_osc = t2.p_hat_osc, t2.q_hat_osc      # of its Kalviste split at V_tas
