@@ -7,7 +7,9 @@
 cimport cython
 
 from . cimport pseudo_codes
+from .b747_build_up cimport B747Original
 from .dynamic cimport EnhancedDynamic
+from .state cimport to_stability_rows
 from .t2_build_up cimport T2Model
 from .tables cimport KeptLookup, PreLookups
 
@@ -20,7 +22,7 @@ cdef int _RATE, _B747_KEPT
 
 
 cdef class EnhancedB747:
-    cdef public object variant, options, b747, db, _fit_flaps, _fit_up, _stall_down, _stall_up, _switch
+    cdef public object variant, options, db, _fit_flaps, _fit_up, _stall_down, _stall_up, _switch
     cdef public object _clb_pre, _clb_post, _alpha_1d, _t2_beta0, last_weights, _own_out
     cdef public object _b747_terms, _b747_values, _zero_terms
     cdef public bint roll, b747_regime_shortcut
@@ -28,6 +30,7 @@ cdef class EnhancedB747:
     cdef public double cg_frac_mac, _alpha_lo, _alpha_hi, _beta_lo, _beta_hi, _alpha_offset
     cdef public double _ratio_lo, _ratio_hi
     cdef public T2Model t2
+    cdef public B747Original b747
     cdef public PreLookups _pl
     cdef public EnhancedDynamic dynamic
     cdef public dict control_scale
@@ -41,28 +44,26 @@ cdef class EnhancedB747:
 
     @cython.locals(a_deg=double, b_deg=double, ff=double, fb=double, ca=double, sa=double, flags=int,
                    b_flags=int, t2=T2Model, t2s="double[::1]", use_b747=bint, pl=PreLookups,
-                   out="double[::1]", zero="double[::1]", z_body="double[::1]", dyn=list, j=Py_ssize_t,
-                   k_clp=double, p_hat_osc=double, q_hat_osc=double)
+                   out="double[::1]", zero="double[::1]", z_body="double[::1]", t2_body="double[::1]",
+                   j=Py_ssize_t, k_clp=double, p_hat_osc=double, q_hat_osc=double)
     cpdef int _evaluate_flat(self, object state)
-    @cython.locals(dn=double, up=double, fit_dn=double, fit_cm=double, fit_cl=double, st_dn=list,
-                   st_up=list, alpha_stall=double, cl_max=double, slope_t2_cy=double, slope_t2_cl=double,
-                   slope_t2_cn=double, k_clb=double, k_cnb=double, asym=double, b0=list, t2_b0_cd=double,
+    @cython.locals(dn=double, up=double, fit_dn=double, fit_cm=double, fit_cl=double, switch=KeptLookup,
+                   fits=KeptLookup, fit_up=KeptLookup, stall_dn=KeptLookup, stall_up=KeptLookup,
+                   alpha_1d=KeptLookup, b0=KeptLookup, lk=KeptLookup, a1="double[::1]", alpha_stall=double, cl_max=double, slope_t2_cy=double, slope_t2_cl=double,
+                   slope_t2_cn=double, k_clb=double, k_cnb=double, asym=double, t2_b0_cd=double,
                    b_cl=double, b_cd=double, b_cm=double, d_cd_b747=double, d_cm_b747=double, cl0=double,
                    x=double, d_cl_t2=double, o=Py_ssize_t, d_cd_t2=double, d_cm_t2=double, raw_cy=double,
                    raw_cl=double, raw_cn=double, t2_cy=double, t2_cl=double, t2_cn=double, cy=double,
                    cl=double, cn=double)
     cdef void _basic(self, double[::1] out, double ff, double fb, double a_deg, double ca, double sa,
                      double[::1] t2s, double[::1] bterm, object v, double gear)
-    @cython.locals(b_flags=int, flags=int, t2_b=list, slope_t2_cy=double, slope_t2_cl=double,
+    @cython.locals(b_flags=int, flags=int, t2_b=list, a1d=KeptLookup, slope_t2_cy=double, slope_t2_cl=double,
                    slope_t2_cn=double, asym=double, t2s="double[::1]", body="double[::1]",
-                   out="double[::1]", j=Py_ssize_t, o=Py_ssize_t, dyn=list)
+                   out="double[::1]", j=Py_ssize_t, o=Py_ssize_t)
     cpdef int _b747_regime(self, object state, double a_deg, double ca, double sa)
     cdef void _with_cg_term(self, double[::1] out)
 
 
-@cython.locals(k=Py_ssize_t, cx=double, cz=double, cl=double, cn=double)
-cpdef void to_stability_rows(double[::1] src, Py_ssize_t s, double[::1] dst, Py_ssize_t d, Py_ssize_t n,
-                             double ca, double sa) noexcept
 @cython.locals(j=Py_ssize_t, t=Py_ssize_t, acc=double)
 cdef void _t2_groups(double[::1] rows, double[::1] out) noexcept
 @cython.locals(row=Py_ssize_t, b_row=Py_ssize_t, o=Py_ssize_t, t=Py_ssize_t, j=Py_ssize_t, scale=double,
