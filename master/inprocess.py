@@ -177,12 +177,6 @@ class InProcessSlave:
         texts = [None if v is None else str(v) for v in value]
         self._method("fmi2SetString", "set_string", _references(vr), texts)
 
-    def getReal(self, vr) -> list[float]:
-        values = (ctypes.c_double * len(vr))()
-        status = self._functions["fmi2GetReal"](self.component, _references(vr), len(vr), values)
-        self._check("fmi2GetReal", status)
-        return list(values)
-
     # ------------------------------------------------------------------ internals
     def _method(self, function: str, method: str, *args) -> None:
         """Call the slave's ``method`` for the FMI call ``function`` (raising as fmpy does)."""
