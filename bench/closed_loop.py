@@ -6,23 +6,25 @@ What it does, in one process:
    :func:`upset.scenario.load_scenario`, trims the default system with :func:`upset.trim.trim`
    (aero ``variant = "enhanced"``; when that variant cannot be trimmed or run, the run falls back to
    ``original_extrapolate`` and says so);
-2. flies the scenario for 90 s simulated at 100 Hz with the MCAP log on (no profiler), best of
-   ``--repeat`` runs, with the default engine (``in_process``: pythonfmu FMUs called directly, see
-   :mod:`master.inprocess`): that wall time gives the real-time factor; then the same through every
-   FMU's FMI binary (engine ``fmi``);
-3. flies it again under :mod:`cProfile` (``--profile-duration`` simulated seconds, default engine)
+2. flies the scenario for 90 s simulated at 100 Hz with the MCAP log on (no profiler), ``--repeat``
+   times with the default engine (``in_process``: pythonfmu FMUs called directly, see
+   :mod:`master.inprocess`) and as often through every FMU's FMI binary (engine ``fmi``);
+3. steps the ``jsbsim`` package's B747 model (the PyPI wheel ships ``aircraft/B747``) for the same
+   90 s at 100 Hz (``set_dt(0.01)``, from a level initial condition at the scenario's altitude and
+   airspeed, engines running) before the first closed-loop run and after each one. A run's JSBSim
+   ratio is the mean of the JSBSim real-time factors just before and after it divided by its own,
+   so the two are measured adjacent in time and a drift of the shared host's speed moves both;
+4. flies it again under :mod:`cProfile` (``--profile-duration`` simulated seconds, default engine)
    and prints where the time goes: per unit the cumulative time of the facade's Python methods
    (``do_step``, ``evaluate``, ...), the facades' compiled FMI calls (invisible to cProfile, so
-   counted in their in-process callers), the master loop's own time and the MCAP logging;
-4. steps the ``jsbsim`` package's B747 model (the PyPI wheel ships ``aircraft/B747``) for the same
-   90 s at 100 Hz (``set_dt(0.01)``, from a level initial condition at the scenario's altitude and
-   airspeed, engines running) and prints its real-time factor for reference.
+   counted in their in-process callers), the master loop's own time and the MCAP logging.
 
 Figures (``key: value``, recorded in ``bench/results/closed_loop.json`` unless ``--no-record``):
 with ``--units``, ``unit_<name>_us`` (wall microseconds per replayed step of each unit alone); then
-``jsbsim_rtf`` (best of ``--repeat`` runs), ``closed_loop_fmi_rtf`` and ``jsbsim_ratio_fmi`` (the
-``fmi`` engine), ``jsbsim_ratio`` (JSBSim's real-time factor divided by the closed loop's, both
-measured in this process) and, last, ``closed_loop_rtf: <simulated seconds per wall second>``.
+``jsbsim_rtf`` (the median of the JSBSim runs), ``closed_loop_fmi_rtf`` (best ``fmi`` run) and
+``jsbsim_ratio_fmi`` (median of the ``fmi`` runs' ratios), ``jsbsim_ratio`` (median of the
+default engine's runs' ratios) and, last, ``closed_loop_rtf: <simulated seconds per wall second>``
+(the default engine's best run).
 
 Usage: ``.venv/bin/python bench/closed_loop.py [--duration 90] [--profile-duration 30] [--repeat 1]
 [--units] [--no-record]``
@@ -32,13 +34,17 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import functools
 import math
 import os
 import pstats
+import statistics
 import sys
 import tempfile
 import time
 from collections import defaultdict
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -111,6 +117,53 @@ def timed_run(simulation: Simulation, duration: float, log_dir: Path) -> tuple[f
     wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
     assert result.steps == int(round(duration / simulation.step))
     return wall, cpu
+
+
+@dataclass
+class EnginePairs:
+    """One engine's timed runs, each with the JSBSim real-time factor measured around it."""
+
+    runs: list[tuple[float, float]] = field(default_factory=list)   # (wall, process CPU) s
+    ratios: list[float] = field(default_factory=list)
+
+    @property
+    def ratio(self) -> float:
+        """The median of the runs' JSBSim ratios."""
+        return statistics.median(self.ratios)
+
+
+class PairedRuns(dict):
+    """Per engine its :class:`EnginePairs`, and every JSBSim reference run in time order."""
+
+    jsbsim_rtfs: list[float]
+    jsbsim_what: str
+
+
+def paired_runs(simulation: Simulation, duration: float, log_dir: Path, repeat: int,
+                reference: Callable[[], tuple[float, str]]) -> PairedRuns:
+    """``repeat`` runs of each engine, alternating with JSBSim reference runs.
+
+    The order is JSBSim, in_process, JSBSim, fmi, JSBSim, in_process, ... JSBSim. Each closed-loop
+    run's ratio divides the mean of the JSBSim real-time factors just before and just after it by
+    its own, so a drift of the shared host's speed during the bench moves both alike.
+    """
+    result = PairedRuns(in_process=EnginePairs(), fmi=EnginePairs())
+    before, result.jsbsim_what = reference()
+    result.jsbsim_rtfs = [before]
+    default_engine = simulation.engine
+    try:
+        for _ in range(repeat):
+            for engine in ("in_process", "fmi"):
+                simulation.engine = engine
+                wall, cpu = timed_run(simulation, duration, log_dir)
+                after, _ = reference()
+                result.jsbsim_rtfs.append(after)
+                result[engine].runs.append((wall, cpu))
+                result[engine].ratios.append(0.5 * (before + after) / (duration / wall))
+                before = after
+    finally:
+        simulation.engine = default_engine
+    return result
 
 
 # --------------------------------------------------------------------------- profile
@@ -376,24 +429,27 @@ def main() -> None:
     print(f"order: {' '.join(simulation.schedule.order)}; BLAS threads: "
           f"{'library default' if BLAS_DEFAULT else os.environ.get('OPENBLAS_NUM_THREADS')}")
 
+    reference = functools.partial(jsbsim_rtf, args.duration, scenario.step, scenario.initial["altitude"],
+                                  scenario.initial["airspeed"])
     with tempfile.TemporaryDirectory(prefix="closed_loop_") as folder:
         log_dir = Path(folder)
-        runs = [timed_run(simulation, args.duration, log_dir) for _ in range(max(1, args.repeat))]
-        wall, cpu = min(runs)
-        log_size = (log_dir / "closed_loop.mcap").stat().st_size
+        paired = paired_runs(simulation, args.duration, log_dir, max(1, args.repeat), reference)
         steps = int(round(args.duration / scenario.step))
+        wall, cpu = min(paired["in_process"].runs)
+        log_size = (log_dir / "closed_loop.mcap").stat().st_size
         rtf = args.duration / wall
         print(f"closed loop (engine {simulation.engine}): {wall:.2f} s wall for {args.duration:g} s "
               f"simulated ({wall / steps * 1e6:.0f} us per step, MCAP {log_size / 2**20:.1f} MiB), "
               f"real-time factor {rtf:.2f}")
         print(f"  process CPU time of that run {cpu:.2f} s: CPU-time real-time factor "
               f"{args.duration / cpu:.2f} (the wall figure includes waiting for a core on a shared machine)")
-        engine, simulation.engine = simulation.engine, "fmi"
-        fmi_wall, _ = min(timed_run(simulation, args.duration, log_dir) for _ in range(max(1, args.repeat)))
-        simulation.engine = engine
+        fmi_wall, _ = min(paired["fmi"].runs)
         fmi_rtf = args.duration / fmi_wall
         print(f"the same through every FMU's FMI binary (engine fmi): {fmi_wall:.2f} s wall "
               f"({fmi_wall / steps * 1e6:.0f} us per step), real-time factor {fmi_rtf:.2f}")
+        for engine, pairs in paired.items():
+            print(f"  JSBSim ratio per run, engine {engine} (JSBSim's real-time factor around the run / "
+                  f"the run's): {', '.join(f'{r:.1f}' for r in pairs.ratios)}; median {pairs.ratio:.1f}")
         if args.profile_duration > 0:
             rows = profiled_run(simulation, args.profile_duration, log_dir)
             print(f"where the time goes (cProfile, {args.profile_duration:g} s simulated, cumulative "
@@ -414,15 +470,15 @@ def main() -> None:
                 figures.add(f"unit_{name}_us", us, 1)
             print(f"  {'sum':<12s} {'':3s} {'':4s} {total:13.1f} {total_cpu:12.1f}")
 
-    jsb_rtf, jsb_what = max(jsbsim_rtf(args.duration, scenario.step, scenario.initial["altitude"],
-                                       scenario.initial["airspeed"]) for _ in range(max(1, args.repeat)))
-    print(f"jsbsim reference: {jsb_what}: real-time factor {jsb_rtf:.0f}")
+    jsb_rtf, jsb_what = statistics.median(paired.jsbsim_rtfs), paired.jsbsim_what
+    print(f"jsbsim reference: {jsb_what}: real-time factor {jsb_rtf:.0f} (median of "
+          f"{len(paired.jsbsim_rtfs)} runs: {', '.join(f'{r:.0f}' for r in paired.jsbsim_rtfs)})")
     if not math.isfinite(rtf):
         raise SystemExit("no figure")
     figures.add("jsbsim_rtf", jsb_rtf, 0)
     figures.add("closed_loop_fmi_rtf", fmi_rtf)
-    figures.add("jsbsim_ratio_fmi", jsb_rtf / fmi_rtf, 1)
-    figures.add("jsbsim_ratio", jsb_rtf / rtf, 1)
+    figures.add("jsbsim_ratio_fmi", paired["fmi"].ratio, 1)
+    figures.add("jsbsim_ratio", paired["in_process"].ratio, 1)
     figures.add("closed_loop_rtf", rtf)
     figures.finish(record=not args.no_record)
 
