@@ -69,10 +69,13 @@ def make_probe(facade: ModuleType):
             self.y = self.a + self.b
 
         def step(self, current_time: float, step_size: float) -> None:
+            if self.quiet:   # a step that writes nothing
+                return
             self.count += 1
             self.z = self.k * self.count
 
     probe = Probe(instance_name="probe")
+    probe.quiet = False
     probe.enter_initialization_mode()
     probe.exit_initialization_mode()
     probe.do_step(0.0, 0.01)
@@ -171,6 +174,26 @@ def test_the_outputs_read_after_a_step_are_their_values_at_the_read(facade):
     probe.do_step(0.04, 0.01)
     assert probe.get_real(refs(probe, "z")) == [5.0]  # another block: read at the call
     assert probe.get_real(outputs) == [probe.y, 5.0]
+
+
+def test_a_step_that_writes_nothing_after_a_checked_read_still_finds_what_was_written_before_it(facade):
+    """A feedthrough unit's outputs refreshed and checked by a read before the step need no new
+    check when the step writes nothing; anything written after that read is checked at the step."""
+    probe = make_probe(facade)
+    probe.quiet = True
+    probe.set_real(refs(probe, "a", "b"), [0.5, 1.0])
+    assert probe.get_real(refs(probe, "y")) == [1.5]
+    assert probe.do_step(0.01, 0.01)
+    assert probe.get_real(refs(probe, "y", "z")) == [1.5, 2.0]   # z of make_probe's one loud step
+    probe.set_real(refs(probe, "z"), [math.inf])     # an output: stored, not checked at the set
+    with pytest.raises(facade.UnitInputError, match="probe: output 'z' = inf is not finite"):
+        probe.do_step(0.02, 0.01)
+    probe = make_probe(facade)
+    probe.quiet = True
+    assert probe.get_real(refs(probe, "y")) == [0.0]
+    probe.y = math.nan                               # written by the unit after the checked read
+    with pytest.raises(facade.UnitInputError, match="probe: output 'y' = nan is not finite"):
+        probe.do_step(0.01, 0.01)
 
 
 def test_the_compiled_module_is_the_source_beside_it(compiled_facade):

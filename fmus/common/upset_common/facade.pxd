@@ -71,6 +71,8 @@ cdef class _FastPath:
     cdef public bint inputs_unchecked
     cdef public list snapshot
     cdef public unsigned long long snapshot_version
+    cdef public unsigned long long checked_version
+    cpdef refresh(self)
     @cython.locals(plan=_GetPlan, attributes=dict)
     cpdef _GetPlan real_plan(self, vrs)
     @cython.locals(snapshot=list)

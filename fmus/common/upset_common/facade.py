@@ -285,6 +285,10 @@ class _FastPath:
         #: the ``__dict__`` is unchanged since, instead of reading the values again
         self.snapshot: list | None = None
         self.snapshot_version = 0
+        #: compiled: the version of the instance ``__dict__`` when its outputs were last found
+        #: finite (after a refresh or a step); a ``do_step`` that leaves it unchanged has nothing
+        #: new to check (a feedthrough unit evaluated in the ``get_real`` before the step)
+        self.checked_version = 0
 
     def forget_set_plans(self) -> None:
         """Drop the prepared set plans (the ranges in force changed)."""
@@ -318,12 +322,18 @@ class _FastPath:
             attributes["parameter_version"] += plan.parameters
         attributes["_dirty"] = True
 
+    def refresh(self) -> None:
+        """``UnitSlave._refresh``: the outputs brought up to date with the inputs, and checked."""
+        self.slave._refresh()
+        if _COMPILED and _DICT_VERSIONED:  # noqa: F821 (facade.pxd)
+            self.checked_version = _dict_version(self.attributes)  # noqa: F821 (facade.pxd)
+
     def real_plan(self, vrs) -> _GetPlan:
         """The get plan of the Real value references ``vrs``, after refreshing the feedthrough
         outputs an input changed."""
         attributes: dict = self.attributes
         if (attributes["_has_feedthrough"] or attributes["_initializing"]) and attributes["_dirty"]:
-            self.slave._refresh()
+            self.refresh()
         plan: _GetPlan = self.last_get
         if type(vrs) is not list or plan is None or vrs != self.last_get_vrs:
             key = vrs if type(vrs) is tuple else tuple(vrs)
@@ -369,7 +379,7 @@ class _FastPath:
         """``UnitSlave.get_integer``."""
         attributes: dict = self.attributes
         if (attributes["_has_feedthrough"] or attributes["_initializing"]) and attributes["_dirty"]:
-            self.slave._refresh()
+            self.refresh()
         plan: _GetPlan = self.last_int
         if type(vrs) is not list or plan is None or vrs != self.last_int_vrs:
             key = vrs if type(vrs) is tuple else tuple(vrs)
@@ -391,11 +401,15 @@ class _FastPath:
         slave.step(current_time, step_size)
         check: _GetPlan = self.output_check
         if check is not None and _COMPILED and _DICT_VERSIONED:  # noqa: F821 (facade.pxd)
+            if _dict_version(self.attributes) == self.checked_version:  # noqa: F821 (facade.pxd)
+                self.snapshot = None   # the step wrote nothing since the outputs were checked
+                return True
             snapshot = check.checked_values(self.attributes)
             if snapshot is None:
                 slave._check_outputs()
             self.snapshot = snapshot
             self.snapshot_version = _dict_version(self.attributes)  # noqa: F821 (facade.pxd)
+            self.checked_version = self.snapshot_version
         elif check is None or check.first_not_finite(self.attributes) >= 0:
             slave._check_outputs()
         return True
