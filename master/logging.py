@@ -230,6 +230,8 @@ class _McapFileWriter:
         self._chunk = bytearray()
         self._chunk_times: dict[int, list[int]] = {}
         self._chunk_offsets: dict[int, list[int]] = {}
+        #: the StepRecords appended whole to the chunk in memory (their offsets and stamps in it)
+        self._chunk_steps: list[StepRecords] = []
         self._chunk_start = self._chunk_end = 0
         self._chunk_indexes: list[ChunkIndex] = []
         self._metadata_indexes: list[MetadataIndex] = []
@@ -313,6 +315,8 @@ class _McapFileWriter:
                        flush: Callable[[], None]) -> None:
         """:meth:`append_step` of ``step``'s rows, from its prepared records: the varying header
         fields and the row bytes are written into the records, which join the chunk in one piece.
+        The step's message indexes are kept as the step's offset in the chunk and its stamp (each
+        record's offset is that plus its place in the step), counted at :meth:`flush_chunk`.
         A step at whose rows the chunk would end is appended row by row instead."""
         chunk = self._chunk
         base = len(chunk)
@@ -321,19 +325,14 @@ class _McapFileWriter:
             return
         self._note_stamp(stamp, not chunk)
         records, pack_into = step.records, _STEP_FIELDS.pack_into
-        counts, chunk_times, chunk_offsets = self._channel_counts, self._chunk_times, self._chunk_offsets
-        for state, data, head, start, end in step.layout:
-            channel_id = state.mcap_id
-            pack_into(records, head + _STEP_FIELDS_AT, state.sequence, stamp, stamp, time)
+        for state, data, at, start, end in step.layout:
+            pack_into(records, at, state.sequence, stamp, stamp, time)
             records[start:end] = data
             state.sequence += 1
-            times = chunk_times.get(channel_id)
-            if times is None:  # the channel's first message in this chunk
-                times = chunk_times[channel_id] = []
-                chunk_offsets[channel_id] = []
-            chunk_offsets[channel_id].append(base + head)
-            times.append(stamp)
-            counts[channel_id] += 1
+        if not step.chunk_bases:  # the step's first records in this chunk
+            self._chunk_steps.append(step)
+        step.chunk_bases.append(base)
+        step.chunk_stamps.append(stamp)
         chunk += records
         self._message_count += len(step.layout)
         if len(chunk) >= chunk_size:
@@ -383,10 +382,7 @@ class _McapFileWriter:
         index_offsets: dict[int, int] = {}
         index_bytes = bytearray()
         index_start = chunk_offset + chunk_length
-        for channel_id in sorted(self._chunk_times):
-            pairs = np.empty((len(self._chunk_times[channel_id]), 2), dtype="<u8")
-            pairs[:, 0] = self._chunk_times[channel_id]
-            pairs[:, 1] = self._chunk_offsets[channel_id]
+        for channel_id, pairs in sorted(self._chunk_message_indexes().items()):
             entries = pairs.tobytes()
             index_offsets[channel_id] = index_start + len(index_bytes)
             index_bytes += _INDEX_HEADER.pack(Opcode.MESSAGE_INDEX, 2 + 4 + len(entries), channel_id,
@@ -401,6 +397,36 @@ class _McapFileWriter:
         self._chunk.clear()
         self._chunk_times.clear()
         self._chunk_offsets.clear()
+        for step in self._chunk_steps:
+            step.chunk_bases.clear()
+            step.chunk_stamps.clear()
+        self._chunk_steps.clear()
+
+    def _chunk_message_indexes(self) -> dict[int, np.ndarray]:
+        """Per channel of the chunk in memory, its (stamp, offset in the chunk) pairs in the
+        order of the offsets (the order written), as little-endian uint64; the channels' message
+        counts are advanced by the messages of the bound steps here."""
+        parts: dict[int, list[tuple[list[int] | np.ndarray, list[int] | np.ndarray]]] = {
+            channel_id: [(times, self._chunk_offsets[channel_id])]
+            for channel_id, times in self._chunk_times.items()}
+        for step in self._chunk_steps:
+            bases = np.asarray(step.chunk_bases, dtype="<u8")
+            for state, _data, at, _start, _end in step.layout:
+                parts.setdefault(state.mcap_id, []).append(
+                    (step.chunk_stamps, bases + (at - _STEP_FIELDS_AT)))
+                self._channel_counts[state.mcap_id] += len(bases)
+        indexes = {}
+        for channel_id, pieces in parts.items():
+            pairs = np.empty((sum(len(times) for times, _ in pieces), 2), dtype="<u8")
+            row = 0
+            for times, offsets in pieces:
+                pairs[row:row + len(times), 0] = times
+                pairs[row:row + len(times), 1] = offsets
+                row += len(times)
+            if len(pieces) > 1:
+                pairs = pairs[np.argsort(pairs[:, 1], kind="stable")]
+            indexes[channel_id] = pairs
+        return indexes
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
         Metadata(name=name, metadata=data).write(self._records)
@@ -476,23 +502,28 @@ class _RawChannel:
 class StepRecords:
     """The ros1 message records of one step of bound rows, laid out once: every record's header
     with its fixed fields (opcode, record length, channel) and room for its varying fields and its
-    row's bytes; ``layout`` holds per row (channel state, row bytes, header offset, data start,
-    data end) and ``before_last`` the size of every record but the last."""
+    row's bytes; ``layout`` holds per row (channel state, row bytes, offset of the varying fields,
+    data start, data end) and ``before_last`` the size of every record but the last.
+    ``chunk_bases`` and ``chunk_stamps`` are the offsets in the writer's chunk in memory where
+    this step's records were appended whole, and their stamps [ns]."""
 
-    __slots__ = ("rows", "records", "layout", "before_last")
+    __slots__ = ("rows", "records", "layout", "before_last", "chunk_bases", "chunk_stamps")
 
     def __init__(self, rows: list[tuple[_Channel, np.ndarray, memoryview]]) -> None:
         self.rows = rows
         self.records = bytearray()
         self.layout = []
+        self.chunk_bases: list[int] = []
+        self.chunk_stamps: list[int] = []
+        head = 0
         for state, _values, data in rows:
             head = len(self.records)
             self.records += _TIMED_MESSAGE_HEADER.pack(_OPCODE_MESSAGE, state.record_length, state.mcap_id,
                                                        0, 0, 0, 0.0)
             start = len(self.records)
             self.records += bytes(len(data))
-            self.layout.append((state, data, head, start, len(self.records)))
-        self.before_last = self.layout[-1][2] if self.layout else 0
+            self.layout.append((state, data, head + _STEP_FIELDS_AT, start, len(self.records)))
+        self.before_last = head
 
 
 class BoundRows:

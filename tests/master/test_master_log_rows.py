@@ -71,6 +71,44 @@ def test_bound_rows_give_the_file_of_one_write_per_row(tmp_path, chunk_size, enc
     assert write_bound_log(tmp_path / "bound.mcap", table, times, chunk_size, encoding) == reference
 
 
+@pytest.mark.parametrize("chunk_size", [300, 2000, 256 * 1024])
+def test_bound_steps_between_single_writes_give_the_file_of_one_write_per_row(tmp_path, chunk_size):
+    """Single writes to a bound channel and to a third channel between the bound steps, within one
+    chunk and across chunk ends: the message indexes keep the order the messages were written."""
+    table = np.random.default_rng(5).normal(size=(80, 3))
+    times = [k * 0.01 for k in range(len(table))]
+
+    def extra_writes(log, plant, events, k, time):
+        if k % 3 == 0:
+            log.write(events, time, np.array([float(k)]))
+        if k % 7 == 0:
+            log.write(plant, time + 0.005, np.ascontiguousarray(table[k] * 2.0))
+
+    with RunLogger(tmp_path / "rows.mcap", {"case": "mixed"}, chunk_size=chunk_size) as log:
+        plant = log.add_channel("plant", NAMES, ["rad", "m/s", "1"])
+        other = log.add_channel("other", NAMES[:1], ["rad"])
+        events = log.add_channel("events", ["k"], ["1"])
+        for k, (time, row) in enumerate(zip(times, table, strict=True)):
+            log.write(plant, time, np.ascontiguousarray(row))
+            log.write(other, time, row[:1].copy())
+            extra_writes(log, plant, events, k, time)
+    reference = (tmp_path / "rows.mcap").read_bytes()
+    plant_row, other_row = np.zeros(3), np.zeros(1)
+    with RunLogger(tmp_path / "bound.mcap", {"case": "mixed"}, chunk_size=chunk_size) as log:
+        plant = log.add_channel("plant", NAMES, ["rad", "m/s", "1"])
+        other = log.add_channel("other", NAMES[:1], ["rad"])
+        events = log.add_channel("events", ["k"], ["1"])
+        bound = log.bind_rows([(plant, plant_row), (other, other_row)])
+        for k, (time, row) in enumerate(zip(times, table, strict=True)):
+            plant_row[:] = row
+            other_row[:] = row[:1]
+            log.write_bound(bound, time)
+            extra_writes(log, plant, events, k, time)
+    assert (tmp_path / "bound.mcap").read_bytes() == reference
+    frame = read_log(tmp_path / "bound.mcap")["plant"]
+    assert len(frame) == len(table) + len(range(0, len(table), 7))
+
+
 @pytest.mark.parametrize("rows, message", [
     (lambda ch: [(ch + 5, np.zeros(3))], "unknown log channel"),
     (lambda ch: [(ch, np.zeros(2))], "'plant': 2 values for 3 names"),
