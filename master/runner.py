@@ -672,8 +672,16 @@ class Simulation:
                                  f"'{event.variable}' is not supported")
             else:
                 self._event_plan.append((event, unit, None, v.value_reference))
-        self.values = np.zeros(n_real + len(extra))
+        n_values = n_real + len(extra)
+        #: every float64 buffer of a step in one array, so that one gather fills the log rows
+        #: (:meth:`_log_gather`): the exchanged Reals, the Integer and Boolean outputs (copied in
+        #: as float64 at each step) and the units' staged Real inputs
+        self._pool = np.zeros(n_values + int_offset + bool_offset + sum(len(sources[u]) for u in units))
+        self.values = self._pool[:n_values]
         self.values[n_real:] = extra
+        self._pool_ints = self._pool[n_values:n_values + int_offset]
+        self._pool_bools = self._pool[n_values + int_offset:n_values + int_offset + bool_offset]
+        self._pool_used = n_values + int_offset + bool_offset
         self.ints = np.zeros(max(int_offset, 1), dtype=np.int32)
         self.bools = np.zeros(max(bool_offset, 1), dtype=np.int32)
         self.strings: list[bytes] = [b""] * str_offset
@@ -681,6 +689,7 @@ class Simulation:
             self._unit_buffers(unit, sources[unit.name], int_sources[unit.name])
             self._discrete_buffers(unit, bool_sources[unit.name], str_sources[unit.name])
             self._log_layout(unit, sources[unit.name], duration_steps)
+        self._log_gather(list(units.values()))
 
     def _start_value(self, component: str, variable: str) -> float:
         assigned = self.parameters.get(component, {})
@@ -700,7 +709,8 @@ class Simulation:
         unit.in_vr = (ctypes.c_uint * len(names))(*[variables[n].value_reference for n in names])
         unit.n_in = len(names)
         unit.in_idx = np.array([sources[n][0] for n in names], dtype=np.intp)
-        unit.in_vals = np.zeros(len(names))
+        unit.in_pool_offset, self._pool_used = self._pool_used, self._pool_used + len(names)
+        unit.in_vals = self._pool[unit.in_pool_offset:self._pool_used]
         unit.p_in = unit.values(unit.in_vals, ctypes.c_double)
         scale = np.array([sources[n][1] for n in names])
         offset = np.array([sources[n][2] for n in names])
@@ -769,6 +779,31 @@ class Simulation:
         unit.bool_log_row = unit.log_row[discrete:discrete + unit.n_bool_out]
         unit.log_in_row = unit.log_row[discrete + unit.n_bool_out:]
         unit.record = np.zeros((steps + 1, len(unit.log_columns))) if self._record else None
+
+    def _log_gather(self, units: list[_Unit]) -> None:
+        """The copied log rows (:meth:`_log_layout`) as consecutive views of one array,
+        ``_log_rows``, and the positions in ``_pool`` that fill it in one gather: per row its Real
+        outputs, Integer outputs, Boolean outputs and logged inputs."""
+        copied = [u for u in units if u.log_copy]
+        self._log_rows = np.zeros(sum(len(u.log_columns) for u in copied))
+        positions: list[np.ndarray] = []
+        start = 0
+        ints_at = len(self.values)
+        bools_at = ints_at + len(self._pool_ints)
+        for u in copied:
+            positions += [np.arange(u.n_out) + u.out_offset,
+                          np.arange(u.n_int_out) + ints_at + u.int_out_offset,
+                          np.arange(u.n_bool_out) + bools_at + u.bool_out_offset,
+                          u.log_in_pos + u.in_pool_offset]
+            u.log_row = self._log_rows[start:start + len(u.log_columns)]
+            discrete = u.n_out + u.n_int_out
+            u.bool_log_row = u.log_row[discrete:discrete + u.n_bool_out]
+            u.log_in_row = u.log_row[discrete + u.n_bool_out:]
+            start += len(u.log_columns)
+        self._log_positions = np.concatenate(positions).astype(np.intp) if positions else np.zeros(0, np.intp)
+        #: whether the gather reads Integer or Boolean outputs (copied into the pool first)
+        self._log_ints = any(u.n_int_out for u in copied)
+        self._log_bools = any(u.n_bool_out for u in copied)
 
     # ------------------------------------------------------------------ set-up values
     def _assignments(self, name: str) -> dict[str, object]:
@@ -1063,9 +1098,15 @@ class Simulation:
         report_every = max(1, steps // 100)
         stops = self._stop_plan(units)
         with_strings = [u for u in every if u.n_str_out]
-        #: per unit: its log row, whether the row is copied together, its record, its log channel
-        rows = [(u, u.log_row, u.log_copy, u.record, channels.get(u.name)) for u in every]
+        #: per unit: its log row, its record, its log channel
+        rows = [(u.log_row, u.record, channels.get(u.name)) for u in every]
         fill_rows = bool(record or write is not None or stops)
+        per_row = bool(record or (write is not None and bound is None))
+        gather, log_positions, log_rows = self._pool.take, self._log_positions, self._log_rows
+        gather_rows = bool(log_positions.size)
+        log_ints, log_bools, copy_ints = self._log_ints, self._log_bools, np.copyto
+        pool_ints, pool_bools = self._pool_ints, self._pool_bools
+        exchanged_ints, exchanged_bools = self.ints[:len(pool_ints)], self.bools[:len(pool_bools)]
         steps_of = [(u, u.do_step, u.handle) for u in every]
 
         k = 0
@@ -1083,19 +1124,18 @@ class Simulation:
                 get_all(get_one, t)
             set_all(state_set, t)
             if fill_rows:
-                for u, row, copy, recorded, channel in rows:
-                    if copy:
-                        row[:u.n_out] = u.out_view
-                        if u.n_int_out:
-                            row[u.n_out:u.n_out + u.n_int_out] = u.int_out_view
-                        if u.n_bool_out:
-                            u.bool_log_row[:] = u.bool_out_view
-                        if u.log_in_pos.size:
-                            u.in_vals.take(u.log_in_pos, out=u.log_in_row)
-                    if record:
-                        recorded[k] = row
-                    if write is not None and bound is None:
-                        write(channel, t, row)
+                if log_ints:
+                    copy_ints(pool_ints, exchanged_ints)
+                if log_bools:
+                    copy_ints(pool_bools, exchanged_bools)
+                if gather_rows:
+                    gather(log_positions, out=log_rows, mode="clip")  # positions valid by construction
+                if per_row:
+                    for row, recorded, channel in rows:
+                        if record:
+                            recorded[k] = row
+                        if write is not None and bound is None:
+                            write(channel, t, row)
                 if bound is not None:
                     write(bound, t)
             for u in with_strings:
