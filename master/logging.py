@@ -410,20 +410,21 @@ class _McapFileWriter:
             channel_id: [(times, self._chunk_offsets[channel_id])]
             for channel_id, times in self._chunk_times.items()}
         for step in self._chunk_steps:
-            bases = np.asarray(step.chunk_bases, dtype="<u8")
-            for state, _data, at, _start, _end in step.layout:
-                parts.setdefault(state.mcap_id, []).append(
-                    (step.chunk_stamps, bases + (at - _STEP_FIELDS_AT)))
-                self._channel_counts[state.mcap_id] += len(bases)
+            stamps = np.asarray(step.chunk_stamps, dtype="<u8")
+            heads = np.array([at - _STEP_FIELDS_AT for _, _, at, _, _ in step.layout], dtype="<u8")
+            offsets = np.add.outer(np.asarray(step.chunk_bases, dtype="<u8"), heads)  # step x row
+            for column, (state, _data, _at, _start, _end) in enumerate(step.layout):
+                parts.setdefault(state.mcap_id, []).append((stamps, offsets[:, column]))
+                self._channel_counts[state.mcap_id] += len(stamps)
         indexes = {}
         for channel_id, pieces in parts.items():
-            pairs = np.empty((sum(len(times) for times, _ in pieces), 2), dtype="<u8")
-            row = 0
-            for times, offsets in pieces:
-                pairs[row:row + len(times), 0] = times
-                pairs[row:row + len(times), 1] = offsets
-                row += len(times)
-            if len(pieces) > 1:
+            if len(pieces) == 1:
+                pairs = np.empty((len(pieces[0][0]), 2), dtype="<u8")
+                pairs[:, 0], pairs[:, 1] = pieces[0]
+            else:
+                pairs = np.concatenate([np.column_stack((np.asarray(times, dtype="<u8"),
+                                                         np.asarray(offsets, dtype="<u8")))
+                                        for times, offsets in pieces])
                 pairs = pairs[np.argsort(pairs[:, 1], kind="stable")]
             indexes[channel_id] = pairs
         return indexes
