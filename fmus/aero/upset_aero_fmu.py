@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import math
 import operator
 from pathlib import Path
 
@@ -149,15 +148,19 @@ class Aero(UnitSlave):
             res = model.evaluate(self._state)
         except ValueError as error:
             self.fail(str(error))
-        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer (one list of
-        # it all, not copied into a slice first: zip stops at the N_REAL_OUTPUTS names)
-        values = res.values.tolist()
-        total = sum(values[:6])
-        # total - total is NaN when a coefficient is NaN or infinite (or the sum overflows: then look)
-        if total - total and not all(map(math.isfinite, values[:6])):
-            self.fail(f"non-finite coefficients {values[:6]} for variant '{self.variant}'")
-        d.update(zip(OUTPUT_NAMES, values))  # noqa: B905 (the layout checked at import)
+        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer: written into
+        # this instance's attributes unless one is not finite (compiled: a C loop)
+        position = model.write_outputs(d, OUTPUT_NAMES)
+        if position >= 0:
+            self._fail_not_finite(res, position)
         self.out_of_database = res.flags
+
+    def _fail_not_finite(self, res, position: int) -> None:
+        """Fail naming the coefficients, or the output at ``position`` of OUTPUT_NAMES, not finite."""
+        if position < len(COEFFICIENTS):
+            self.fail(f"non-finite coefficients {res.values[:6].tolist()} for variant '{self.variant}'")
+        self.fail(f"output '{OUTPUT_NAMES[position]}' = {res.values[position]} is not finite "
+                  f"(variant '{self.variant}')")
 
     def step(self, current_time: float, step_size: float) -> None:
         self.ensure_evaluated()   # once per step: skipped if a get after the last set evaluated already

@@ -5,6 +5,7 @@
 cimport cython
 
 cdef Py_ssize_t _COEF, _BODY, _FORCES, _MOMENTS
+cdef bint _COMPILED
 
 
 cdef class AeroModel:
@@ -12,6 +13,8 @@ cdef class AeroModel:
     cdef public double cg_frac_mac
     cdef double[::1] _values
     cdef double _area, _span, _chord
+    @cython.locals(values="double[::1]", n=Py_ssize_t, i=Py_ssize_t, x=double)
+    cpdef Py_ssize_t write_outputs(self, dict attributes, tuple names) except? -2
 
 
 @cython.locals(ca=double, sa=double, c=Py_ssize_t, lift=double, drag=double, cy=double, cl=double,

@@ -34,6 +34,13 @@ import numpy as np
 
 from upset_common.physics import FOOT
 
+try:  # Cython is a build-time dependency: without it (or uncompiled) the plain-Python paths run
+    import cython
+
+    _COMPILED = cython.compiled
+except ImportError:  # pragma: no cover - the run-time environment of an FMU
+    _COMPILED = False
+
 # Every variant's module is imported here, eagerly: pythonfmu may delete an FMU's extraction
 # folder while its modules stay cached in the interpreter, so nothing may be imported lazily.
 from .state import COEFFICIENTS, AeroState
@@ -142,6 +149,40 @@ class AeroModel:
         self.variant_model.evaluate_into(state, res)
         _forces_into(self._values, state.alpha, state.rho, state.V_tas, self._area, self._span, self._chord)
         return res
+
+    def write_outputs(self, attributes: dict, names: tuple) -> int:
+        """The last result's values, in :data:`upset_aero.variants` layout order, as floats under
+        ``names`` in ``attributes`` (a facade's instance ``__dict__``; ``len(names)`` values, at most
+        the buffer's size), unless one of them is NaN or infinite: then nothing is written and its
+        position is returned. -1 when written.
+
+        Compiled, a C loop on the buffer (a finiteness test per value, then one float made and set
+        per name); uncompiled, one ``dict.update``. The same floats either way."""
+        values = self._values
+        n = len(names)
+        if n > len(values):
+            raise ValueError(f"aero: {n} output names for a result of {len(values)} values")
+        if not _COMPILED:
+            return _write_outputs_python(attributes, names, self.result.values.tolist())
+        for i in range(n):
+            x = values[i]
+            if x - x != 0.0:     # NaN for NaN and infinities
+                return i
+        for i in range(n):
+            attributes[names[i]] = values[i]
+        return -1
+
+
+def _write_outputs_python(attributes: dict, names: tuple, values: list) -> int:
+    """:meth:`AeroModel.write_outputs` uncompiled, ``values`` the buffer as a list."""
+    n = len(names)
+    total = sum(values[:n])
+    if total - total:   # NaN when a value is NaN or infinite (or the sum overflowed: then look)
+        for i in range(n):
+            if not math.isfinite(values[i]):
+                return i
+    attributes.update(zip(names, values))  # noqa: B905 (zip stops at the n names)
+    return -1
 
 
 def _forces_into(v, alpha: float, rho: float, v_tas: float, area: float, span: float, chord: float) -> None:
