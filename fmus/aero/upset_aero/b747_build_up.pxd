@@ -4,6 +4,7 @@
 
 cimport cython
 
+from .state cimport StateValues, values_of
 from .tables cimport TablePlan
 
 cdef int S_CLalpha_0, S_CLalpha_1, S_CLalpha_2, S_CLalpha_3, S_dCLae_1, S_dCLae_3, S_dCLalphaae_1
@@ -64,6 +65,7 @@ cdef class B747Original:
     cdef public dict _values
     cdef public TablePlan _plan
     cdef public _Buffers _buffers
+    cdef public StateValues _state_values
     cpdef int evaluate_buffers(self, object state) except? -1
 
 @cython.locals(r=int, t="double[::1]")
@@ -87,7 +89,7 @@ cdef void _breakdown_into(_Buffers b, double[::1] out, double[::1] total)
                ge_ka=double, f_cl_sp_ge=double, dcg=double, cl_star=double, k_flap=double, f_cy_ge=double,
                cy_beta_per_deg=double, cy_rudder=double, f_beta_ge=double, cl_beta_per_deg=double,
                f_cn_ge=double, arm_lat=double, cl_total=double)
-cdef int _evaluate(TablePlan plan, _Buffers b, object st, double alpha_offset_deg,
+cdef int _evaluate(TablePlan plan, _Buffers b, StateValues st, double alpha_offset_deg,
                    double cg_frac_mac, double rudder_drag_scale, bint extrapolate) except? -1
 
 @cython.locals(tip=double, mid=double, single=double, ground=double, t0=int)
@@ -108,4 +110,4 @@ cdef double _aileron_roll(double[::1] v) noexcept
 cdef bint _outside(double x_deg, double lo, double hi) noexcept
 
 @cython.locals(f=int, i=int)
-cdef int _flags(object st, double alpha_w, double beta_deg, double rho_alt, double[::1] sp_deg) except? -1
+cdef int _flags(StateValues st, double alpha_w, double beta_deg, double rho_alt, double[::1] sp_deg) except? -1

@@ -44,7 +44,7 @@ from upset_common.physics import (
 )
 
 from .database import load_b747_tables
-from .state import AeroState, AeroTerms, OutOfDatabase
+from .state import AeroState, AeroTerms, OutOfDatabase, StateValues, values_of
 from .tables import Axis, OutOfRange, SlotValues, Table, TablePlan
 
 # ---------------------------------------------------------------- constants (SI unless named)
@@ -205,6 +205,7 @@ class B747Original:
         self._groups: list[tuple[Table, list[str], list[str], int]] = []
         self._build(tables)
         self._buffers = _Buffers()
+        self._state_values = StateValues()   # the state's fields, read once per evaluation
 
     # ------------------------------------------------------------------ setup
 
@@ -306,8 +307,8 @@ class B747Original:
     def evaluate_buffers(self, state: AeroState) -> int:
         """Eqs 3.7-3.12 of ``state`` (validated by the caller) into :attr:`term_buffer` and the table
         values into :attr:`value_buffer`, no lists or dicts built; returns the flags."""
-        return _evaluate(self._plan, self._buffers, state, self.alpha_offset_deg, self.cg_frac_mac,
-                         self.rudder_drag_scale, self._extrapolate)
+        return _evaluate(self._plan, self._buffers, values_of(state, self._state_values),
+                         self.alpha_offset_deg, self.cg_frac_mac, self.rudder_drag_scale, self._extrapolate)
 
     def coefficients(self, state: AeroState) -> AeroTerms:
         """Stability-axis CL CD CY Cl Cm Cn of eqs 3.7-3.12 with their breakdown and flags."""
@@ -342,8 +343,8 @@ class B747Original:
 
     def _evaluate_state(self, state: AeroState) -> int:
         """The TERM_GROUPS rows of ``state`` into the term buffer; returns the flags."""
-        return _evaluate(self._plan, self._buffers, state, self.alpha_offset_deg,
-                         self.cg_frac_mac, self.rudder_drag_scale, self._extrapolate)
+        return _evaluate(self._plan, self._buffers, values_of(state, self._state_values),
+                         self.alpha_offset_deg, self.cg_frac_mac, self.rudder_drag_scale, self._extrapolate)
 
 
 class _Buffers:

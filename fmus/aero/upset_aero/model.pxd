@@ -4,6 +4,8 @@
 
 cimport cython
 
+from .state cimport StateValues, values_of
+
 cdef Py_ssize_t _COEF, _BODY, _FORCES, _MOMENTS
 cdef bint _COMPILED
 
@@ -13,6 +15,9 @@ cdef class AeroModel:
     cdef public double cg_frac_mac
     cdef double[::1] _values
     cdef double _area, _span, _chord
+    cdef StateValues _state_values
+    @cython.locals(st=StateValues)
+    cpdef object evaluate(self, object state)
     @cython.locals(values="double[::1]", n=Py_ssize_t, i=Py_ssize_t, x=double)
     cpdef Py_ssize_t write_outputs(self, dict attributes, tuple names) except? -2
 

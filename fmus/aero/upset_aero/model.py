@@ -43,7 +43,7 @@ except ImportError:  # pragma: no cover - the run-time environment of an FMU
 
 # Every variant's module is imported here, eagerly: pythonfmu may delete an FMU's extraction
 # folder while its modules stay cached in the interpreter, so nothing may be imported lazily.
-from .state import COEFFICIENTS, AeroState
+from .state import COEFFICIENTS, AeroState, StateValues, values_of
 from .variants import (
     BODY_AT,
     BREAKDOWN_AT,
@@ -135,6 +135,7 @@ class AeroModel:
         self.cg_frac_mac = float(cg_frac_mac)
         self.result = AeroResult()
         self._values = self.result.values
+        self._state_values = StateValues()
         self._area, self._span, self._chord = geometry.area, geometry.span, geometry.chord
         #: the variant's own model (:mod:`.variants`)
         self.variant_model = make_variant(
@@ -146,8 +147,9 @@ class AeroModel:
     def evaluate(self, state: AeroState) -> AeroResult:
         """Coefficients, breakdown, forces and moments for one state (SI)."""
         res = self.result
-        self.variant_model.evaluate_into(state, res)
-        _forces_into(self._values, state.alpha, state.rho, state.V_tas, self._area, self._span, self._chord)
+        st = values_of(state, self._state_values)     # the fields read once (compiled: C doubles)
+        self.variant_model.evaluate_into(st, res)
+        _forces_into(self._values, st.alpha, st.rho, st.V_tas, self._area, self._span, self._chord)
         return res
 
     def write_outputs(self, attributes: dict, names: tuple) -> int:

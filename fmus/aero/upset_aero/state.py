@@ -25,6 +25,13 @@ import numpy as np
 from upset_common.frames import stability_to_body_coefficients
 from upset_common.physics import ISA_SEA_LEVEL_DENSITY
 
+try:  # Cython is a build-time dependency: without it (or uncompiled) the plain-Python paths run
+    import cython
+
+    _COMPILED = cython.compiled
+except ImportError:  # pragma: no cover - the run-time environment of an FMU
+    _COMPILED = False
+
 #: Coefficient order of every 6-vector in :class:`AeroTerms` (ICD order).
 COEFFICIENTS: tuple[str, ...] = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
 N_SPOILERS = 12
@@ -138,6 +145,73 @@ class AeroState:
             aileron_right_outboard=self.aileron_left_outboard,
             spoilers=tuple(reversed(sp)), rudder=-self.rudder, flaps=self.flaps, gear=self.gear,
         )
+
+
+class StateValues:
+    """The fields of an :class:`AeroState` read once per evaluation (SI, as AeroState).
+
+    Compiled, an extension type whose fields are C doubles (state.pxd), so the build-ups read C
+    fields instead of Python attributes; :func:`values_of` fills one at the entry of an evaluation.
+    Uncompiled, the build-ups read the AeroState itself (:func:`values_of` returns it).
+    """
+
+    def __init__(self) -> None:
+        self.source = None
+        self.alpha = self.beta = self.V_tas = self.p = self.q = self.r = 0.0
+        self.alpha_dot = self.beta_dot = self.rho = self.mach = self.altitude = self.nz = 0.0
+        self.elevator = self.stabilizer = self.rudder = self.flaps = self.gear = 0.0
+        self.aileron_left_inboard = self.aileron_left_outboard = 0.0
+        self.aileron_right_inboard = self.aileron_right_outboard = 0.0
+        self.spoilers = (0.0,) * N_SPOILERS
+
+    def fill(self, state) -> StateValues:
+        """This object holding the fields of ``state`` (an AeroState, or a view of one); returned."""
+        self.source = state
+        self.alpha = state.alpha
+        self.beta = state.beta
+        self.V_tas = state.V_tas
+        self.p = state.p
+        self.q = state.q
+        self.r = state.r
+        self.alpha_dot = state.alpha_dot
+        self.beta_dot = state.beta_dot
+        self.rho = state.rho
+        self.mach = state.mach
+        self.altitude = state.altitude
+        self.nz = state.nz
+        self.elevator = state.elevator
+        self.stabilizer = state.stabilizer
+        self.aileron_left_inboard = state.aileron_left_inboard
+        self.aileron_left_outboard = state.aileron_left_outboard
+        self.aileron_right_inboard = state.aileron_right_inboard
+        self.aileron_right_outboard = state.aileron_right_outboard
+        self.spoilers = state.spoilers
+        self.rudder = state.rudder
+        self.flaps = state.flaps
+        self.gear = state.gear
+        return self
+
+    def validate(self) -> None:
+        """:meth:`AeroState.validate` of the values (the source state's on a failing fast check, for
+        its message)."""
+        sp = self.spoilers
+        if (len(sp) == N_SPOILERS and self.V_tas > 0.0 and self.rho > 0.0 and self.mach >= 0.0
+                and 0.0 <= self.gear <= 1.0 and math.isfinite(
+                    self.alpha + self.beta + self.V_tas + self.p + self.q + self.r + self.alpha_dot
+                    + self.beta_dot + self.rho + self.mach + self.altitude + self.nz + self.elevator
+                    + self.stabilizer + self.aileron_left_inboard + self.aileron_left_outboard
+                    + self.aileron_right_inboard + self.aileron_right_outboard + self.rudder
+                    + self.flaps + self.gear + sum(sp))):
+            return
+        self.source.validate()
+
+
+def values_of(state, scratch: StateValues):
+    """What a build-up reads ``state`` through: compiled, ``scratch`` filled from it (``state`` itself
+    if it is a :class:`StateValues` already); uncompiled, ``state``."""
+    if not _COMPILED or type(state) is StateValues:
+        return state
+    return scratch.fill(state)
 
 
 @dataclass

@@ -6,6 +6,7 @@
 cimport cython
 
 from .dynamic cimport kalviste_parts, nondimensional_parts
+from .state cimport StateValues, values_of
 from .tables cimport PreLookup
 
 cdef Py_ssize_t _ELEVATOR, _STABILIZER, _AILERON_LEFT, _AILERON_RIGHT, _SPOILER_LI, _SPOILER_LO
@@ -14,6 +15,7 @@ cdef double _DEG, _FLAP_LO, _FLAP_HI
 
 
 cdef class T2Model:
+    cdef public StateValues _state_values
     cdef public object options, mapping, flap_derivatives, _surfaces, _b, _basic_lookup
     cdef public double _wi, _wo, _span, _chord, _omega, _p_osc, _q_osc, _r_osc, p_hat_osc, q_hat_osc
     cdef public int _case
@@ -40,7 +42,7 @@ cdef class T2Model:
     cdef int[::1] _key_buf
     cdef double[::1] _wt_buf
 
-    @cython.locals(li=tuple, lo=tuple, ri=tuple, ro=tuple)
+    @cython.locals(li=tuple, lo=tuple, ri=tuple, ro=tuple, st=StateValues)
     cpdef int evaluate_flat(self, object state) except? -1
     cpdef int build_up(self, double alpha, double beta, double V, double p, double q, double r,
                        object s) except? -1
@@ -71,7 +73,7 @@ cdef class T2Model:
 
 
 @cython.locals(elevator=double, rudder=double, flaps=double, j=Py_ssize_t, spo=object)
-cpdef void map_into(double[::1] buf, object state, double wi, double wo, tuple left_inboard,
+cpdef void map_into(double[::1] buf, StateValues state, double wi, double wo, tuple left_inboard,
                     tuple left_outboard, tuple right_inboard, tuple right_outboard) except *
 @cython.locals(j=Py_ssize_t)
 cpdef void surfaces_into(double[::1] buf, object s) except *

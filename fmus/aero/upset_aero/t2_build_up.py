@@ -45,7 +45,7 @@ from upset_common.physics import DEG_PER_RAD, FOOT
 
 from .database import AeroDatabase
 from .dynamic import OMEGA_HAT_MAX, KalvisteSplit, kalviste_parts, nondimensional_parts, nondimensional_rates
-from .state import OutOfDatabase
+from .state import OutOfDatabase, StateValues, values_of
 from .tables import Axis, OutOfRange, PreLookup, Table, resample_linear, union_breakpoints
 
 #: Range of the T2 flap data [deg]: the per-degree constants hold for the 0-30 deg actuator range
@@ -145,9 +145,9 @@ _DEG = DEG_PER_RAD    # typed copy (a C double when compiled)
 def map_b747_surfaces(state, mapping: T2SurfaceMap, out: T2Surfaces | None = None) -> T2Surfaces:
     """B-747 surface positions (SI, from an AeroState) -> T2 deflections [deg] (thesis 3.4.2)."""
     buf = array("d", bytes(8 * N_SURFACE_SLOTS))
-    map_into(buf, state, mapping.aileron_inboard_weight, mapping.aileron_outboard_weight,
-             mapping.left_inboard_panels, mapping.left_outboard_panels, mapping.right_inboard_panels,
-             mapping.right_outboard_panels)
+    map_into(buf, values_of(state, StateValues()), mapping.aileron_inboard_weight,
+             mapping.aileron_outboard_weight, mapping.left_inboard_panels, mapping.left_outboard_panels,
+             mapping.right_inboard_panels, mapping.right_outboard_panels)
     out = out if out is not None else T2Surfaces()
     out.elevator = (buf[_ELEVATOR], buf[_ELEVATOR + 1], buf[_ELEVATOR + 2], buf[_ELEVATOR + 3])
     out.stabilizer = buf[_STABILIZER]
@@ -323,6 +323,7 @@ class T2Model:
                         tuple(m.right_inboard_panels), tuple(m.right_outboard_panels))
         #: the T2 surface deflections of the last build-up (slots of :func:`map_into`)
         self._surface_buf = array("d", bytes(8 * N_SURFACE_SLOTS))
+        self._state_values = StateValues()   # the state's fields, read once per evaluation
         self._span, self._chord = float(self.options.span), float(self.options.chord)
         #: term rows of the last evaluation (:data:`TERM_ROWS` x [CX CY CZ Cl Cm Cn], row-major)
         self.flat = array("d", bytes(8 * N_TERMS * 6))
@@ -437,10 +438,11 @@ class T2Model:
 
     def evaluate_flat(self, state) -> int:
         """:meth:`evaluate` into :attr:`flat` (the hot path: no array made); the OutOfDatabase bits."""
+        st = values_of(state, self._state_values)
         buf = self._surface_buf
         li, lo, ri, ro = self._panels
-        map_into(buf, state, self._wi, self._wo, li, lo, ri, ro)
-        return self._build_up(state.alpha, state.beta, state.V_tas, state.p, state.q, state.r, buf)
+        map_into(buf, st, self._wi, self._wo, li, lo, ri, ro)
+        return self._build_up(st.alpha, st.beta, st.V_tas, st.p, st.q, st.r, buf)
 
     @property
     def last_split(self) -> KalvisteSplit | None:

@@ -9,7 +9,7 @@ cimport cython
 from . cimport pseudo_codes
 from .b747_build_up cimport B747Original
 from .dynamic cimport EnhancedDynamic
-from .state cimport to_stability_rows
+from .state cimport StateValues, to_stability_rows, values_of
 from .t2_build_up cimport T2Model
 from .tables cimport KeptLookup, PreLookups
 
@@ -33,6 +33,7 @@ cdef class EnhancedB747:
     cdef public B747Original b747
     cdef public PreLookups _pl
     cdef public EnhancedDynamic dynamic
+    cdef public StateValues _state_values
     cdef public dict control_scale
     cdef public tuple _control_rows, _t2_rows_used
     cdef public KeptLookup _k_fit_flaps, _k_fit_up, _k_stall_down, _k_stall_up, _k_switch, _k_clb_pre
@@ -45,7 +46,7 @@ cdef class EnhancedB747:
     @cython.locals(a_deg=double, b_deg=double, ff=double, fb=double, ca=double, sa=double, flags=int,
                    b_flags=int, t2=T2Model, t2s="double[::1]", use_b747=bint, pl=PreLookups,
                    out="double[::1]", zero="double[::1]", z_body="double[::1]", t2_body="double[::1]",
-                   j=Py_ssize_t, k_clp=double, p_hat_osc=double, q_hat_osc=double)
+                   j=Py_ssize_t, k_clp=double, p_hat_osc=double, q_hat_osc=double, st=StateValues)
     cpdef int _evaluate_flat(self, object state)
     @cython.locals(dn=double, up=double, fit_dn=double, fit_cm=double, fit_cl=double, switch=KeptLookup,
                    fits=KeptLookup, fit_up=KeptLookup, stall_dn=KeptLookup, stall_up=KeptLookup,
@@ -60,7 +61,7 @@ cdef class EnhancedB747:
     @cython.locals(b_flags=int, flags=int, t2_b=list, a1d=KeptLookup, slope_t2_cy=double, slope_t2_cl=double,
                    slope_t2_cn=double, asym=double, t2s="double[::1]", body="double[::1]",
                    out="double[::1]", j=Py_ssize_t, o=Py_ssize_t)
-    cpdef int _b747_regime(self, object state, double a_deg, double ca, double sa)
+    cpdef int _b747_regime(self, StateValues st, double a_deg, double ca, double sa)
     cdef void _with_cg_term(self, double[::1] out)
 
 

@@ -62,7 +62,7 @@ from .b747_build_up import TERM_GROUPS as B747_TERM_GROUPS
 from .database import B747_DATABASE, ENHANCED_DATABASE, T2_DATABASE, AeroDatabase
 from .dynamic import EnhancedDynamic
 from .pseudo_codes import LATERAL_RATIO_BAND, Bands
-from .state import AeroState, AeroTerms, OutOfDatabase, to_stability_rows
+from .state import AeroState, AeroTerms, OutOfDatabase, StateValues, to_stability_rows, values_of
 from .t2_build_up import BODY, N_TERMS, T2Model, T2Options, T2SurfaceMap
 from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table, resample_linear, stack_tables
 
@@ -262,6 +262,7 @@ class EnhancedB747:
             raise ValueError("graph 5.0-9 (Clb#4) is not 1 at zero sideslip; the Pseudo Code #3 slope "
                              "would need its value there")
         self.last_weights = (1.0, 1.0)
+        self._state_values = StateValues()   # the state's fields, read once per evaluation
         # the lookups' kept forms (typed when compiled)
         (self._k_fit_flaps, self._k_fit_up, self._k_stall_down, self._k_stall_up, self._k_switch,
          self._k_clb_pre, self._k_clb_post, self._k_alpha_1d, self._k_t2_beta0) = (
@@ -323,17 +324,18 @@ class EnhancedB747:
     def _evaluate_flat(self, state: AeroState) -> int:
         """The breakdown rows (:data:`GROUPS`) and the total into ``self._out`` (the AeroResult
         layout of this module, stability axes, float math); the flags."""
-        state.validate()
-        a_deg = state.alpha / RAD_PER_DEG
-        b_deg = state.beta / RAD_PER_DEG
+        st = values_of(state, self._state_values)     # the fields read once (compiled: C doubles)
+        st.validate()
+        a_deg = st.alpha / RAD_PER_DEG
+        b_deg = st.beta / RAD_PER_DEG
         ff = pseudo_codes.blend_weight_scalar(a_deg + self._alpha_offset, self._alpha_lo, self._alpha_hi)
         fb = pseudo_codes.blend_weight_scalar(abs(b_deg), self._beta_lo, self._beta_hi)
         self.last_weights = (ff, fb)
-        ca, sa = math.cos(state.alpha), math.sin(state.alpha)
+        ca, sa = math.cos(st.alpha), math.sin(st.alpha)
         if ff == 1.0 and fb == 1.0 and self.b747_regime_shortcut:
-            return self._b747_regime(state, a_deg, ca, sa)
+            return self._b747_regime(st, a_deg, ca, sa)
         t2 = self.t2
-        flags = int(t2.evaluate_flat(state))
+        flags = int(t2.evaluate_flat(st))
         t2_body = t2._flat             # the same buffer as t2.flat (typed when compiled)
         t2s = self._t2s
         to_stability_rows(t2_body, 0, t2s, 0, N_TERMS, ca, sa)           # eqs 3.15-3.20
@@ -341,16 +343,16 @@ class EnhancedB747:
         use_b747 = ff > 0.0
         bterm, v = self._zero_terms, None
         if use_b747:
-            b_flags = self.b747.evaluate_buffers(state)
+            b_flags = self.b747.evaluate_buffers(st)
             bterm, v = self._b747_terms, self._b747_values            # b747 TERM_GROUPS rows, table slots
             flags |= b_flags & _B747_KEPT
         pl = self._pl
         pl.set("alpha", a_deg)
-        pl.set("flaps", state.flaps / RAD_PER_DEG)
-        pl.set("mach", state.mach)
+        pl.set("flaps", st.flaps / RAD_PER_DEG)
+        pl.set("mach", st.mach)
         pl.set("beta", b_deg)
         out = self._out
-        self._basic(out, ff, fb, a_deg, ca, sa, t2s, bterm, v, state.gear)
+        self._basic(out, ff, fb, a_deg, ca, sa, t2s, bterm, v, st.gear)
         zero = t2s                                               # fb = 1: no T2 sideslip part
         if use_b747 and fb < 1.0:
             # the control rows of the T2 call at beta 0 (its surfaces and weights re-used)
@@ -361,7 +363,7 @@ class EnhancedB747:
         _controls(out, t2s, zero, bterm, self._control_rows, ff, fb)
         self._k_alpha_1d.update()
         k_clp = self._k_alpha_1d.vals[5]
-        self.dynamic.term_into(out, _DYNAMIC, ff, state, a_deg, ca, sa, v, t2_body, 6, p_hat_osc, q_hat_osc,
+        self.dynamic.term_into(out, _DYNAMIC, ff, st, a_deg, ca, sa, v, t2_body, 6, p_hat_osc, q_hat_osc,
                                k_clp)      # row 1 of the T2 terms: the Kalviste row
         if use_b747:
             _other_row(out, bterm, ff)
@@ -425,7 +427,7 @@ class EnhancedB747:
         if self.roll and self.aero_asym:
             out[o + 3] += self.aero_asym * asym
 
-    def _b747_regime(self, state: AeroState, a_deg: float, ca: float, sa: float) -> int:
+    def _b747_regime(self, st: StateValues, a_deg: float, ca: float, sa: float) -> int:
         """:meth:`_evaluate_flat` where the B-747 data carry all the weight (FF = fb = 1: alpha below
         the band, |beta| below 5 deg).
 
@@ -436,9 +438,9 @@ class EnhancedB747:
         that extend the B-747 damping (the T2 control and Kalviste-rate bits belong to T2 terms
         that have no weight here).
         """
-        b_flags = self.b747.evaluate_buffers(state)
+        b_flags = self.b747.evaluate_buffers(st)
         bterm, v = self._b747_terms, self._b747_values
-        t2_b, flags = self.t2.basic_row(state.alpha, state.beta)
+        t2_b, flags = self.t2.basic_row(st.alpha, st.beta)
         flags |= b_flags & _B747_KEPT
         self._pl.set("alpha", a_deg)
         a1d = self._k_alpha_1d
@@ -453,11 +455,11 @@ class EnhancedB747:
         _b747_rows(out, bterm, self._control_rows)    # basic (CL, CD, Cm: no T2 sideslip part), controls
         o = _BASIC
         out[o + 2], out[o + 3], out[o + 5] = _scaled_lateral(t2s[2], t2s[3], t2s[5], slope_t2_cy, slope_t2_cl,
-                                                             slope_t2_cn, v, state.gear, bterm,
+                                                             slope_t2_cn, v, st.gear, bterm,
                                                              self._ratio_lo, self._ratio_hi)
         if self.roll and self.aero_asym:
             out[o + 3] += self.aero_asym * asym
-        self.dynamic.b747_term_into(out, _DYNAMIC, v, state, ca, sa)
+        self.dynamic.b747_term_into(out, _DYNAMIC, v, st, ca, sa)
         if self.dynamic.rate_beyond_shapes():
             flags |= _RATE
         self._with_cg_term(out)
