@@ -18,7 +18,7 @@ import operator
 from pathlib import Path
 
 from upset_aero.model import GROUPS, VARIANTS, AeroModel
-from upset_aero.state import COEFFICIENTS, AeroState
+from upset_aero.state import COEFFICIENTS, AeroState, StateValues
 from upset_aero.variants import BODY_AT, BREAKDOWN_AT, COEFFICIENTS_AT, FORCES_AT, MOMENTS_AT
 from upset_common.facade import UnitSlave
 
@@ -111,8 +111,8 @@ class Aero(UnitSlave):
                                 "128 flaps (beyond the data)", None)
         self._model: AeroModel | None = None
         self._model_key: tuple | None = None
-        #: the core's input: a view of this instance's attributes (mach and spoilers set by evaluate)
-        self._state = AeroState.over(self.__dict__)
+        #: the core's input, filled from this instance's attributes by each evaluation
+        self._state_values = StateValues()
 
     # ------------------------------------------------------------------ model
     def _ensure_model(self) -> AeroModel:
@@ -140,12 +140,11 @@ class Aero(UnitSlave):
         if not self.rho > 0.0:
             self.fail(f"input 'rho' = {self.rho} kg/m3 must be > 0")
         d = self.__dict__
-        # the state reads its fields from this instance's attributes: the inputs of the same name and
-        # the two formed here
-        d["mach"] = d["V_tas"] / d["speed_of_sound"]
-        d["spoilers"] = _spoiler_inputs(d)
+        # the state's fields read once from the inputs where the FMI setter wrote them (compiled: C
+        # doubles), mach and spoilers formed from them
+        state = self._state_values.fill_inputs(d, _spoiler_inputs(d))
         try:
-            res = model.evaluate(self._state)
+            res = model.evaluate(state)
         except ValueError as error:
             self.fail(str(error))
         # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer: written into

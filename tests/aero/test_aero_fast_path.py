@@ -288,19 +288,6 @@ def test_t2_term_sums_of_numpy_equal_the_element_loop_bit_for_bit(folder, monkey
         assert rows[True] == rows[False]
 
 
-def test_a_state_over_a_dict_reads_its_current_entries():
-    """AeroState.over (the aero facade's input view) reads the dict it was made over, as it is now."""
-    fields = {name: 0.5 for name in AeroState.__dataclass_fields__}
-    fields["spoilers"] = (0.0,) * 12
-    state = AeroState.over(fields)
-    state.validate()
-    fields["alpha"] = 0.25
-    fields["V_tas"] = math.nan
-    assert state.alpha == 0.25
-    with pytest.raises(ValueError, match="V_tas"):
-        state.validate()
-
-
 def b747_regime_states(rng: np.random.Generator, n: int) -> list[AeroState]:
     """Random states with alpha below the blend band and |beta| below 5 deg (FF = fb = 1), rates,
     deflections and alpha inside the T2 dynamic data (from alpha 0: below it the T2 rotary data

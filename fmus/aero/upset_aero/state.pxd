@@ -20,6 +20,7 @@ cdef class StateValues:
     cdef public double aileron_right_inboard, aileron_right_outboard, rudder, flaps, gear
     cdef public object spoilers
     cpdef StateValues fill(self, object state)
+    cpdef StateValues fill_inputs(self, dict attributes, tuple spoilers)
     @cython.locals(sp=object)
     cpdef validate(self)
 

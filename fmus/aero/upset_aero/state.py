@@ -84,17 +84,6 @@ class AeroState:
     flaps: float = 0.0
     gear: float = 0.0
 
-    @classmethod
-    def over(cls, attributes: dict) -> AeroState:
-        """A state whose fields are the entries of the same name in ``attributes``, a dict kept, not
-        copied (the aero facade's instance ``__dict__``: the state reads the inputs where the FMI
-        setter wrote them). The state follows the dict: set every field there before each use (a
-        field missing from it reads the class default). Nothing is checked here: :meth:`validate`
-        does."""
-        state = cls.__new__(cls)
-        object.__setattr__(state, "__dict__", attributes)
-        return state
-
     def validate(self) -> None:
         """Raise ValueError naming the first field that is NaN/inf or physically impossible."""
         sp = self.spoilers
@@ -151,8 +140,9 @@ class StateValues:
     """The fields of an :class:`AeroState` read once per evaluation (SI, as AeroState).
 
     Compiled, an extension type whose fields are C doubles (state.pxd), so the build-ups read C
-    fields instead of Python attributes; :func:`values_of` fills one at the entry of an evaluation.
-    Uncompiled, the build-ups read the AeroState itself (:func:`values_of` returns it).
+    fields instead of Python attributes; :func:`values_of` fills one at the entry of an evaluation
+    from an AeroState (uncompiled it returns the AeroState itself), the aero facade one from its
+    inputs (:meth:`fill_inputs`).
     """
 
     def __init__(self) -> None:
@@ -191,6 +181,39 @@ class StateValues:
         self.gear = state.gear
         return self
 
+    def fill_inputs(self, attributes: dict, spoilers: tuple) -> StateValues:
+        """This object holding the aero unit's inputs under their ICD names in ``attributes`` (a
+        facade's instance ``__dict__``): the fields of the same name, ``mach`` = V_tas /
+        speed_of_sound and the twelve ``spoilers``; returned."""
+        self.source = None
+        self.alpha = attributes["alpha"]
+        self.beta = attributes["beta"]
+        self.V_tas = attributes["V_tas"]
+        self.p = attributes["p"]
+        self.q = attributes["q"]
+        self.r = attributes["r"]
+        self.alpha_dot = attributes["alpha_dot"]
+        self.beta_dot = attributes["beta_dot"]
+        self.rho = attributes["rho"]
+        self.mach = attributes["V_tas"] / attributes["speed_of_sound"]
+        self.altitude = attributes["altitude"]
+        self.nz = attributes["nz"]
+        self.elevator = attributes["elevator"]
+        self.stabilizer = attributes["stabilizer"]
+        self.aileron_left_inboard = attributes["aileron_left_inboard"]
+        self.aileron_left_outboard = attributes["aileron_left_outboard"]
+        self.aileron_right_inboard = attributes["aileron_right_inboard"]
+        self.aileron_right_outboard = attributes["aileron_right_outboard"]
+        self.spoilers = spoilers
+        self.rudder = attributes["rudder"]
+        self.flaps = attributes["flaps"]
+        self.gear = attributes["gear"]
+        return self
+
+    def as_state(self) -> AeroState:
+        """The values as an :class:`AeroState`."""
+        return AeroState(**{f.name: getattr(self, f.name) for f in fields(AeroState)})
+
     def validate(self) -> None:
         """:meth:`AeroState.validate` of the values (the source state's on a failing fast check, for
         its message)."""
@@ -203,7 +226,7 @@ class StateValues:
                     + self.aileron_right_inboard + self.aileron_right_outboard + self.rudder
                     + self.flaps + self.gear + sum(sp))):
             return
-        self.source.validate()
+        (self.source if self.source is not None else self.as_state()).validate()
 
 
 def values_of(state, scratch: StateValues):

@@ -1,0 +1,93 @@
+"""The aero core's state read once per evaluation (``StateValues``) and the facade's outputs written
+from the result buffer (``AeroModel.write_outputs``): the same values as the state and the buffer,
+the same errors. The compiled forms are held to these outputs bit for bit by
+tests/aero/test_aero_replay.py."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+
+from upset.build import default_data_dir
+from upset_aero.model import AeroModel
+from upset_aero.state import AeroState, StateValues, values_of
+from upset_aero_fmu import OUTPUT_NAMES, SPOILERS, STATE_INPUTS
+
+DATA_DIR = default_data_dir()
+have_data = (DATA_DIR / "gtm" / "T2_polynomial_aerodatabase.mat").is_file()
+R = math.radians
+STATE = AeroState(alpha=R(12.0), beta=R(-3.0), V_tas=95.0, p=0.05, q=-0.02, r=0.01, alpha_dot=0.03,
+                  beta_dot=-0.01, rho=1.1, mach=95.0 / 338.0, altitude=250.0, nz=1.2, elevator=R(-4.0),
+                  stabilizer=R(-1.0), aileron_left_inboard=R(3.0), aileron_left_outboard=R(2.0),
+                  aileron_right_inboard=R(-3.0), aileron_right_outboard=R(-2.0),
+                  spoilers=tuple(R(float(i)) for i in range(12)), rudder=R(1.5), flaps=R(20.0), gear=1.0)
+
+
+def fields_of(values) -> dict:
+    return {f.name: getattr(values, f.name) for f in dataclasses.fields(AeroState)}
+
+
+def test_state_values_hold_the_fields_of_the_state():
+    assert fields_of(StateValues().fill(STATE)) == dataclasses.asdict(STATE)
+    assert StateValues().fill(STATE).as_state() == STATE
+
+
+def test_state_values_from_the_inputs_form_mach_and_spoilers():
+    inputs = {name: getattr(STATE, name) for name in STATE_INPUTS}
+    inputs["speed_of_sound"] = 338.0
+    inputs.update(zip(SPOILERS, STATE.spoilers, strict=True))
+    values = StateValues().fill_inputs(inputs, STATE.spoilers)
+    assert fields_of(values) == {**dataclasses.asdict(STATE), "mach": 95.0 / 338.0}
+
+
+@pytest.mark.parametrize(("field", "value", "message"), [
+    ("rho", -1.0, "rho must be > 0"), ("gear", 2.0, "gear must be in \\[0, 1\\]"),
+    ("nz", math.nan, "nz is not finite"), ("spoilers", (0.0,) * 11, "spoilers needs 12 panels")])
+def test_state_values_fail_as_the_state_does(field, value, message):
+    state = dataclasses.replace(STATE, **{field: value})
+    with pytest.raises(ValueError, match=message):
+        state.validate()
+    with pytest.raises(ValueError, match=message):
+        StateValues().fill(state).validate()
+    inputs = {**fields_of(state), "speed_of_sound": 338.0}
+    with pytest.raises(ValueError, match=message):
+        StateValues().fill_inputs(inputs, state.spoilers).validate()   # no source state: its own
+
+
+def test_values_of_a_state_values_is_itself():
+    values = StateValues().fill(STATE)
+    assert values_of(values, StateValues()) is values
+
+
+@pytest.fixture(scope="module")
+def model(tmp_path_factory):
+    if not have_data:
+        pytest.skip(f"T2 source data not found under {DATA_DIR}")
+    from upset_aero_build.bundle import prebuild
+
+    return AeroModel("t2", prebuild(DATA_DIR, tmp_path_factory.mktemp("state_values"))[0])
+
+
+def test_outputs_written_are_the_result_buffer(model):
+    res = model.evaluate(STATE)
+    attributes: dict = {}
+    assert model.write_outputs(attributes, OUTPUT_NAMES) == -1
+    assert list(attributes) == list(OUTPUT_NAMES)
+    assert [attributes[name] for name in OUTPUT_NAMES] == res.values.tolist()[:len(OUTPUT_NAMES)]
+    assert all(type(attributes[name]) is float for name in OUTPUT_NAMES)
+
+
+@pytest.mark.parametrize("position", [0, 5, 6, len(OUTPUT_NAMES) - 1])
+def test_a_non_finite_output_is_named_and_nothing_written(model, position):
+    model.evaluate(STATE)
+    model.result.values[position] = math.inf if position % 2 else math.nan
+    attributes = {"CL": "untouched"}
+    assert model.write_outputs(attributes, OUTPUT_NAMES) == position
+    assert attributes == {"CL": "untouched"}
+
+
+def test_more_names_than_values_is_an_error(model):
+    with pytest.raises(ValueError, match="output names for a result of"):
+        model.write_outputs({}, OUTPUT_NAMES + ("x",) * 200)
