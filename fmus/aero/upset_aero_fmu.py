@@ -111,11 +111,15 @@ class Aero(UnitSlave):
                                 "128 flaps (beyond the data)", None)
         self._model: AeroModel | None = None
         self._model_key: tuple | None = None
+        #: the base's parameter_version when the model was last checked against the parameters
+        self._model_version = -1
         #: the core's input, filled from this instance's attributes by each evaluation
         self._state_values = StateValues()
 
     # ------------------------------------------------------------------ model
     def _ensure_model(self) -> AeroModel:
+        if self.parameter_version == self._model_version and self._model is not None:
+            return self._model     # no parameter set since the last check
         key = (self.variant, self.aero_asym, self.cg_frac_mac, self.t2_keep_fo_offsets)
         if self._model is None or key != self._model_key:
             data_dir = Path(self.resources or ".") / "aero"
@@ -125,6 +129,7 @@ class Aero(UnitSlave):
                 self.fail(f"parameters variant = '{self.variant}', aero_asym = {self.aero_asym}, "
                           f"cg_frac_mac = {self.cg_frac_mac}: {error}")
             self._model_key = key
+        self._model_version = self.parameter_version
         return self._model
 
     def start(self) -> None:
@@ -133,13 +138,13 @@ class Aero(UnitSlave):
     # ------------------------------------------------------------------ FMI
     def evaluate(self) -> None:
         model = self._ensure_model()
-        if self.initializing and not (self.V_tas > 0.0 and self.rho > 0.0):
-            return  # a master may hold linked inputs at 0 until the start values propagate
-        if not self.V_tas > 0.0:
-            self.fail(f"input 'V_tas' = {self.V_tas} m/s must be > 0")
-        if not self.rho > 0.0:
-            self.fail(f"input 'rho' = {self.rho} kg/m3 must be > 0")
         d = self.__dict__
+        if not (d["V_tas"] > 0.0 and d["rho"] > 0.0):
+            if self.initializing:
+                return  # a master may hold linked inputs at 0 until the start values propagate
+            if not self.V_tas > 0.0:
+                self.fail(f"input 'V_tas' = {self.V_tas} m/s must be > 0")
+            self.fail(f"input 'rho' = {self.rho} kg/m3 must be > 0")
         # the state's fields read once from the inputs where the FMI setter wrote them (compiled: C
         # doubles), mach and spoilers formed from them
         state = self._state_values.fill_inputs(d, _spoiler_inputs(d))
