@@ -1,14 +1,20 @@
 """The aero core's state read once per evaluation (``StateValues``) and the facade's outputs written
 from the result buffer (``AeroModel.write_outputs``): the same values as the state and the buffer,
-the same errors. The compiled forms are held to these outputs bit for bit by
-tests/aero/test_aero_replay.py."""
+the same errors, uncompiled and compiled (the last test runs this file again in a fresh process
+on the core ``upset build`` compiled). The evaluations through them are held to the recorded
+outputs bit for bit by tests/aero/test_aero_replay.py."""
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
+from test_aero_replay import compiled_core  # noqa: F401 (the fixture)
 
 from upset.build import default_data_dir
 from upset_aero.model import AeroModel
@@ -91,3 +97,30 @@ def test_a_non_finite_output_is_named_and_nothing_written(model, position):
 def test_more_names_than_values_is_an_error(model):
     with pytest.raises(ValueError, match="output names for a result of"):
         model.write_outputs({}, OUTPUT_NAMES + ("x",) * 200)
+
+
+#: Set in the process that runs this file on the compiled core: the folder of that core.
+ON_COMPILED = "UPSET_AERO_STATE_VALUES_ON"
+
+
+def test_the_core_tested_is_the_one_asked_for():
+    import upset_aero.model
+    import upset_aero.state
+
+    if os.environ.get(ON_COMPILED):
+        assert Path(upset_aero.state.__file__).suffix == ".so"
+        assert Path(upset_aero.model.__file__).suffix == ".so"
+    else:
+        assert Path(upset_aero.state.__file__).suffix == ".py"
+
+
+@pytest.mark.skipif(bool(os.environ.get(ON_COMPILED)), reason="the run on the compiled core itself")
+def test_the_compiled_core_passes_these_tests(compiled_core):  # noqa: F811 (the fixture)
+    root = Path(__file__).resolve().parents[2]
+    paths = [str(compiled_core), str(root), str(root / "fmus" / "common"), str(root / "fmus" / "aero")]
+    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o",
+                          "pythonpath=" + " ".join(paths), "-o", "addopts=", __file__],
+                         cwd=root, env={**os.environ, ON_COMPILED: str(compiled_core)},
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-2000:]
+    assert " passed" in run.stdout and "failed" not in run.stdout
