@@ -14,12 +14,11 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import math
 import operator
 from pathlib import Path
 
 from upset_aero.model import GROUPS, VARIANTS, AeroModel
-from upset_aero.state import COEFFICIENTS, AeroState
+from upset_aero.state import COEFFICIENTS, AeroState, StateValues
 from upset_aero.variants import BODY_AT, BREAKDOWN_AT, COEFFICIENTS_AT, FORCES_AT, MOMENTS_AT
 from upset_common.facade import UnitSlave
 
@@ -112,11 +111,15 @@ class Aero(UnitSlave):
                                 "128 flaps (beyond the data)", None)
         self._model: AeroModel | None = None
         self._model_key: tuple | None = None
-        #: the core's input: a view of this instance's attributes (mach and spoilers set by evaluate)
-        self._state = AeroState.over(self.__dict__)
+        #: the base's parameter_version when the model was last checked against the parameters
+        self._model_version = -1
+        #: the core's input, filled from this instance's attributes by each evaluation
+        self._state_values = StateValues()
 
     # ------------------------------------------------------------------ model
     def _ensure_model(self) -> AeroModel:
+        if self.parameter_version == self._model_version and self._model is not None:
+            return self._model     # no parameter set since the last check
         key = (self.variant, self.aero_asym, self.cg_frac_mac, self.t2_keep_fo_offsets)
         if self._model is None or key != self._model_key:
             data_dir = Path(self.resources or ".") / "aero"
@@ -126,6 +129,7 @@ class Aero(UnitSlave):
                 self.fail(f"parameters variant = '{self.variant}', aero_asym = {self.aero_asym}, "
                           f"cg_frac_mac = {self.cg_frac_mac}: {error}")
             self._model_key = key
+        self._model_version = self.parameter_version
         return self._model
 
     def start(self) -> None:
@@ -134,30 +138,33 @@ class Aero(UnitSlave):
     # ------------------------------------------------------------------ FMI
     def evaluate(self) -> None:
         model = self._ensure_model()
-        if self.initializing and not (self.V_tas > 0.0 and self.rho > 0.0):
-            return  # a master may hold linked inputs at 0 until the start values propagate
-        if not self.V_tas > 0.0:
-            self.fail(f"input 'V_tas' = {self.V_tas} m/s must be > 0")
-        if not self.rho > 0.0:
-            self.fail(f"input 'rho' = {self.rho} kg/m3 must be > 0")
         d = self.__dict__
-        # the state reads its fields from this instance's attributes: the inputs of the same name and
-        # the two formed here
-        d["mach"] = d["V_tas"] / d["speed_of_sound"]
-        d["spoilers"] = _spoiler_inputs(d)
+        if not (d["V_tas"] > 0.0 and d["rho"] > 0.0):
+            if self.initializing:
+                return  # a master may hold linked inputs at 0 until the start values propagate
+            if not self.V_tas > 0.0:
+                self.fail(f"input 'V_tas' = {self.V_tas} m/s must be > 0")
+            self.fail(f"input 'rho' = {self.rho} kg/m3 must be > 0")
+        # the state's fields read once from the inputs where the FMI setter wrote them (compiled: C
+        # doubles), mach and spoilers formed from them
+        state = self._state_values.fill_inputs(d, _spoiler_inputs(d))
         try:
-            res = model.evaluate(self._state)
+            res = model.evaluate(state)
         except ValueError as error:
             self.fail(str(error))
-        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer (one list of
-        # it all, not copied into a slice first: zip stops at the N_REAL_OUTPUTS names)
-        values = res.values.tolist()
-        total = sum(values[:6])
-        # total - total is NaN when a coefficient is NaN or infinite (or the sum overflows: then look)
-        if total - total and not all(map(math.isfinite, values[:6])):
-            self.fail(f"non-finite coefficients {values[:6]} for variant '{self.variant}'")
-        d.update(zip(OUTPUT_NAMES, values))  # noqa: B905 (the layout checked at import)
+        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer: written into
+        # this instance's attributes unless one is not finite (compiled: a C loop)
+        position = model.write_outputs(d, OUTPUT_NAMES)
+        if position >= 0:
+            self._fail_not_finite(res, position)
         self.out_of_database = res.flags
+
+    def _fail_not_finite(self, res, position: int) -> None:
+        """Fail naming the coefficients, or the output at ``position`` of OUTPUT_NAMES, not finite."""
+        if position < len(COEFFICIENTS):
+            self.fail(f"non-finite coefficients {res.values[:6].tolist()} for variant '{self.variant}'")
+        self.fail(f"output '{OUTPUT_NAMES[position]}' = {res.values[position]} is not finite "
+                  f"(variant '{self.variant}')")
 
     def step(self, current_time: float, step_size: float) -> None:
         self.ensure_evaluated()   # once per step: skipped if a get after the last set evaluated already

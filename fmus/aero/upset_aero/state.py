@@ -25,6 +25,13 @@ import numpy as np
 from upset_common.frames import stability_to_body_coefficients
 from upset_common.physics import ISA_SEA_LEVEL_DENSITY
 
+try:  # Cython is a build-time dependency: without it (or uncompiled) the plain-Python paths run
+    import cython
+
+    _COMPILED = cython.compiled
+except ImportError:  # pragma: no cover - the run-time environment of an FMU
+    _COMPILED = False
+
 #: Coefficient order of every 6-vector in :class:`AeroTerms` (ICD order).
 COEFFICIENTS: tuple[str, ...] = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
 N_SPOILERS = 12
@@ -77,17 +84,6 @@ class AeroState:
     flaps: float = 0.0
     gear: float = 0.0
 
-    @classmethod
-    def over(cls, attributes: dict) -> AeroState:
-        """A state whose fields are the entries of the same name in ``attributes``, a dict kept, not
-        copied (the aero facade's instance ``__dict__``: the state reads the inputs where the FMI
-        setter wrote them). The state follows the dict: set every field there before each use (a
-        field missing from it reads the class default). Nothing is checked here: :meth:`validate`
-        does."""
-        state = cls.__new__(cls)
-        object.__setattr__(state, "__dict__", attributes)
-        return state
-
     def validate(self) -> None:
         """Raise ValueError naming the first field that is NaN/inf or physically impossible."""
         sp = self.spoilers
@@ -138,6 +134,107 @@ class AeroState:
             aileron_right_outboard=self.aileron_left_outboard,
             spoilers=tuple(reversed(sp)), rudder=-self.rudder, flaps=self.flaps, gear=self.gear,
         )
+
+
+class StateValues:
+    """The fields of an :class:`AeroState` read once per evaluation (SI, as AeroState).
+
+    Compiled, an extension type whose fields are C doubles (state.pxd), so the build-ups read C
+    fields instead of Python attributes; :func:`values_of` fills one at the entry of an evaluation
+    from an AeroState (uncompiled it returns the AeroState itself), the aero facade one from its
+    inputs (:meth:`fill_inputs`).
+    """
+
+    def __init__(self) -> None:
+        self.source = None
+        self.alpha = self.beta = self.V_tas = self.p = self.q = self.r = 0.0
+        self.alpha_dot = self.beta_dot = self.rho = self.mach = self.altitude = self.nz = 0.0
+        self.elevator = self.stabilizer = self.rudder = self.flaps = self.gear = 0.0
+        self.aileron_left_inboard = self.aileron_left_outboard = 0.0
+        self.aileron_right_inboard = self.aileron_right_outboard = 0.0
+        self.spoilers = (0.0,) * N_SPOILERS
+
+    def fill(self, state) -> StateValues:
+        """This object holding the fields of ``state`` (an AeroState, or a view of one); returned."""
+        self.source = state
+        self.alpha = state.alpha
+        self.beta = state.beta
+        self.V_tas = state.V_tas
+        self.p = state.p
+        self.q = state.q
+        self.r = state.r
+        self.alpha_dot = state.alpha_dot
+        self.beta_dot = state.beta_dot
+        self.rho = state.rho
+        self.mach = state.mach
+        self.altitude = state.altitude
+        self.nz = state.nz
+        self.elevator = state.elevator
+        self.stabilizer = state.stabilizer
+        self.aileron_left_inboard = state.aileron_left_inboard
+        self.aileron_left_outboard = state.aileron_left_outboard
+        self.aileron_right_inboard = state.aileron_right_inboard
+        self.aileron_right_outboard = state.aileron_right_outboard
+        self.spoilers = state.spoilers
+        self.rudder = state.rudder
+        self.flaps = state.flaps
+        self.gear = state.gear
+        return self
+
+    def fill_inputs(self, attributes: dict, spoilers: tuple) -> StateValues:
+        """This object holding the aero unit's inputs under their ICD names in ``attributes`` (a
+        facade's instance ``__dict__``): the fields of the same name, ``mach`` = V_tas /
+        speed_of_sound and the twelve ``spoilers``; returned."""
+        self.source = None
+        self.alpha = attributes["alpha"]
+        self.beta = attributes["beta"]
+        self.V_tas = attributes["V_tas"]
+        self.p = attributes["p"]
+        self.q = attributes["q"]
+        self.r = attributes["r"]
+        self.alpha_dot = attributes["alpha_dot"]
+        self.beta_dot = attributes["beta_dot"]
+        self.rho = attributes["rho"]
+        self.mach = attributes["V_tas"] / attributes["speed_of_sound"]
+        self.altitude = attributes["altitude"]
+        self.nz = attributes["nz"]
+        self.elevator = attributes["elevator"]
+        self.stabilizer = attributes["stabilizer"]
+        self.aileron_left_inboard = attributes["aileron_left_inboard"]
+        self.aileron_left_outboard = attributes["aileron_left_outboard"]
+        self.aileron_right_inboard = attributes["aileron_right_inboard"]
+        self.aileron_right_outboard = attributes["aileron_right_outboard"]
+        self.spoilers = spoilers
+        self.rudder = attributes["rudder"]
+        self.flaps = attributes["flaps"]
+        self.gear = attributes["gear"]
+        return self
+
+    def as_state(self) -> AeroState:
+        """The values as an :class:`AeroState`."""
+        return AeroState(**{f.name: getattr(self, f.name) for f in fields(AeroState)})
+
+    def validate(self) -> None:
+        """:meth:`AeroState.validate` of the values (the source state's on a failing fast check, for
+        its message)."""
+        sp = self.spoilers
+        if (len(sp) == N_SPOILERS and self.V_tas > 0.0 and self.rho > 0.0 and self.mach >= 0.0
+                and 0.0 <= self.gear <= 1.0 and math.isfinite(
+                    self.alpha + self.beta + self.V_tas + self.p + self.q + self.r + self.alpha_dot
+                    + self.beta_dot + self.rho + self.mach + self.altitude + self.nz + self.elevator
+                    + self.stabilizer + self.aileron_left_inboard + self.aileron_left_outboard
+                    + self.aileron_right_inboard + self.aileron_right_outboard + self.rudder
+                    + self.flaps + self.gear + sum(sp))):
+            return
+        (self.source if self.source is not None else self.as_state()).validate()
+
+
+def values_of(state, scratch: StateValues):
+    """What a build-up reads ``state`` through: compiled, ``scratch`` filled from it (``state`` itself
+    if it is a :class:`StateValues` already); uncompiled, ``state``."""
+    if not _COMPILED or type(state) is StateValues:
+        return state
+    return scratch.fill(state)
 
 
 @dataclass
