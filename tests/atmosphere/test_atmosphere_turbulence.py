@@ -203,18 +203,44 @@ def test_fast_sample_path_equals_step_by_step_advance():
     np.testing.assert_allclose(fast, slow, rtol=1e-9, atol=1e-12)
 
 
+def _fixed_order_product(matrix: np.ndarray, vector: list[float]) -> list[float]:
+    """matrix @ vector row by row, each row summed from j = 0 up (the turbulence's per-step order)."""
+    rows = []
+    for row in matrix.tolist():
+        acc = 0.0
+        for m, v in zip(row, vector, strict=True):
+            acc += m * v
+        rows.append(acc)
+    return rows
+
+
 def test_batched_noise_is_the_generator_stream_drawn_step_by_step():
     """advance draws its noise NOISE_BATCH steps at once; the state is the one of drawing every
-    step's noise alone (x_k+1 = Phi x_k + S n_k, n_k = standard_normal(n)), to the last bit."""
+    step's noise alone (x_k+1 = Phi x_k + S n_k, n_k = standard_normal(n), the products in the
+    fixed order of the class docstring), to the last bit."""
     settings = TurbulenceSettings(model=MODEL_DRYDEN, intensity=2, seed=5)
     turbulence = Turbulence(settings)
     phi, S = turbulence._matrices(V * 0.01, turbulence._height_terms(300.0)[0])
     rng = np.random.Generator(np.random.PCG64(5))
-    x = np.zeros_like(turbulence.state)
+    x = [0.0] * turbulence.state.shape[0]
     for k in range(2 * NOISE_BATCH + 3):
         turbulence.advance(k * 0.01, 0.01, V, 300.0)
+        noise = rng.standard_normal(len(x)).tolist()
+        x = [a + b for a, b in zip(_fixed_order_product(phi, x), _fixed_order_product(S, noise), strict=True)]
+    assert turbulence.state.tolist() == x
+
+
+def test_fixed_order_products_match_numpy_to_rounding():
+    """The per-step loops are numpy's products up to the summation order (BLAS's is the CPU kernel's)."""
+    settings = TurbulenceSettings(model=MODEL_VON_KARMAN, intensity=2, seed=3)
+    turbulence = Turbulence(settings)
+    phi, S = turbulence._matrices(V * 0.01, turbulence._height_terms(300.0)[0])
+    rng = np.random.Generator(np.random.PCG64(3))
+    x = np.zeros(turbulence.state.shape[0])
+    for k in range(300):
+        turbulence.advance(k * 0.01, 0.01, V, 300.0)
         x = phi @ x + S @ rng.standard_normal(x.shape[0])
-    assert np.array_equal(turbulence.state, x)
+    np.testing.assert_allclose(turbulence.state, x, rtol=1e-12, atol=1e-15)
 
 
 def test_a_warm_shared_matrix_cache_gives_the_numbers_of_a_cold_one(monkeypatch):

@@ -27,6 +27,7 @@ from __future__ import annotations
 import bisect
 import functools
 import math
+from array import array
 from dataclasses import dataclass
 
 import numpy as np
@@ -182,8 +183,17 @@ def _blend_ends(model: int, sigma: float, intensity: int) -> tuple[ParameterValu
 
 def roll_gust_sigma(sigma_w: float, L_w: float, wingspan: float) -> float:
     """Standard deviation of p_g [rad/s] of the MIL-F-8785C roll-gust filter (integral of its PSD)."""
-    return sigma_w * math.sqrt(0.1 * math.pi ** 2 * (math.pi / (4 * wingspan)) ** (1 / 3)
-                               / (wingspan * L_w ** (2 / 3)))
+    return _roll_gust_sigma(sigma_w, L_w, wingspan, _roll_gust_constant(wingspan))
+
+
+def _roll_gust_constant(wingspan: float) -> float:
+    """The wingspan's factor 0.1 pi^2 (pi / (4 b))^(1/3) of :func:`roll_gust_sigma` (computed once)."""
+    return 0.1 * math.pi ** 2 * (math.pi / (4 * wingspan)) ** (1 / 3)
+
+
+def _roll_gust_sigma(sigma_w: float, L_w: float, wingspan: float, constant: float) -> float:
+    """:func:`roll_gust_sigma` with the wingspan's :func:`_roll_gust_constant` (the per-step form)."""
+    return sigma_w * math.sqrt(constant / (wingspan * L_w ** (2 / 3)))
 
 
 # ------------------------------------------------------------------ analytic spectra (for tests/docs)
@@ -365,9 +375,21 @@ def _shared_caches(model: int, wingspan: float) -> tuple[dict, dict]:
 
 def _read_only(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
     """The arrays, made read-only (cached entries are shared)."""
-    for array in arrays:
-        array.flags.writeable = False
+    for matrix in arrays:
+        matrix.flags.writeable = False
     return arrays
+
+
+def _flat(matrix: np.ndarray) -> array:
+    """The elements of a 2-D array row by row, as a flat buffer of C doubles (the per-step form)."""
+    buffer = array("d")
+    buffer.frombytes(np.ascontiguousarray(matrix, dtype=float).tobytes())
+    return buffer
+
+
+def _zeros(n: int) -> array:
+    """A flat buffer of ``n`` C doubles, all 0.0."""
+    return array("d", bytes(8 * n))
 
 
 class Turbulence:
@@ -376,6 +398,13 @@ class Turbulence:
     The noise is drawn ``NOISE_BATCH`` steps at a time: row k of one (NOISE_BATCH, n) draw is the
     k-th of NOISE_BATCH draws of n (the generator keeps no state between values), so a step's
     noise is the same as drawn alone.
+
+    The per-step path (``advance``, ``output``) works on flat row-major buffers of C doubles and
+    writes its matrix products x' = Phi x + S n and y = C x as explicit loops in one fixed order
+    (row by row, each row's sum from j = 0 up, Phi x and S n summed apart and then added), so its
+    realisation is the same compiled (``turbulence.pxd``) and pure, and does not depend on the BLAS
+    build. A cache miss (:func:`build_system`, the Van Loan exponential, the eigen-decomposition) and
+    :meth:`sample` stay numpy.
     """
 
     def __init__(self, settings: TurbulenceSettings) -> None:
@@ -383,42 +412,87 @@ class Turbulence:
         self._active = settings.active
         self.rng = np.random.Generator(np.random.PCG64(settings.seed))
         self._cache, self._systems = _shared_caches(settings.model, settings.wingspan)
-        self._output_matrix: np.ndarray | None = None
+        self._onset_time = settings.onset_time
+        self._wingspan = settings.wingspan
+        self._roll_constant = _roll_gust_constant(settings.wingspan)
+        self._scale = settings.scale
+        self._lateral = settings.scale * settings.direction
         n_lin = {MODEL_DRYDEN: 5, MODEL_VON_KARMAN: 8}.get(settings.model, 5)
-        self.state = np.zeros(n_lin + 3)
-        self._unit_outputs: list[float] | None = None  # C @ state of the current state
-        self._noise = np.empty((0, self.state.shape[0]))
+        self._n = n_lin + 3
+        self._x = _zeros(self._n)           # the filter state
+        self._next = _zeros(self._n)        # the state being computed
+        self._unit = _zeros(6)              # C x of the current state (unit-sigma channels)
+        self._unit_current = False
+        self._factors = _zeros(6)           # per channel: the factor of :meth:`_set_height`
+        self._noise_buffer = array("d")     # NOISE_BATCH rows of n draws, row by row
+        self._noise = self._noise_buffer
         self._noise_row = 0
-        self._last_height: float | None = None
-        self._last_terms: tuple | None = None
+        self._noise_rows = 0
+        self._last_height = math.nan
+        self._length_u = self._length_v = self._length_w = math.nan
+        self._key_u = self._key_v = self._key_w = 0                  # length key at _last_height
+        self._selected = False                                       # a discretisation selected
+        self._sel_d = self._sel_u = self._sel_v = self._sel_w = 0   # its key
+        self._phi = self._S = self._C = self._x
+
+    @property
+    def state(self) -> np.ndarray:
+        """A copy of the filter state (unit-sigma channels and the rotational-gust lags)."""
+        return np.frombuffer(self._x, dtype=float).copy()
+
+    def _set_height(self, height: float) -> None:
+        """The length key and output factors at ``height`` [m] AGL (kept for the last height asked:
+        ``output`` and the following ``advance`` of a communication step use the same one)."""
+        if height == self._last_height:
+            return
+        values = turbulence_parameter_values(height, self.settings)
+        L_u, L_v, L_w, sigma_u, sigma_v, sigma_w = values
+        if not (L_u == self._length_u and L_v == self._length_v and L_w == self._length_w):
+            self._key_u, self._key_v, self._key_w = _length_key(values)
+            self._length_u, self._length_v, self._length_w = L_u, L_v, L_w
+        k, lateral, factors = self._scale, self._lateral, self._factors
+        factors[0] = k * sigma_u
+        factors[1] = lateral * sigma_v
+        factors[2] = k * sigma_w
+        factors[3] = lateral * _roll_gust_sigma(sigma_w, L_w, self._wingspan, self._roll_constant)
+        factors[4] = k * sigma_w
+        factors[5] = lateral * sigma_v
+        self._last_height = height
 
     def _height_terms(self, height: float) -> tuple[tuple[int, int, int], tuple[float, ...]]:
-        """(cache key of the scale lengths, output factors) at ``height`` [m], remembered for the
-        last height asked (``output`` and the following ``advance`` of a communication step use
-        the same one)."""
-        if self._last_height == height:
-            return self._last_terms
-        values = turbulence_parameter_values(height, self.settings)
-        self._last_terms = (_length_key(values), self._output_factors(values))
-        self._last_height = height
-        return self._last_terms
+        """(cache key of the scale lengths, output factors) at ``height`` [m] AGL."""
+        self._set_height(height)
+        return (self._key_u, self._key_v, self._key_w), tuple(self._factors)
 
     def _matrices(self, distance: float, length_key: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
-        """Discrete matrices for a flown distance V dt [m] and the scale lengths of ``length_key``
-        (:func:`_length_key`; frozen field: the statistics depend on distance and scale lengths
-        only). Distance and lengths are snapped to a 0.5 % logarithmic grid so slowly varying
-        airspeed and height reuse cached matrices; each cached discretisation is exact for its
-        snapped values, so the realised variance stays exact."""
+        """Discrete (Phi, S) for a flown distance V dt [m] and the scale lengths of ``length_key``
+        (:func:`_length_key`), selected for the next step (:meth:`_entry`)."""
         key = (_grid_index(distance), *length_key)
+        entry = self._entry(key)
+        self._select(key, entry)
+        return entry[1], entry[2]
+
+    def _entry(self, key: tuple[int, int, int, int]) -> tuple:
+        """(C, Phi, S and the same three as flat buffers) of a (distance, L_u, L_v, L_w) grid key.
+
+        Frozen field: the statistics depend on distance and scale lengths only. Distance and
+        lengths are snapped to a 0.5 % logarithmic grid so slowly varying airspeed and height reuse
+        cached matrices; each cached discretisation is exact for its snapped values, so the
+        realised variance stays exact."""
         entry = self._cache.get(key)
         if entry is None:
-            C, M = self._snapped_system(length_key)
+            C, M = self._snapped_system(key[1:])
             if len(self._cache) >= CACHE_SIZE:
                 self._cache.pop(next(iter(self._cache)))
-            phi, S = discretise_van_loan(M, math.exp(key[0] * CACHE_RESOLUTION))
-            entry = self._cache[key] = _read_only(C, phi, S)
-        self._output_matrix = entry[0]
-        return entry[1], entry[2]
+            phi, S = _read_only(*discretise_van_loan(M, math.exp(key[0] * CACHE_RESOLUTION)))
+            entry = self._cache[key] = (C, phi, S, _flat(C), _flat(phi), _flat(S))
+        return entry
+
+    def _select(self, key: tuple[int, int, int, int], entry: tuple) -> None:
+        """Use the discretisation ``entry`` of ``key`` from the next step on."""
+        self._sel_d, self._sel_u, self._sel_v, self._sel_w = key
+        self._C, self._phi, self._S = entry[3], entry[4], entry[5]
+        self._selected = True
 
     def _snapped_system(self, length_key: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
         """(output matrix C, Van Loan matrix) of the distance-domain system at the snapped scale
@@ -433,76 +507,102 @@ class Turbulence:
             entry = self._systems[length_key] = _read_only(system.C, van_loan_matrix(system))
         return entry
 
+    def _refill(self, rows: int) -> None:
+        """Keep the unread noise rows and append max(NOISE_BATCH, what ``rows`` lacks) fresh ones."""
+        n = self._n
+        left = self._noise_buffer[self._noise_row * n:]
+        fresh = self.rng.standard_normal((max(NOISE_BATCH, rows - len(left) // n), n))
+        left.frombytes(fresh.tobytes())
+        self._noise_buffer = self._noise = left
+        self._noise_rows = len(left) // n
+        self._noise_row = 0
+
     def _take_noise(self, rows: int) -> np.ndarray:
         """The next ``rows`` (rows, n) standard normal draws of the generator's stream."""
-        start = self._noise_row
-        if start + rows <= self._noise.shape[0]:
-            self._noise_row = start + rows
-            return self._noise[start:start + rows]
-        left = self._noise[start:]
-        fresh = self.rng.standard_normal((max(NOISE_BATCH, rows - left.shape[0]), self.state.shape[0]))
-        self._noise = np.concatenate((left, fresh)) if left.shape[0] else fresh
-        self._noise_row = rows
-        return self._noise[:rows]
+        if self._noise_row + rows > self._noise_rows:
+            self._refill(rows)
+        n, start = self._n, self._noise_row
+        self._noise_row = start + rows
+        return np.frombuffer(self._noise_buffer, dtype=float)[start * n:(start + rows) * n].reshape(rows, n)
 
     def advance(self, time: float, dt: float, airspeed: float, height: float) -> None:
         """Advance the filter state from ``time`` to ``time + dt`` (V_tas [m/s], height AGL [m])."""
         if not self._active or dt <= 0.0:
             return
-        s = self.settings
-        start = max(time, s.onset_time)
+        start = max(time, self._onset_time)
         span = time + dt - start
         if span <= 0.0:
             return
         airspeed = max(airspeed, MIN_TURBULENCE_AIRSPEED)
-        phi, S = self._matrices(airspeed * span, self._height_terms(height)[0])
-        row = self._noise_row
-        if row >= self._noise.shape[0]:
-            self._take_noise(1)
-            row = 0
-        else:
-            self._noise_row = row + 1
-        self.state = phi @ self.state + S @ self._noise[row]
-        self._unit_outputs = None
+        self._set_height(height)
+        k_d = _grid_index(airspeed * span)
+        if not (self._selected and k_d == self._sel_d and self._key_u == self._sel_u
+                and self._key_v == self._sel_v and self._key_w == self._sel_w):
+            key = (k_d, self._key_u, self._key_v, self._key_w)
+            self._select(key, self._entry(key))
+        if self._noise_row >= self._noise_rows:
+            self._refill(1)
+        self._step_state(self._noise_row * self._n)
+        self._noise_row += 1
+        self._unit_current = False
+
+    def _step_state(self, noise_offset: int) -> None:
+        """x <- Phi x + S n, n the noise row at ``noise_offset`` (fixed-order loops, see the class)."""
+        n, phi, S, x, noise, result = self._n, self._phi, self._S, self._x, self._noise, self._next
+        for i in range(n):
+            row = i * n
+            acc = 0.0
+            for j in range(n):
+                acc += phi[row + j] * x[j]
+            noise_acc = 0.0
+            for j in range(n):
+                noise_acc += S[row + j] * noise[noise_offset + j]
+            result[i] = acc + noise_acc
+        for i in range(n):
+            x[i] = result[i]
+
+    def _update_unit(self) -> None:
+        """The unit-sigma channels C x of the current state (fixed-order loops, see the class)."""
+        n, C, x, unit = self._n, self._C, self._x, self._unit
+        for k in range(6):
+            row = k * n
+            acc = 0.0
+            for j in range(n):
+                acc += C[row + j] * x[j]
+            unit[k] = acc
+        self._unit_current = True
 
     def output(self, height: float, airspeed: float) -> tuple[float, float, float, float, float, float]:
         """(u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) in the turbulence frame at ``height`` AGL."""
-        if not self._active or self._output_matrix is None:
+        if not self._active or not self._selected:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        f = self._height_terms(height)[1]
-        unit = self._unit_outputs
-        if unit is None:
-            unit = self._unit_outputs = (self._output_matrix @ self.state).tolist()
+        self._set_height(height)
+        if not self._unit_current:
+            self._update_unit()
+        f, unit = self._factors, self._unit
         return f[0] * unit[0], f[1] * unit[1], f[2] * unit[2], f[3] * unit[3], f[4] * unit[4], f[5] * unit[5]
-
-    def _output_factors(self, values: ParameterValues) -> tuple[float, ...]:
-        """Per unit-sigma channel, the factor giving u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]
-        (``values``: :func:`turbulence_parameter_values`)."""
-        s = self.settings
-        k = s.scale
-        lateral = k * s.direction
-        _, _, L_w, sigma_u, sigma_v, sigma_w = values
-        sigma_p = roll_gust_sigma(sigma_w, L_w, s.wingspan)
-        return (k * sigma_u, lateral * sigma_v, k * sigma_w, lateral * sigma_p,
-                k * sigma_w, lateral * sigma_v)
 
     def sample(self, n: int, dt: float, airspeed: float, height: float) -> np.ndarray:
         """Fast path for analysis and tests: n steps at fixed airspeed and height.
 
-        Returns an (n, 6) array of (u_g, v_g, w_g, p_g, q_g, r_g) after each step, the same numbers
-        ``advance`` + ``output`` would give from the same seed.
+        Returns an (n, 6) array of (u_g, v_g, w_g, p_g, q_g, r_g) after each step: the numbers
+        ``advance`` + ``output`` would give from the same seed up to rounding (numpy's products).
         """
-        values = turbulence_parameter_values(height, self.settings)
+        self._set_height(height)
         airspeed = max(airspeed, MIN_TURBULENCE_AIRSPEED)
-        phi, S = self._matrices(airspeed * dt, _length_key(values))
+        key = (_grid_index(airspeed * dt), self._key_u, self._key_v, self._key_w)
+        entry = self._entry(key)
+        self._select(key, entry)
+        C, phi, S = entry[:3]
         noise = self._take_noise(n) @ S.T
-        states = np.empty((n, self.state.shape[0]))
+        states = np.empty((n, self._n))
         x = self.state
         for i in range(n):
             x = phi @ x + noise[i]
             states[i] = x
-        self.state = x
-        self._unit_outputs = None
-        unit = (states @ self._output_matrix.T).T
-        f = self._output_factors(values)
+        for i in range(self._n):
+            self._x[i] = float(x[i])
+        self._unit_current = False
+        unit = (states @ C.T).T
+        f = self._factors
         return np.column_stack([f[i] * unit[i] for i in range(6)])
