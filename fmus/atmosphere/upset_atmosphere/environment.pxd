@@ -7,11 +7,12 @@ cimport cython
 from libc cimport math
 
 from upset_atmosphere.isa cimport geopotential_height, isa_values
+from upset_atmosphere.turbulence cimport Turbulence
 
 
 cdef class AtmosphereModel:
     cdef public object settings
-    cdef public object turbulence
+    cdef public Turbulence turbulence
     cdef public object microburst
     cdef public double _field_elevation, _temperature_offset, _uniform_north, _uniform_east
     cdef public bint _clamp, _mean_wind_axes, _turbulence_active, _microburst_enabled, _wind_uniform

@@ -1,3 +1,4 @@
+# cython: annotation_typing=False, wraparound=False, cpow=True
 """Continuous turbulence: Dryden and von Karman forming filters, MIL-F-8785C convention.
 
 Convention (stated once, used end to end; MOTION_ENV_QLC.md 2.2): the MIL-F-8785C one-sided
@@ -135,8 +136,9 @@ def _interp(x: float, xp: tuple[float, ...], fp: tuple[float, ...]) -> float:
     """``numpy.interp`` for one float on short tuples (same formula and end clamping, no arrays)."""
     if x <= xp[0]:
         return fp[0]
-    if x >= xp[-1]:
-        return fp[-1]
+    last = len(xp) - 1
+    if x >= xp[last]:
+        return fp[last]
     j = bisect.bisect_right(xp, x) - 1
     slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
     return slope * (x - xp[j]) + fp[j]
@@ -462,7 +464,7 @@ class Turbulence:
     def _height_terms(self, height: float) -> tuple[tuple[int, int, int], tuple[float, ...]]:
         """(cache key of the scale lengths, output factors) at ``height`` [m] AGL."""
         self._set_height(height)
-        return (self._key_u, self._key_v, self._key_w), tuple(self._factors)
+        return (self._key_u, self._key_v, self._key_w), tuple([self._factors[i] for i in range(6)])
 
     def _matrices(self, distance: float, length_key: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
         """Discrete (Phi, S) for a flown distance V dt [m] and the scale lengths of ``length_key``

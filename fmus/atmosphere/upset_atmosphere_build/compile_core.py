@@ -2,11 +2,10 @@
 
 The modules stay plain Python files: uncompiled they run as they are; compiled, an extension module
 lies beside each ``.py`` and Python imports it first, with bit-identical outputs
-(tests/atmosphere/test_atmosphere_compiled.py replays both). The augmenting ``environment.pxd`` and
-``isa.pxd`` make the evaluation at a position C code.
+(tests/atmosphere/test_atmosphere_compiled.py replays both). The augmenting ``environment.pxd``,
+``isa.pxd`` and ``turbulence.pxd`` make the evaluation at a position and the turbulence's step C code.
 """
 
-#: the evaluation at a position (ISA, steady wind, microburst table). The turbulence stays Python: its
-#: step is numpy's (matrix products, the seeded generator, a cache miss's matrix exponential), so
-#: compiled it runs hardly faster, and compiled its u, v and roll-gust outputs differ in the last bit
-HOT_MODULES = ("environment", "isa", "wind", "microburst")
+#: the evaluation at a position (ISA, steady wind, microburst table) and the turbulence's per-step path
+#: (its fixed-order product loops; a cache miss's matrix exponential stays numpy/scipy)
+HOT_MODULES = ("environment", "isa", "wind", "microburst", "turbulence")
