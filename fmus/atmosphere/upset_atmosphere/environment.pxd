@@ -16,6 +16,7 @@ cdef class AtmosphereModel:
     cdef public object microburst
     cdef public double _field_elevation, _temperature_offset, _uniform_north, _uniform_east
     cdef public bint _clamp, _mean_wind_axes, _turbulence_active, _microburst_enabled, _wind_uniform
+    cpdef step(self, double time, double dt, double airspeed, double pos_down)
     @cython.locals(out_of_range=int, altitude=double, h_geo=double, temperature=double, pressure=double,
                    density=double, speed_of_sound=double, height=double, sn=double, se=double, sd=double,
                    ug=double, vg=double, wg=double, pg=double, qg=double, rg=double, azimuth=double,

@@ -25,7 +25,6 @@ plane (aircraft heading, or mean wind), y to its right, z down (vertical).
 
 from __future__ import annotations
 
-import bisect
 import functools
 import math
 from array import array
@@ -139,7 +138,11 @@ def _interp(x: float, xp: tuple[float, ...], fp: tuple[float, ...]) -> float:
     last = len(xp) - 1
     if x >= xp[last]:
         return fp[last]
-    j = bisect.bisect_right(xp, x) - 1
+    j = 0  # the last breakpoint at or below x (bisect.bisect_right(xp, x) - 1, without a call)
+    upper = xp[1]
+    while upper <= x:
+        j += 1
+        upper = xp[j + 1]
     slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
     return slope * (x - xp[j]) + fp[j]
 
