@@ -18,7 +18,7 @@ cdef class Turbulence:
     cdef long _key_u, _key_v, _key_w, _sel_d, _sel_u, _sel_v, _sel_w
     cdef double[::1] _x, _next, _unit, _factors, _noise, _phi, _S, _C
 
-    @cython.locals(values=tuple, L_u=double, L_v=double, L_w=double, sigma_u=double, sigma_v=double,
+    @cython.locals(values=(double, double, double, double, double, double), L_u=double, L_v=double, L_w=double, sigma_u=double, sigma_v=double,
                    sigma_w=double, k=double, lateral=double, factors=double[::1])
     cdef _set_height(self, double height)
     @cython.locals(start=double, span=double, k_d=long)
@@ -30,21 +30,21 @@ cdef class Turbulence:
                    x=double[::1], unit=double[::1])
     cdef _update_unit(self)
     @cython.locals(f=double[::1], unit=double[::1])
-    cpdef tuple output(self, double height, double airspeed)
+    cpdef (double, double, double, double, double, double) output(self, double height, double airspeed)
 
 
 cpdef long _grid_index(double value)
 cpdef double _roll_gust_sigma(double sigma_w, double L_w, double wingspan, double constant)
 @cython.locals(base=double, L_uv=double, sigma_uv=double)
-cpdef tuple _low_altitude(double h_ft, double sigma_w)
+cpdef (double, double, double, double, double, double) _low_altitude(double h_ft, double sigma_w)
 @cython.locals(length=double)
-cpdef tuple _high_altitude(int model, double sigma)
+cpdef (double, double, double, double, double, double) _high_altitude(int model, double sigma)
 cpdef double poe_sigma(double h_ft, int intensity)
 @cython.locals(last=Py_ssize_t, j=Py_ssize_t, upper=double, slope=double)
 cpdef double _interp(double x, tuple xp, tuple fp)
 @cython.locals(model=int, h_ft=double, f=double)
-cpdef tuple turbulence_parameter_values(double height, object settings)
+cpdef (double, double, double, double, double, double) turbulence_parameter_values(double height, object settings)
 cpdef double _sigma_low(double sigma, int intensity)
 cpdef double _sigma_high(double h_ft, double sigma, int intensity)
 @cython.locals(L_u=double, L_v=double, L_w=double, k_u=long)
-cpdef tuple _length_key(tuple values)
+cpdef (long, long, long) _length_key((double, double, double, double, double, double) values)
