@@ -385,11 +385,19 @@ def _read_only(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
     return arrays
 
 
-def _flat(matrix: np.ndarray) -> array:
-    """The elements of a 2-D array row by row, as a flat buffer of C doubles (the per-step form)."""
-    buffer = array("d")
-    buffer.frombytes(np.ascontiguousarray(matrix, dtype=float).tobytes())
-    return buffer
+def _sparse_rows(matrix: np.ndarray) -> tuple[array, array, array]:
+    """A 2-D array's nonzero elements row by row, each row's from column 0 up: (values, their
+    columns, the index in both where each row starts, one more than the rows). A product that
+    skips the exact zeros adds the same numbers in the same order as the dense one (adding
+    0 x = +-0 to a running sum that starts at +0 leaves it unchanged)."""
+    values, columns, starts = array("d"), array("l"), array("l", [0])
+    for row in matrix.tolist():
+        for j, value in enumerate(row):
+            if value != 0.0:
+                values.append(value)
+                columns.append(j)
+        starts.append(len(values))
+    return values, columns, starts
 
 
 def _zeros(n: int) -> array:
@@ -404,12 +412,12 @@ class Turbulence:
     k-th of NOISE_BATCH draws of n (the generator keeps no state between values), so a step's
     noise is the same as drawn alone.
 
-    The per-step path (``advance``, ``output``) works on flat row-major buffers of C doubles and
-    writes its matrix products x' = Phi x + S n and y = C x as explicit loops in one fixed order
-    (row by row, each row's sum from j = 0 up, Phi x and S n summed apart and then added), so its
-    realisation is the same compiled (``turbulence.pxd``) and pure, and does not depend on the BLAS
-    build. A cache miss (:func:`build_system`, the Van Loan exponential, the eigen-decomposition) and
-    :meth:`sample` stay numpy.
+    The per-step path (``advance``, ``output``) works on buffers of C doubles and writes its matrix
+    products x' = Phi x + S n and y = C x as explicit loops in one fixed order (row by row, each
+    row's sum from j = 0 up over the matrix's nonzero elements, :func:`_sparse_rows`; Phi x and S n
+    summed apart and then added), so its realisation is the same compiled (``turbulence.pxd``) and
+    pure, and does not depend on the BLAS build. A cache miss (:func:`build_system`, the Van Loan
+    exponential, the eigen-decomposition) and :meth:`sample` stay numpy.
     """
 
     def __init__(self, settings: TurbulenceSettings) -> None:
@@ -438,7 +446,9 @@ class Turbulence:
         self._key_u = self._key_v = self._key_w = 0                  # length key at _last_height
         self._selected = False                                       # a discretisation selected
         self._sel_d = self._sel_u = self._sel_v = self._sel_w = 0   # its key
-        self._phi = self._S = self._C = self._x
+        self._phi = self._S = self._C = self._x                      # nonzero values of the
+        self._phi_j = self._S_j = self._C_j = array("l")             # selected matrices, their
+        self._phi_r = self._S_r = self._C_r = array("l")             # columns and row starts
 
     @property
     def state(self) -> np.ndarray:
@@ -478,7 +488,7 @@ class Turbulence:
         return entry[1], entry[2]
 
     def _entry(self, key: tuple[int, int, int, int]) -> tuple:
-        """(C, Phi, S and the same three as flat buffers) of a (distance, L_u, L_v, L_w) grid key.
+        """(C, Phi, S, then :func:`_sparse_rows` of C, Phi and S) of a (distance, L_u, L_v, L_w) grid key.
 
         Frozen field: the statistics depend on distance and scale lengths only. Distance and
         lengths are snapped to a 0.5 % logarithmic grid so slowly varying airspeed and height reuse
@@ -490,13 +500,15 @@ class Turbulence:
             if len(self._cache) >= CACHE_SIZE:
                 self._cache.pop(next(iter(self._cache)))
             phi, S = _read_only(*discretise_van_loan(M, math.exp(key[0] * CACHE_RESOLUTION)))
-            entry = self._cache[key] = (C, phi, S, _flat(C), _flat(phi), _flat(S))
+            entry = self._cache[key] = (C, phi, S, *_sparse_rows(C), *_sparse_rows(phi), *_sparse_rows(S))
         return entry
 
     def _select(self, key: tuple[int, int, int, int], entry: tuple) -> None:
         """Use the discretisation ``entry`` of ``key`` from the next step on."""
         self._sel_d, self._sel_u, self._sel_v, self._sel_w = key
-        self._C, self._phi, self._S = entry[3], entry[4], entry[5]
+        self._C, self._C_j, self._C_r = entry[3], entry[4], entry[5]
+        self._phi, self._phi_j, self._phi_r = entry[6], entry[7], entry[8]
+        self._S, self._S_j, self._S_r = entry[9], entry[10], entry[11]
         self._selected = True
 
     def _snapped_system(self, length_key: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
@@ -553,28 +565,27 @@ class Turbulence:
 
     def _step_state(self, noise_offset: int) -> None:
         """x <- Phi x + S n, n the noise row at ``noise_offset`` (fixed-order loops, see the class)."""
-        n, phi, S, x, noise, result = self._n, self._phi, self._S, self._x, self._noise, self._next
+        n, x, noise, result = self._n, self._x, self._noise, self._next
+        phi, phi_j, phi_r, S, S_j, S_r = self._phi, self._phi_j, self._phi_r, self._S, self._S_j, self._S_r
         for i in range(n):
-            row = i * n
             acc = 0.0
-            for j in range(n):
-                acc += phi[row + j] * x[j]
+            for k in range(phi_r[i], phi_r[i + 1]):
+                acc += phi[k] * x[phi_j[k]]
             noise_acc = 0.0
-            for j in range(n):
-                noise_acc += S[row + j] * noise[noise_offset + j]
+            for k in range(S_r[i], S_r[i + 1]):
+                noise_acc += S[k] * noise[noise_offset + S_j[k]]
             result[i] = acc + noise_acc
         for i in range(n):
             x[i] = result[i]
 
     def _update_unit(self) -> None:
         """The unit-sigma channels C x of the current state (fixed-order loops, see the class)."""
-        n, C, x, unit = self._n, self._C, self._x, self._unit
-        for k in range(6):
-            row = k * n
+        C, C_j, C_r, x, unit = self._C, self._C_j, self._C_r, self._x, self._unit
+        for i in range(6):
             acc = 0.0
-            for j in range(n):
-                acc += C[row + j] * x[j]
-            unit[k] = acc
+            for k in range(C_r[i], C_r[i + 1]):
+                acc += C[k] * x[C_j[k]]
+            unit[i] = acc
         self._unit_current = True
 
     def output(self, height: float, airspeed: float) -> tuple[float, float, float, float, float, float]:
