@@ -60,6 +60,10 @@ COMPILE_CACHE_ENV = "UPSET_COMPILE_CACHE"
 COMMON_HOT_MODULES = ("facade", "frames")
 #: Linker arguments of every compiled module: no debug symbols (they made each FMU some 4 MB larger).
 LINK_ARGS = ("-s",)
+#: C compiler arguments of every compiled module: no fused multiply-add (GCC fuses ``a * b + c``
+#: by default where the target has FMA, e.g. aarch64, which changes the last bit of a result), so
+#: the compiled modules round every operation as the Python source does.
+COMPILE_ARGS = ("-ffp-contract=off",)
 #: The core a build made, per unit (``build/fmus/cores.json``).
 COMPILED, PURE_PYTHON = "compiled", "pure-Python"
 __all__ = ["COMMON_HOT_MODULES", "COMPILED", "COMPILE_CACHE_ENV", "COMPILE_ENV", "DATA_DIR_ENV",
@@ -111,8 +115,9 @@ def _source_files(unit: UnitSource) -> list[Path]:
 
 
 def source_digest(unit: UnitSource, extra: list[Path]) -> str:
-    """sha256 over the unit's sources, the shared package and its bundled data."""
-    digest = hashlib.sha256()
+    """sha256 over the unit's sources, the shared package and its bundled data (and the compiler
+    and linker arguments its compiled modules are built with)."""
+    digest = hashlib.sha256(" ".join(COMPILE_ARGS + LINK_ARGS).encode())
     paths = _source_files(unit)
     for item in extra:
         paths += [item] if item.is_file() else sorted(p for p in item.rglob("*") if p.is_file())
@@ -178,7 +183,7 @@ def compiled_common_modules() -> list[Path]:
     import Cython
 
     digest = hashlib.sha256(f"{Cython.__version__}:{sysconfig.get_config_var('SOABI')}:"
-                            f"{' '.join(LINK_ARGS)}".encode())
+                            f"{' '.join(LINK_ARGS)}:{' '.join(COMPILE_ARGS)}".encode())
     for module in COMMON_HOT_MODULES:
         digest.update((COMMON_PACKAGE / f"{module}.py").read_bytes())
         declarations = COMMON_PACKAGE / f"{module}.pxd"   # Cython's augmenting declarations, if any
@@ -245,7 +250,8 @@ def _cython_compile(package_dir: Path, modules: tuple[str, ...], build_temp: Pat
 
     jobs = os.cpu_count() or 1   # Cython's translation and the C compiler: one module per core at once
     extensions = [Extension(f"{package_dir.name}.{m}", [str(package_dir / f"{m}.py")],
-                            extra_link_args=list(LINK_ARGS)) for m in modules]
+                            extra_compile_args=list(COMPILE_ARGS), extra_link_args=list(LINK_ARGS))
+                  for m in modules]
     compiled = cythonize(extensions, language_level=3, quiet=True, build_dir=str(build_temp / "c"),
                          nthreads=jobs if jobs > 1 else 0)
     command = build_ext(Distribution({"ext_modules": compiled}))

@@ -30,7 +30,7 @@ CASES: dict[str, dict[str, object]] = {
 }
 #: per case, every Real output (float.hex) and failure_active after each 10 ms step of 5 s
 PROBE = r"""
-import json, math, os, sys
+import json, math, sys
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 path, cases = sys.argv[1], json.loads(sys.argv[2])
@@ -67,11 +67,7 @@ for case, start in cases.items():
     fmu.fmi2FreeInstance(fmu.component)
     out[case] = rows
 fmu.freeLibrary()
-print(json.dumps({"names": reals, "cases": out}), flush=True)
-# pythonfmu 0.7's binary reads freed memory in its exit-time finalizer (finalizePythonInterpreter,
-# after an exit handler freed a block of createInstance; valgrind shows it for any controls build), so
-# the process ends without running the exit handlers once the results are out
-os._exit(0)
+print(json.dumps({"names": reals, "cases": out}))
 """
 
 
