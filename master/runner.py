@@ -772,12 +772,10 @@ class Simulation:
         unit.log_descriptions = [variables[n].description for n in unit.log_columns]
         unit.log_types = (["Real"] * unit.n_out + [variables[n].type for n in unit.int_out_names]
                           + ["Boolean"] * unit.n_bool_out + ["Real"] * len(logged))
-        #: a unit that logs only its Real outputs logs the view of them in the shared buffer
+        #: a unit that logs only its Real outputs logs the view of them in the shared buffer; the
+        #: other rows are views that :meth:`_log_gather` lays out
         unit.log_copy = len(unit.log_columns) != unit.n_out
-        unit.log_row = np.zeros(len(unit.log_columns)) if unit.log_copy else unit.out_view
-        discrete = unit.n_out + unit.n_int_out
-        unit.bool_log_row = unit.log_row[discrete:discrete + unit.n_bool_out]
-        unit.log_in_row = unit.log_row[discrete + unit.n_bool_out:]
+        unit.log_row = None if unit.log_copy else unit.out_view
         unit.record = np.zeros((steps + 1, len(unit.log_columns))) if self._record else None
 
     def _log_gather(self, units: list[_Unit]) -> None:
@@ -796,9 +794,6 @@ class Simulation:
                           np.arange(u.n_bool_out) + bools_at + u.bool_out_offset,
                           u.log_in_pos + u.in_pool_offset]
             u.log_row = self._log_rows[start:start + len(u.log_columns)]
-            discrete = u.n_out + u.n_int_out
-            u.bool_log_row = u.log_row[discrete:discrete + u.n_bool_out]
-            u.log_in_row = u.log_row[discrete + u.n_bool_out:]
             start += len(u.log_columns)
         self._log_positions = np.concatenate(positions).astype(np.intp) if positions else np.zeros(0, np.intp)
         #: whether the gather reads Integer or Boolean outputs (copied into the pool first)
