@@ -316,7 +316,8 @@ class _McapFileWriter:
         """:meth:`append_step` of ``step``'s rows, from its prepared records: the varying header
         fields and the row bytes are written into the records, which join the chunk in one piece.
         The step's message indexes are kept as the step's offset in the chunk and its stamp (each
-        record's offset is that plus its place in the step), counted at :meth:`flush_chunk`.
+        record's offset is that plus its place in the step); :meth:`flush_chunk` expands and
+        counts them.
         A step at whose rows the chunk would end is appended row by row instead."""
         chunk = self._chunk
         base = len(chunk)
@@ -398,14 +399,15 @@ class _McapFileWriter:
         self._chunk_times.clear()
         self._chunk_offsets.clear()
         for step in self._chunk_steps:
+            for state, *_ in step.layout:
+                self._channel_counts[state.mcap_id] += len(step.chunk_bases)
             step.chunk_bases.clear()
             step.chunk_stamps.clear()
         self._chunk_steps.clear()
 
     def _chunk_message_indexes(self) -> dict[int, np.ndarray]:
         """Per channel of the chunk in memory, its (stamp, offset in the chunk) pairs in the
-        order of the offsets (the order written), as little-endian uint64; the channels' message
-        counts are advanced by the messages of the bound steps here."""
+        order of the offsets (the order written), as little-endian uint64."""
         parts: dict[int, list[tuple[list[int] | np.ndarray, list[int] | np.ndarray]]] = {
             channel_id: [(times, self._chunk_offsets[channel_id])]
             for channel_id, times in self._chunk_times.items()}
@@ -415,7 +417,6 @@ class _McapFileWriter:
             offsets = np.add.outer(np.asarray(step.chunk_bases, dtype="<u8"), heads)  # step x row
             for column, (state, _data, _at, _start, _end) in enumerate(step.layout):
                 parts.setdefault(state.mcap_id, []).append((stamps, offsets[:, column]))
-                self._channel_counts[state.mcap_id] += len(stamps)
         indexes = {}
         for channel_id, pieces in parts.items():
             if len(pieces) == 1:
