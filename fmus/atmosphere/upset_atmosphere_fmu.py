@@ -78,7 +78,7 @@ class Atmosphere(UnitSlave):
 
     # ------------------------------------------------------------------ FMI
     def evaluate(self) -> None:
-        model = self._model if self._model_version == self.parameter_version else self._ensure_model()
+        model = self._ensure_model()
         try:   # every output a plain attribute (the base's protocol), out_of_range included
             model.evaluate_into(self.__dict__, self.pos_north, self.pos_east, self.pos_down,
                                 self.phi, self.theta, self.psi, self.V_tas)
@@ -86,6 +86,5 @@ class Atmosphere(UnitSlave):
             self.fail(str(error))
 
     def step(self, current_time: float, step_size: float) -> None:
-        model = self._model if self._model_version == self.parameter_version else self._ensure_model()
-        model.step(current_time, step_size, self.V_tas, self.pos_down)
+        self._ensure_model().step(current_time, step_size, self.V_tas, self.pos_down)
         self._dirty = True
