@@ -58,7 +58,7 @@ sys.path[:0] = [str(ROOT), _PACKAGE or str(ROOT / "fmus" / "aero"), str(ROOT / "
 from machine import describe  # noqa: E402
 from recording import Figures, add_record_option  # noqa: E402
 
-from upset.build import UnitSource, build_unit, default_data_dir  # noqa: E402
+from upset.build import COMMON_NAME, UnitSource, build_unit, default_data_dir  # noqa: E402
 
 try:
     from upset_aero_build.bundle import prebuild  # noqa: E402
@@ -131,7 +131,8 @@ def to_state(x: dict[str, float]) -> AeroState:
 def which_core() -> str:
     """The shared package's report of the aero core imported (upset_common.compiled; a --package
     without one: pure Python)."""
-    module = sys.modules.get("upset_aero_common.compiled") or sys.modules.get("upset_common.compiled")
+    module = next((module for name, module in sys.modules.items() if name.endswith(".compiled")
+                   and COMMON_NAME.fullmatch(name.rpartition(".")[0])), None)
     if module is None:
         return "upset_aero: pure-Python core"
     return module.core_report("upset_aero")

@@ -28,6 +28,7 @@ from __future__ import annotations
 import atexit
 import contextlib
 import ctypes
+import functools
 import hashlib
 import os
 import shutil
@@ -292,9 +293,10 @@ def own_bundled_modules(unzipdir: str) -> Iterator[dict[str, object]]:
     """While a pythonfmu FMU instantiates, hide the process's copies of the modules it bundles
     that were imported from elsewhere (a source tree, another FMU's folder), so the instance
     imports its own copy (its compiled modules, its version); then put them back, so the host's
-    imports do not change. Yields the hidden modules by name."""
+    imports do not change. A copy whose files are byte-identical to the FMU's own stays shared
+    (:func:`identical_copy_loaded`). Yields the hidden modules by name."""
     folder = Path(unzipdir) / "resources"
-    names = bundled_module_names(unzipdir)
+    names = {name for name in bundled_module_names(unzipdir) if not identical_copy_loaded(name, folder)}
     hidden = {name: module for name, module in list(sys.modules.items())
               if name.split(".", 1)[0] in names
               and not _file_under(getattr(module, "__file__", None), folder)}
@@ -304,6 +306,56 @@ def own_bundled_modules(unzipdir: str) -> Iterator[dict[str, object]]:
         yield hidden
     finally:
         sys.modules.update(hidden)
+
+
+def identical_copy_loaded(name: str, resources: Path) -> bool:
+    """True when the top-level module or package ``name`` is imported from outside ``resources``
+    (another FMU's folder) from files byte-identical to ``resources``' copy: the same names and
+    contents, ``__pycache__`` left out. Such a copy is shared: one copy of the code in memory and
+    in the processor's caches for every FMU that bundles it, as pythonfmu's own binary shares any
+    module by name. A copy whose files are gone or differ is not."""
+    module = sys.modules.get(name)
+    location = _module_location(module)
+    if location is None or location.is_relative_to(resources):
+        return False
+    loaded = _files_digest(location)
+    return loaded is not None and loaded == _files_digest(resources / location.name)
+
+
+def _module_location(module: object) -> Path | None:
+    """A package's folder, or a single-file module's file (None for built-in and namespace ones)."""
+    file = getattr(module, "__file__", None)
+    if not file:
+        return None
+    path = Path(file)
+    return path.parent if hasattr(module, "__path__") else path
+
+
+def _files_digest(location: Path) -> str | None:
+    """sha256 over a module file, or a package folder's files (relative names and contents,
+    ``__pycache__`` left out); None when it does not exist."""
+    if location.is_file():
+        files, base = [location], location.parent
+    elif location.is_dir():
+        files = sorted(p for p in location.rglob("*")
+                       if p.is_file() and "__pycache__" not in p.relative_to(location).parts)
+        base = location
+    else:
+        return None
+    signature = tuple((str(p.relative_to(base)), str(p), p.stat().st_size, p.stat().st_mtime_ns)
+                      for p in files)
+    return _digest_of_files(signature)
+
+
+@functools.lru_cache(maxsize=256)
+def _digest_of_files(signature: tuple[tuple[str, str, int, int], ...]) -> str:
+    """sha256 of the files named in ``signature`` ((relative name, path, size, mtime) each), cached
+    for as long as no file changes size or modification time."""
+    digest = hashlib.sha256()
+    for relative, path, _size, _mtime in signature:
+        digest.update(relative.encode() + b"\0")
+        digest.update(Path(path).read_bytes())
+    return digest.hexdigest()
 
 
 def _file_under(file: str | None, folder: Path) -> bool:

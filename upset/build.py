@@ -18,13 +18,16 @@ A unit folder ``fmus/<unit>/`` holds
   compiler, no Cython; or ``UPSET_COMPILE=0``) the FMU carries the pure-Python core.
   ``build/fmus/cores.json`` records per unit which core the build made.
 
-The shared package ``fmus/common/upset_common`` is staged into each FMU as
-``upset_<unit>_common`` and every import of it is rewritten, so two FMUs of
-this project (or a third-party pythonfmu FMU) never share a module in the one
-Python interpreter pythonfmu runs them in. Its hot modules (:data:`COMMON_HOT_MODULES`, the
-facade base's get_real / set_real / do_step) import their siblings relatively, so they are
-compiled once per source version (cached in :func:`compile_cache_dir`) and the extension modules
-are copied into every unit's staged copy, beside the ``.py`` files (the fallback).
+The shared package ``fmus/common/upset_common`` is staged into each FMU under a name made from
+its contents, ``upset_common_<digest>`` (:func:`common_package_name`), and every import of it is
+rewritten. The FMUs of one build carry the same bytes under the same name, so the one Python
+interpreter pythonfmu runs them in imports the package once for all of them (one copy of its code
+in the processor's caches); another version (another build, a pure-Python copy, a third-party
+package named ``upset_common``) has another name and never shares a module with it. Its hot
+modules (:data:`COMMON_HOT_MODULES`, the facade base's get_real / set_real / do_step) import their
+siblings relatively, so they are compiled once per source version (cached in
+:func:`compile_cache_dir`) and the extension modules are copied into every unit's staged copy,
+beside the ``.py`` files (the fallback).
 
 Compiling is the default wherever Cython, setuptools, a C compiler and the Python headers are
 present (the ``compile`` extra); ``UPSET_COMPILE=0`` opts out.
@@ -64,12 +67,17 @@ LINK_ARGS = ("-s",)
 #: by default where the target has FMA, e.g. aarch64, which changes the last bit of a result), so
 #: the compiled modules round every operation as the Python source does.
 COMPILE_ARGS = ("-ffp-contract=off",)
+#: Hex digits of the content digest in the bundled name of the shared package.
+COMMON_DIGEST_DIGITS = 12
+#: The shared package's name: in the source tree, or bundled in an FMU (:func:`common_package_name`).
+COMMON_NAME = re.compile(rf"upset_common(?:_[0-9a-f]{{{COMMON_DIGEST_DIGITS}}})?")
 #: The core a build made, per unit (``build/fmus/cores.json``).
 COMPILED, PURE_PYTHON = "compiled", "pure-Python"
-__all__ = ["COMMON_HOT_MODULES", "COMPILED", "COMPILE_CACHE_ENV", "COMPILE_ENV", "DATA_DIR_ENV",
-           "DEFAULT_BUILD_DIR", "FMUS_ROOT", "PROJECT_ROOT", "PURE_PYTHON", "BuildError", "UnitSource",
-           "build_all", "build_unit", "built_common", "built_core", "compile_cache_dir",
-           "compile_unavailable", "compiled_common_modules", "default_data_dir", "fmu_path"]
+__all__ = ["COMMON_HOT_MODULES", "COMMON_NAME", "COMPILED", "COMPILE_CACHE_ENV", "COMPILE_ENV",
+           "DATA_DIR_ENV", "DEFAULT_BUILD_DIR", "FMUS_ROOT", "PROJECT_ROOT", "PURE_PYTHON", "BuildError",
+           "UnitSource", "build_all", "build_unit", "built_common", "built_core", "common_package_name",
+           "compile_cache_dir", "compile_unavailable", "compiled_common_modules", "default_data_dir",
+           "fmu_path"]
 
 
 class BuildError(RuntimeError):
@@ -135,11 +143,24 @@ def _rewrite_common_imports(folder: Path, private_name: str) -> None:
             path.write_text(pattern.sub(private_name, text))
 
 
-def _stage(unit: UnitSource, stage_dir: Path) -> tuple[Path, list[Path]]:
+def common_package_name(compiled_modules: list[Path]) -> str:
+    """``upset_common_<digest>``: the shared package's bundled name, a sha256 over its source
+    files and the compiled modules copied beside them (the same for every FMU of one build)."""
+    digest = hashlib.sha256()
+    files = sorted(p for p in COMMON_PACKAGE.rglob("*") if p.is_file() and "__pycache__" not in p.parts)
+    for path in files:
+        digest.update(str(path.relative_to(COMMON_PACKAGE)).encode())
+        digest.update(path.read_bytes())
+    for path in compiled_modules:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return f"{COMMON_PACKAGE.name}_{digest.hexdigest()[:COMMON_DIGEST_DIGITS]}"
+
+
+def _stage(unit: UnitSource, stage_dir: Path, private_common: str) -> tuple[Path, list[Path]]:
     if stage_dir.exists():
         shutil.rmtree(stage_dir)
     stage_dir.mkdir(parents=True)
-    private_common = f"upset_{unit.name}_common"
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc")
     script = stage_dir / unit.script.name
     shutil.copy2(unit.script, script)
@@ -209,14 +230,6 @@ def compiled_common_modules() -> list[Path]:
         os.replace(package / path.name, path)   # atomic: parallel builds never see half a file
     shutil.rmtree(scratch, ignore_errors=True)
     return wanted
-
-
-def _digest_of(files: list[Path]) -> str:
-    """sha256 of the files' contents (the compiled common modules a unit's FMU carries)."""
-    digest = hashlib.sha256()
-    for path in files:
-        digest.update(path.read_bytes())
-    return digest.hexdigest()[:16]
 
 
 @contextlib.contextmanager
@@ -396,12 +409,13 @@ def build_unit(unit: UnitSource, build_dir: Path = DEFAULT_BUILD_DIR,
     blocker = _compile_blocker(unit, compile_hook)
     common_modules = compiled_common_modules()
     digest = source_digest(unit, extra + ([compile_hook] if compile_hook else []))
-    digest += f":{PURE_PYTHON if blocker else COMPILED}:common-{_digest_of(common_modules)}"
+    common_name = common_package_name(common_modules)
+    digest += f":{PURE_PYTHON if blocker else COMPILED}:{common_name}"
     target = fmu_path(unit, build_dir)
     stamp = build_dir / "fmus" / f".{unit.name}.sha256"
     if not force and target.exists() and stamp.exists() and stamp.read_text() == digest:
         return target
-    script, staged = _stage(unit, build_dir / "stage" / unit.name)
+    script, staged = _stage(unit, build_dir / "stage" / unit.name, common_name)
     for module in common_modules:
         shutil.copy2(module, staged[1] / module.name)
     common = (f"{COMPILED} {', '.join(COMMON_HOT_MODULES)}" if common_modules

@@ -4,7 +4,7 @@ Run in a fresh interpreter by test_aero_replay.py (a test process has the source
 already, and pythonfmu runs an FMU's modules in the interpreter that loads it)::
 
     python core_probe.py core PACKAGE_DIR DATA_FOLDER [OUT.npz]   # PACKAGE_DIR holds upset_aero and
-                                                                   # upset_aero_common or upset_common
+                                                                   # upset_common[_<digest>]
     python core_probe.py fmu FMU_FILE                     # through fmpy, the FMU's own core
 
 Prints one JSON object: the core report (upset_common.compiled.core_report; for an FMU, its log
@@ -36,8 +36,11 @@ def _failures(case: str, got: dict, recorded: dict) -> list[str]:
 
 def _compiled_helpers():
     """core_report and is_compiled of the shared package the loaded core uses (upset_common, or
-    its bundled copy upset_aero_common inside an FMU)."""
-    module = sys.modules.get("upset_aero_common.compiled") or sys.modules["upset_common.compiled"]
+    its bundled copy ``upset_common_<digest>`` inside an FMU)."""
+    from upset.build import COMMON_NAME
+
+    module = next(module for name, module in sys.modules.items()
+                  if name.endswith(".compiled") and COMMON_NAME.fullmatch(name.rpartition(".")[0]))
     return module.core_report, module.is_compiled
 
 

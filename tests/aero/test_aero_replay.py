@@ -47,7 +47,7 @@ EXACT_CASES: tuple[str, ...] = ()
 #: Largest difference of a case's output, relative to that output's largest magnitude
 #: (module doc: sums in another order, a few units in the last place).
 REORDERED_RTOL = 1e-14
-#: Environment variable naming a folder with a compiled copy of upset_aero and upset_aero_common
+#: Environment variable naming a folder with a compiled copy of upset_aero and its shared package
 #: to test instead of the one in the Aero.fmu of this build.
 COMPILED_ENV = "UPSET_AERO_COMPILED"
 #: Replays in a fresh interpreter (its doc says why).
@@ -171,7 +171,7 @@ def probe(*args: str) -> dict:
 
 @pytest.fixture(scope="session")
 def compiled_core(build_fmu, tmp_path_factory) -> Path:
-    """A folder holding the compiled upset_aero and upset_aero_common: ``UPSET_AERO_COMPILED`` if
+    """A folder holding the compiled upset_aero and its shared package: ``UPSET_AERO_COMPILED`` if
     set, else the resources of the Aero.fmu that ``upset build`` compiled (skipped, with the
     build's reason, where it made a pure-Python core: no Cython or no C compiler)."""
     if os.environ.get(COMPILED_ENV):
@@ -183,7 +183,7 @@ def compiled_core(build_fmu, tmp_path_factory) -> Path:
     folder = tmp_path_factory.mktemp("compiled_aero")
     with zipfile.ZipFile(fmu) as archive:
         for name in archive.namelist():
-            if name.startswith("resources/upset_aero"):
+            if name.startswith(("resources/upset_aero", "resources/upset_common")):
                 archive.extract(name, folder)
     return folder / "resources"
 

@@ -11,6 +11,7 @@ its log which of its packages run compiled, and an extension module that does no
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 import zipfile
@@ -19,6 +20,7 @@ from pathlib import Path
 import pytest
 
 from upset.build import (
+    COMMON_NAME,
     COMPILE_ENV,
     COMPILED,
     PURE_PYTHON,
@@ -106,17 +108,17 @@ def test_compiled_and_pure_builds_give_bit_identical_outputs(compiled_build, pur
     assert len(first) == 201
     moving = [n for n, values in compiled["outputs"].items() if max(values) != min(values)]
     assert len(moving) >= 5, f"{unit}: the inputs move too few outputs ({moving})"
-    assert any(f"upset_{unit}_common: compiled core (extension modules facade" in line
-               for line in compiled["log"])
+    common = f"{COMMON_NAME.pattern}: compiled core \\(extension modules facade"
+    assert any(re.search(common, line) for line in compiled["log"])
     assert any(f"{unit}: upset_{unit}: compiled core" in line for line in compiled["log"])
-    assert any(f"{unit}: upset_{unit}: pure-Python core; upset_{unit}_common: pure-Python core" in line
-               for line in pure["log"])
+    pure_line = rf"{unit}: upset_{unit}: pure-Python core; {COMMON_NAME.pattern}: pure-Python core"
+    assert any(re.search(pure_line, line) for line in pure["log"])
 
 
 def test_the_pure_build_carries_no_extension_module(pure_build):
     with zipfile.ZipFile(pure_build["eom"]) as archive:
         names = archive.namelist()
-    assert "resources/upset_eom_common/facade.py" in names
+    assert [n for n in names if re.fullmatch(rf"resources/{COMMON_NAME.pattern}/facade\.py", n)]
     assert not [n for n in names if n.startswith("resources/") and n.endswith(".so")]
 
 
@@ -128,6 +130,7 @@ def test_an_extension_module_that_does_not_load_falls_back_to_its_source(compile
             target.writestr(info, b"not a shared library" if junk else source.read(info))
     result = probe(broken, "eom")
     assert result["outputs"] == probe(compiled_build["eom"], "eom")["outputs"]
-    line = next(line for line in result["log"] if "upset_eom_common" in line)
+    line = next(line for line in result["log"] if re.search(COMMON_NAME.pattern, line))
     assert "upset_eom: pure-Python core" in line and "rigid_body" in line
-    assert "upset_eom_common: pure-Python core" in line and "did not load" in line and "facade" in line
+    assert re.search(f"{COMMON_NAME.pattern}: pure-Python core", line)
+    assert "did not load" in line and "facade" in line

@@ -4,9 +4,10 @@ pythonfmu runs every FMU in the host's one interpreter and puts each FMU's resou
 the same ``sys.path``; a bundled top-level package shared by name between two FMUs would be
 imported once, the second FMU silently getting the first one's module. The master hides the other
 copies while an FMU instantiates (``master.instances.own_bundled_modules``), and the project build
-also bundles ``upset_common`` as ``upset_<unit>_common`` in each FMU; the third-party FMU here
-(built with plain ``pythonfmu build``) bundles its own, different, package literally named
-``upset_common``.
+also bundles ``upset_common`` as ``upset_common_<digest of its files>`` in each FMU; the
+third-party FMU here (built with plain ``pythonfmu build``) bundles its own, different, package
+literally named ``upset_common``. Two FMUs bundling byte-identical copies of a package share one
+module, as pythonfmu alone would.
 
 The run happens in a fresh interpreter whose ``sys.path`` does not hold the repository's
 ``fmus/common`` (as for ``upset run``), so only the FMUs' own copies can be imported.
@@ -24,24 +25,28 @@ from pathlib import Path
 
 import pytest
 
+from master.instances import ENGINE_ENV
 from master.ssp import Component, Connection, System, write_ssd
 from upset.build import PROJECT_ROOT
 
 THIRD_PARTY_SCRIPT = '''
 from pythonfmu import Fmi2Causality, Fmi2Slave, Real
 
-from upset_common.helper import scale
+from upset_common.helper import register, scale
 
 
 class Thirdparty(Fmi2Slave):
-    """Not built by this project: y(t+h) = 10 u(t) via its own package named upset_common."""
+    """Not built by this project: y(t+h) = 10 u(t) via its own package named upset_common;
+    ``seen``: how many slaves that package's module has registered (shared copies count all)."""
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.u = 0.0
         self.y = 0.0
+        self.seen = float(register(self))
         self.register_variable(Real("u", causality=Fmi2Causality.input))
         self.register_variable(Real("y", causality=Fmi2Causality.output))
+        self.register_variable(Real("seen", causality=Fmi2Causality.output))
 
     def do_step(self, current_time, step_size):
         self.y = scale(self.u)
@@ -63,7 +68,9 @@ def _build_third_party(root: Path, class_name: str, factor: float) -> Path:
     package = root / "upset_common"
     package.mkdir()
     (package / "__init__.py").write_text('"""A third party\'s package that happens to share our name."""\n')
-    (package / "helper.py").write_text(f"def scale(x):\n    return {factor!r} * x\n")
+    (package / "helper.py").write_text(f"SLAVES = []\n\n\ndef scale(x):\n    return {factor!r} * x\n\n\n"
+                                       "def register(slave):\n    SLAVES.append(slave)\n"
+                                       "    return len(SLAVES)\n")
     script = root / f"{class_name.lower()}.py"
     script.write_text(textwrap.dedent(THIRD_PARTY_SCRIPT).replace("Thirdparty", class_name))
     subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(script), "-d", str(root),
@@ -99,9 +106,9 @@ def test_project_and_third_party_fmus_run_together(test_fmus, third_party_fmu, t
     assert out["lag"]["x"][-1] > 0.0
 
 
-def _run_in_fresh_interpreter(system: System, tmp_path: Path) -> dict:
+def _run_in_fresh_interpreter(system: System, tmp_path: Path, engine: str = "in_process") -> dict:
     ssd = write_ssd(system, tmp_path / "mixed.ssd")
-    env = dict(os.environ, PYTHONPATH=str(PROJECT_ROOT))
+    env = dict(os.environ, PYTHONPATH=str(PROJECT_ROOT), **{ENGINE_ENV: engine})
     done = subprocess.run([sys.executable, "-c", RUN, str(ssd)], capture_output=True, text=True, env=env,
                           cwd=tmp_path, timeout=120)
     assert done.returncode == 0, done.stderr
@@ -121,4 +128,29 @@ def test_two_third_party_fmus_sharing_a_package_name_each_run_their_own(test_fmu
     system.connections += [Connection("src", "y", "first", "u"), Connection("src", "y", "second", "u")]
     out = _run_in_fresh_interpreter(system, tmp_path)
     assert out["second"]["y"] == pytest.approx([10.0 * v for v in out["first"]["y"]], abs=1e-12)
+    assert max(abs(v) for v in out["first"]["y"]) > 1.0
+    assert out["first"]["seen"][-1] == out["second"]["seen"][-1] == 1.0   # each its own module
+
+
+@pytest.fixture(scope="module")
+def identical_third_party_fmu(tmp_path_factory) -> Path:
+    """Another FMU (another class) bundling a byte-identical copy of the first one's package."""
+    return _build_third_party(tmp_path_factory.mktemp("third_party") / "c", "Sameparty", 10.0)
+
+
+@pytest.mark.parametrize("engine", ["in_process", "fmi"])
+def test_two_fmus_bundling_byte_identical_packages_share_one_module(test_fmus, third_party_fmu,
+                                                                    identical_third_party_fmu, tmp_path,
+                                                                    engine):
+    # The same package name and the same files in both FMUs: one module in the process, as
+    # pythonfmu alone would import it (master.instances.identical_copy_loaded), so the second
+    # instance is the second slave its helper module registers.
+    system = System("shared")
+    system.add_component(Component("src", str(test_fmus["tsource"])))
+    system.add_component(Component("first", str(third_party_fmu)))
+    system.add_component(Component("second", str(identical_third_party_fmu)))
+    system.connections += [Connection("src", "y", "first", "u"), Connection("src", "y", "second", "u")]
+    out = _run_in_fresh_interpreter(system, tmp_path, engine)
+    assert sorted([out["first"]["seen"][-1], out["second"]["seen"][-1]]) == [1.0, 2.0]
+    assert out["second"]["y"] == pytest.approx(out["first"]["y"], abs=0.0)
     assert max(abs(v) for v in out["first"]["y"]) > 1.0

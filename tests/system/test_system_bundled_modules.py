@@ -1,14 +1,19 @@
 """An FMU instantiated in a process that imported the unit's package from the source tree runs its
-own bundled copy (compiled where the build compiled it), and the process keeps its source copy."""
+own bundled copy (compiled where the build compiled it), and the process keeps its source copy.
+The units of one build bundle the shared package under one name made from its files, and one
+process running them all imports it once."""
 
 from __future__ import annotations
 
 import json
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
-from upset.build import COMPILED, built_core
+import pytest
+
+from upset.build import COMMON_NAME, COMPILED, built_core
 
 PROBE = """
 import gc, json, sys, types
@@ -35,3 +40,39 @@ def test_an_fmu_runs_its_own_copy_of_a_package_the_host_imported_from_source(bui
     assert len(bundled) == 1, found
     compiled = built_core("controls", fmu.parents[1])["core"] == COMPILED
     assert bundled[0].endswith(".so") == compiled
+
+
+SHARED_PROBE = """
+import gc, json, sys, types
+from master.interface import read_interface
+from master.instances import new_instance
+slaves = [new_instance(f"unit{k}", read_interface(path), logging_on=False, engine=sys.argv[1])
+          for k, path in enumerate(sys.argv[2:])]
+copies = sorted({m.__file__ for m in gc.get_objects()
+                 if isinstance(m, types.ModuleType) and m.__name__.endswith(".facade")})
+print(json.dumps(copies))
+"""
+
+
+def _bundled_top_level_packages(fmu: Path) -> set[str]:
+    with zipfile.ZipFile(fmu) as archive:
+        return {name.split("/")[1] for name in archive.namelist()
+                if name.startswith("resources/") and name.count("/") >= 2}
+
+
+def test_every_unit_bundles_the_shared_package_under_one_name_made_from_its_files(built_fmus):
+    names = {unit: [p for p in _bundled_top_level_packages(fmu) if COMMON_NAME.fullmatch(p)]
+             for unit, fmu in built_fmus.items()}
+    assert all(len(found) == 1 for found in names.values()), names
+    assert len({found[0] for found in names.values()}) == 1, names
+    assert next(iter(names.values()))[0] != "upset_common"   # never the bare source-tree name
+
+
+@pytest.mark.parametrize("engine", ["in_process", "fmi"])
+def test_one_process_running_every_unit_imports_the_shared_facade_once(built_fmus, engine):
+    done = subprocess.run([sys.executable, "-c", SHARED_PROBE, engine, *map(str, built_fmus.values())],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    copies = json.loads(done.stdout.strip().splitlines()[-1])
+    assert len(copies) == 1, copies
+    assert COMMON_NAME.fullmatch(Path(copies[0]).parent.name), copies
