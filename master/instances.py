@@ -298,7 +298,7 @@ def own_bundled_modules(unzipdir: str) -> Iterator[dict[str, object]]:
     folder = Path(unzipdir) / "resources"
     names = {name for name in bundled_module_names(unzipdir) if not identical_copy_loaded(name, folder)}
     hidden = {name: module for name, module in list(sys.modules.items())
-              if name.split(".", 1)[0] in names
+              if name.partition(".")[0] in names
               and not _file_under(getattr(module, "__file__", None), folder)}
     for name in hidden:
         del sys.modules[name]
@@ -314,43 +314,52 @@ def identical_copy_loaded(name: str, resources: Path) -> bool:
     contents, ``__pycache__`` left out. Such a copy is shared: one copy of the code in memory and
     in the processor's caches for every FMU that bundles it, as pythonfmu's own binary shares any
     module by name. A copy whose files are gone or differ is not."""
-    module = sys.modules.get(name)
-    location = _module_location(module)
-    if location is None or location.is_relative_to(resources):
+    location = _module_location(sys.modules.get(name))
+    if location is None or _file_under(location, resources):
         return False
     loaded = _files_digest(location)
-    return loaded is not None and loaded == _files_digest(resources / location.name)
+    return loaded is not None and loaded == _files_digest(os.path.join(resources, os.path.basename(location)))
 
 
-def _module_location(module: object) -> Path | None:
+def _module_location(module: object) -> str | None:
     """A package's folder, or a single-file module's file (None for built-in and namespace ones)."""
     file = getattr(module, "__file__", None)
     if not file:
         return None
-    path = Path(file)
-    return path.parent if hasattr(module, "__path__") else path
+    return os.path.dirname(file) if hasattr(module, "__path__") else file
 
 
-def _files_digest(location: Path) -> str | None:
+def _files_digest(location: str) -> str | None:
     """sha256 over a module file, or a package folder's files (relative names and contents,
-    ``__pycache__`` left out); None when it does not exist."""
-    if location.is_file():
-        files, base = [location], location.parent
-    elif location.is_dir():
-        files = sorted(p for p in location.rglob("*")
-                       if p.is_file() and "__pycache__" not in p.relative_to(location).parts)
-        base = location
+    ``__pycache__`` left out); None when it does not exist. Cached while every file keeps its
+    size and modification time."""
+    if os.path.isfile(location):
+        base, files = os.path.dirname(location), [location]
+    elif os.path.isdir(location):
+        base, files = location, sorted(_package_files(location))
     else:
         return None
-    signature = tuple((str(p.relative_to(base)), str(p), p.stat().st_size, p.stat().st_mtime_ns)
-                      for p in files)
-    return _digest_of_files(signature)
+    signature = []
+    for path in files:
+        status = os.stat(path)
+        signature.append((path[len(base) + 1:], path, status.st_size, status.st_mtime_ns))
+    return _digest_of_files(tuple(signature))
+
+
+def _package_files(folder: str) -> Iterator[str]:
+    """Every file under ``folder``, ``__pycache__`` folders left out."""
+    with os.scandir(folder) as entries:
+        for entry in entries:
+            if entry.is_dir():
+                if entry.name != "__pycache__":
+                    yield from _package_files(entry.path)
+            elif entry.is_file():
+                yield entry.path
 
 
 @functools.lru_cache(maxsize=256)
 def _digest_of_files(signature: tuple[tuple[str, str, int, int], ...]) -> str:
-    """sha256 of the files named in ``signature`` ((relative name, path, size, mtime) each), cached
-    for as long as no file changes size or modification time."""
+    """sha256 of the files named in ``signature`` ((relative name, path, size, mtime) each)."""
     digest = hashlib.sha256()
     for relative, path, _size, _mtime in signature:
         digest.update(relative.encode() + b"\0")
@@ -358,8 +367,10 @@ def _digest_of_files(signature: tuple[tuple[str, str, int, int], ...]) -> str:
     return digest.hexdigest()
 
 
-def _file_under(file: str | None, folder: Path) -> bool:
-    return bool(file) and Path(file).is_relative_to(folder)
+def _file_under(file: str | None, folder: Path | str) -> bool:
+    """True when the absolute path ``file`` lies inside ``folder`` (compared as text, as
+    ``Path.is_relative_to``)."""
+    return bool(file) and (file + os.sep).startswith(os.path.join(folder, ""))
 
 
 def loaded_fmu_libraries() -> list[str]:

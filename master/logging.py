@@ -48,6 +48,7 @@ No fsync is done, so an OS crash or power loss can lose what the OS had not yet 
 
 from __future__ import annotations
 
+import functools
 import io
 import json
 import platform
@@ -127,13 +128,20 @@ class LogDamageWarning(UserWarning):
 
 def _package_versions() -> dict[str, str]:
     """Versions of the packages a run depends on, as metadata entries ``version.<name>``."""
+    return dict(_installed_versions())
+
+
+@functools.lru_cache(maxsize=1)
+def _installed_versions() -> tuple[tuple[str, str], ...]:
+    """(entry, version) of :func:`_package_versions`, read from the installed packages' metadata
+    once per process (each read parses the package's metadata file)."""
     versions = {"version.python": platform.python_version()}
     for name in _VERSIONED_PACKAGES:
         try:
             versions[f"version.{name}"] = importlib_metadata.version(name)
         except importlib_metadata.PackageNotFoundError:
             versions[f"version.{name}"] = "not installed"
-    return versions
+    return tuple(versions.items())
 
 
 def _metadata_text(value: object) -> str:

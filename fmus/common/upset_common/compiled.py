@@ -82,12 +82,14 @@ def core_report(package: str) -> str:
     """One line for the log: "compiled core" or "pure-Python core", and which modules and why.
 
     Looks at the package's submodules imported so far (import the package's modules first)."""
-    modules = sorted((name, mod) for name, mod in sys.modules.items()
-                     if name.startswith(package + ".") and mod is not None)
+    prefix = package + "."
+    loaded = sys.modules
+    modules = [(name, loaded[name]) for name in sorted(n for n in list(loaded) if n.startswith(prefix))
+               if loaded[name] is not None]
     compiled = [name.rpartition(".")[2] for name, mod in modules if is_compiled(mod)]
     source = [name.rpartition(".")[2] for name, mod in modules if not is_compiled(mod)]
     failed = "; ".join(f"{name}: {why}" for name, why in sorted(FALLBACK_ERRORS.items())
-                       if name.startswith(package + "."))
+                       if name.startswith(prefix))
     if not compiled:
         line = f"{package}: pure-Python core"
     else:
