@@ -76,3 +76,23 @@ def test_one_process_running_every_unit_imports_the_shared_facade_once(built_fmu
     copies = json.loads(done.stdout.strip().splitlines()[-1])
     assert len(copies) == 1, copies
     assert COMMON_NAME.fullmatch(Path(copies[0]).parent.name), copies
+
+
+REMOVED_PROBE = """
+import sys
+from fmpy import simulate_fmu
+for path in sys.argv[1:]:   # each extracted into a temporary folder, deleted after its run
+    result = simulate_fmu(path, stop_time=0.05, step_size=0.01, output_interval=0.01)
+    print(path, len(result))
+"""
+
+
+def test_a_unit_runs_after_another_units_extracted_folder_was_removed(built_fmus):
+    # fmpy.simulate_fmu removes each FMU's temporary folder after its run; the next unit of the
+    # build shares the shared package the first imported from there, so it must need nothing
+    # more from that folder.
+    order = [built_fmus[unit] for unit in ("atmosphere", "eom", "aero", "mda")]
+    done = subprocess.run([sys.executable, "-c", REMOVED_PROBE, *map(str, order)], capture_output=True,
+                          text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert [line.split()[-1] for line in done.stdout.strip().splitlines()] == ["6"] * len(order)
