@@ -2,7 +2,10 @@
 """A minimal FMI 2.0 host in C (no Python inside): shows what a non-Python tool needs for pythonfmu FMUs.
 
 ``host <binary.so> <resources-uri> <guid> <instance> <vr> <steps> <h>`` instantiates the FMU,
-initializes it, steps it and prints the Real variable ``vr`` after each step.
+initializes it, steps it and prints the Real variable ``vr`` after each step. After freeing the
+instance it calls the library's ``finalizePythonInterpreter`` where it exports one, the
+workaround docs/third_party_tools.md gives for pythonfmu 0.7's double release at exit (without
+it glibc aborts the host at exit once numpy's libraries are loaded).
 """
 
 from __future__ import annotations
@@ -57,6 +60,10 @@ int main(int argc, char **argv) {
     }
     fmi2Terminate(c);
     fmi2FreeInstance(c);
+    /* pythonfmu 0.7 releases its interpreter state twice at exit: drop the library's reference
+       first, as docs/third_party_tools.md tells other hosts to (a no-op for other FMUs) */
+    void (*release)(void) = (void (*)(void)) dlsym(lib, "finalizePythonInterpreter");
+    if (release) release();
     return 0;
 }
 """
