@@ -6,7 +6,12 @@ from __future__ import annotations
 import sys
 import types
 
-from master.instances import bundled_module_names, forget_removed_modules, own_bundled_modules
+from master.instances import (
+    bundled_module_names,
+    forget_removed_modules,
+    identical_copy_loaded,
+    own_bundled_modules,
+)
 
 
 def _module(name: str, file: str) -> types.ModuleType:
@@ -66,3 +71,54 @@ def test_an_instantiation_hides_the_hosts_copies_of_the_bundled_modules_then_put
     assert all(sys.modules[name] is module for name, module in host.items())   # the host's again
     with own_bundled_modules(str(tmp_path / "not_pythonfmu")) as hidden:
         assert hidden == {}
+
+
+def _package(folder, name: str, text: str):
+    """A package ``name`` with one module under ``folder`` (an FMU's resources); its __init__ path."""
+    (folder / name).mkdir(parents=True)
+    (folder / name / "helper.py").write_text(text)
+    init = folder / name / "__init__.py"
+    init.write_text("")
+    return init
+
+
+def test_a_copy_with_byte_identical_files_is_shared_and_a_changed_or_removed_one_is_not(tmp_path,
+                                                                                      monkeypatch):
+    first, second = tmp_path / "first" / "resources", tmp_path / "second" / "resources"
+    loaded = _package(first, "demo_shared", "def scale(x):\n    return 10.0 * x\n")
+    _package(second, "demo_shared", "def scale(x):\n    return 10.0 * x\n")
+    (second / "demo_shared" / "__pycache__").mkdir()    # bytecode caches do not count
+    (second / "demo_shared" / "__pycache__" / "helper.cpython-311.pyc").write_bytes(b"other")
+    package = _module("demo_shared", str(loaded))
+    package.__path__ = [str(loaded.parent)]
+    monkeypatch.setitem(sys.modules, "demo_shared", package)
+    assert identical_copy_loaded("demo_shared", second)
+    with own_bundled_modules(str(second.parent)) as hidden:     # no slavemodule.txt: nothing bundled
+        assert hidden == {}
+    (second / "demo_shared" / "helper.py").write_text("def scale(x):\n    return 100.0 * x\n")
+    assert not identical_copy_loaded("demo_shared", second)
+    (second / "demo_shared" / "helper.py").write_text("def scale(x):\n    return 10.0 * x\n")
+    assert identical_copy_loaded("demo_shared", second)
+    (first / "demo_shared" / "helper.py").unlink()              # the first FMU's folder going away
+    assert not identical_copy_loaded("demo_shared", second)
+    assert not identical_copy_loaded("demo_shared", first)      # its own copy: nothing to share
+
+
+def test_an_instantiation_keeps_a_byte_identical_copy_and_hides_a_different_one(tmp_path, monkeypatch):
+    first, second = tmp_path / "first" / "resources", tmp_path / "second" / "resources"
+    (second / "slavemodule.txt").parent.mkdir(parents=True)
+    (second / "slavemodule.txt").write_text("demo_unit_fmu")
+    loaded_same = _package(first, "demo_same", "A = 1\n")
+    _package(second, "demo_same", "A = 1\n")
+    loaded_other = _package(first, "demo_other_pkg", "A = 1\n")
+    _package(second, "demo_other_pkg", "A = 2\n")
+    for name, init in (("demo_same", loaded_same), ("demo_other_pkg", loaded_other)):
+        package = _module(name, str(init))
+        package.__path__ = [str(init.parent)]
+        monkeypatch.setitem(sys.modules, name, package)
+        monkeypatch.setitem(sys.modules, f"{name}.helper", _module(f"{name}.helper",
+                                                                   str(init.parent / "helper.py")))
+    with own_bundled_modules(str(second.parent)) as hidden:
+        assert sorted(hidden) == ["demo_other_pkg", "demo_other_pkg.helper"]
+        assert "demo_same" in sys.modules and "demo_other_pkg" not in sys.modules
+    assert "demo_other_pkg" in sys.modules
