@@ -115,6 +115,8 @@ class Aero(UnitSlave):
         self._model_version = -1
         #: the core's input, filled from this instance's attributes by each evaluation
         self._state_values = StateValues()
+        if self._real_output_names() != OUTPUT_NAMES:   # what evaluate() publishes
+            raise TypeError("aero facade: the Real outputs are not declared in OUTPUT_NAMES order")
 
     # ------------------------------------------------------------------ model
     def _ensure_model(self) -> AeroModel:
@@ -153,11 +155,13 @@ class Aero(UnitSlave):
         except ValueError as error:
             self.fail(str(error))
         # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer: written into
-        # this instance's attributes unless one is not finite (compiled: a C loop)
-        position = model.write_outputs(d, OUTPUT_NAMES)
-        if position >= 0:
-            self._fail_not_finite(res, position)
+        # this instance's attributes unless one is not finite (compiled: a C loop), and published
+        # (the base then neither reads nor checks them again)
+        values = model.write_output_list(d, OUTPUT_NAMES)
+        if values is None:
+            self._fail_not_finite(res, model.write_outputs(d, OUTPUT_NAMES))
         self.out_of_database = res.flags
+        self.publish_outputs(values)
 
     def _fail_not_finite(self, res, position: int) -> None:
         """Fail naming the coefficients, or the output at ``position`` of OUTPUT_NAMES, not finite."""

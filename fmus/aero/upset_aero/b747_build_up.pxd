@@ -3,6 +3,8 @@
 # evaluation reads the TablePlan's buffers as typed memoryviews, so the equations are C arithmetic.
 
 cimport cython
+# math.cos, math.sin and the rest are the C library's functions (the ones Python's math calls)
+from libc cimport math
 
 from .state cimport StateValues, values_of
 from .tables cimport TablePlan

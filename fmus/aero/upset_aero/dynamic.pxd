@@ -4,9 +4,11 @@
 # and the damping terms read from the buffer as a typed memoryview.
 
 cimport cython
+# math.cos, math.sin and the rest are the C library's functions (the ones Python's math calls)
+from libc cimport math
 
 from . cimport pseudo_codes
-from .state cimport to_stability_rows
+from .state cimport StateValues, to_stability_rows
 from .tables cimport KeptLookup, PreLookup, PreLookups
 
 cdef Py_ssize_t _S_dCLalphadot, _S_dCLqdot_0, _S_dCLqdot_1, _S_Cyp_0, _S_Cyp_1, _S_Cyp_2, _S_Cyp_3
@@ -43,10 +45,10 @@ cdef class EnhancedDynamic:
     @cython.locals(pl=PreLookup)
     cpdef bint rate_beyond_shapes(self)
     @cython.locals(clq_b=double, cmq_b=double, t2="double[::1]", b747="double[::1]", j=Py_ssize_t)
-    cpdef void term_into(self, double[::1] out, Py_ssize_t o, double ff, object st, double a_deg, double ca,
-                         double sa, object v, double[::1] t2_flat, Py_ssize_t t2_at, double p_hat_osc,
+    cpdef void term_into(self, double[::1] out, Py_ssize_t o, double ff, StateValues st, double a_deg,
+                         double ca, double sa, double[::1] v, double[::1] t2_flat, Py_ssize_t t2_at, double p_hat_osc,
                          double q_hat_osc, double k_clp) except *
-    cpdef tuple b747_pitch_derivatives(self, object state)
+    cpdef tuple b747_pitch_derivatives(self, StateValues state)
     @cython.locals(pl=PreLookups, q_raw="double[::1]", q_used="double[::1]", k_lift=double, k_pitch=double,
                    body="double[::1]", fo_p="double[::1]", j=Py_ssize_t)
     cpdef void t2_term_into(self, double[::1] out, double[::1] t2_flat, Py_ssize_t t2_at, double a_deg,
@@ -55,8 +57,8 @@ cdef class EnhancedDynamic:
     @cython.locals(v_tas=double, ci2v=double, bi2v=double, q_hat=double, p_s=double, r_s=double,
                    p_hat=double, r_hat=double, pl=PreLookups, lk=KeptLookup, s_q="double[::1]",
                    s_p="double[::1]", s_r="double[::1]")
-    cpdef void b747_term_into(self, double[::1] out, Py_ssize_t o, object v, object st, double ca,
-                              double sa) except *
+    cpdef void b747_term_into(self, double[::1] out, Py_ssize_t o, double[::1] v, StateValues st,
+                              double ca, double sa) except *
 
 
 cdef tuple _b747_pitch_of_values(double[::1] v)

@@ -3,6 +3,8 @@
 # doubles, the result buffer a typed view) and the forces and moments as a typed C function.
 
 cimport cython
+# math.cos, math.sin and the rest are the C library's functions (the ones Python's math calls)
+from libc cimport math
 
 from .state cimport StateValues, values_of
 
@@ -20,6 +22,8 @@ cdef class AeroModel:
     cpdef object evaluate(self, object state)
     @cython.locals(values="double[::1]", n=Py_ssize_t, i=Py_ssize_t, x=double)
     cpdef Py_ssize_t write_outputs(self, dict attributes, tuple names) except? -2
+    @cython.locals(values="double[::1]", n=Py_ssize_t, i=Py_ssize_t, x=double, out=list, item=object)
+    cpdef list write_output_list(self, dict attributes, tuple names)
 
 
 @cython.locals(ca=double, sa=double, c=Py_ssize_t, lift=double, drag=double, cy=double, cl=double,

@@ -174,6 +174,30 @@ class AeroModel:
             attributes[names[i]] = values[i]
         return -1
 
+    def write_output_list(self, attributes: dict, names: tuple) -> list | None:
+        """:meth:`write_outputs`, returning the floats written as a new list in ``names`` order (the
+        same objects as in ``attributes``), or None when one of the values is NaN or infinite (then
+        nothing is written; :meth:`write_outputs` gives its position).
+
+        Compiled, the C loop of :meth:`write_outputs` that also fills the list."""
+        values = self._values
+        n = len(names)
+        if n > len(values):
+            raise ValueError(f"aero: {n} output names for a result of {len(values)} values")
+        if not _COMPILED:
+            listed = self.result.values.tolist()[:n]
+            return None if _write_outputs_python(attributes, names, listed) >= 0 else listed
+        for i in range(n):
+            x = values[i]
+            if x - x != 0.0:     # NaN for NaN and infinities
+                return None
+        out = []
+        for i in range(n):
+            item = values[i]
+            out.append(item)
+            attributes[names[i]] = item
+        return out
+
 
 def _write_outputs_python(attributes: dict, names: tuple, values: list) -> int:
     """:meth:`AeroModel.write_outputs` uncompiled, ``values`` the buffer as a list."""

@@ -3,6 +3,8 @@
 # called at C level by the compiled modules whose .pxd cimports it.
 
 cimport cython
+# math.cos, math.sin and the rest are the C library's functions (the ones Python's math calls)
+from libc cimport math
 
 
 @cython.locals(cx=double, cz=double, cl=double, cn=double)

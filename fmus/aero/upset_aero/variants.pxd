@@ -5,6 +5,8 @@
 # level (pseudo_codes.pxd).
 
 cimport cython
+# math.cos, math.sin and the rest are the C library's functions (the ones Python's math calls)
+from libc cimport math
 
 from . cimport pseudo_codes
 from .b747_build_up cimport B747Original
@@ -24,7 +26,6 @@ cdef int _RATE, _B747_KEPT
 cdef class EnhancedB747:
     cdef public object variant, options, db, _fit_flaps, _fit_up, _stall_down, _stall_up, _switch
     cdef public object _clb_pre, _clb_post, _alpha_1d, _t2_beta0, last_weights, _own_out
-    cdef public object _b747_terms, _b747_values, _zero_terms
     cdef public bint roll, b747_regime_shortcut
     cdef public int aero_asym
     cdef public double cg_frac_mac, _alpha_lo, _alpha_hi, _beta_lo, _beta_hi, _alpha_offset
@@ -42,11 +43,13 @@ cdef class EnhancedB747:
     cdef double[::1] _t2_zero_body
     cdef double[::1] _t2_zero
     cdef double[::1] _out
+    cdef double[::1] _b747_terms, _b747_values, _zero_terms
 
     @cython.locals(a_deg=double, b_deg=double, ff=double, fb=double, ca=double, sa=double, flags=int,
                    b_flags=int, t2=T2Model, t2s="double[::1]", use_b747=bint, pl=PreLookups,
                    out="double[::1]", zero="double[::1]", z_body="double[::1]", t2_body="double[::1]",
-                   j=Py_ssize_t, k_clp=double, p_hat_osc=double, q_hat_osc=double, st=StateValues)
+                   j=Py_ssize_t, k_clp=double, p_hat_osc=double, q_hat_osc=double, st=StateValues,
+                   bterm="double[::1]", v="double[::1]")
     cpdef int _evaluate_flat(self, object state)
     @cython.locals(dn=double, up=double, fit_dn=double, fit_cm=double, fit_cl=double, switch=KeptLookup,
                    fits=KeptLookup, fit_up=KeptLookup, stall_dn=KeptLookup, stall_up=KeptLookup,
@@ -57,10 +60,10 @@ cdef class EnhancedB747:
                    raw_cl=double, raw_cn=double, t2_cy=double, t2_cl=double, t2_cn=double, cy=double,
                    cl=double, cn=double)
     cdef void _basic(self, double[::1] out, double ff, double fb, double a_deg, double ca, double sa,
-                     double[::1] t2s, double[::1] bterm, object v, double gear)
+                     double[::1] t2s, double[::1] bterm, double[::1] v, double gear)
     @cython.locals(b_flags=int, flags=int, t2_b=list, a1d=KeptLookup, slope_t2_cy=double, slope_t2_cl=double,
                    slope_t2_cn=double, asym=double, t2s="double[::1]", body="double[::1]",
-                   out="double[::1]", j=Py_ssize_t, o=Py_ssize_t)
+                   out="double[::1]", j=Py_ssize_t, o=Py_ssize_t, bterm="double[::1]", v="double[::1]")
     cpdef int _b747_regime(self, StateValues st, double a_deg, double ca, double sa)
     cdef void _with_cg_term(self, double[::1] out)
 

@@ -72,6 +72,10 @@ cdef class _FastPath:
     cdef public list snapshot
     cdef public unsigned long long snapshot_version
     cdef public unsigned long long checked_version
+    cdef public list published
+    @cython.locals(published=list, check=_GetPlan)
+    cpdef list take_published(self)
+    @cython.locals(published=list, attributes=dict)
     cpdef refresh(self)
     @cython.locals(plan=_GetPlan, attributes=dict)
     cpdef _GetPlan real_plan(self, vrs)

@@ -34,6 +34,8 @@ What the base class does for every unit:
   hold linked inputs at 0 until the values propagate);
 * checks after ``start`` and every ``step`` that each Real output is finite (compiled: into the
   list that the next ``get_real`` of every output returns while nothing changed since the step);
+  a unit that writes and checks its outputs itself hands the base that list instead
+  (``publish_outputs``, from ``step`` or ``evaluate``), and the base skips its own read;
 * re-evaluates direct-feedthrough outputs lazily: after an input changed, the
   next ``get_real`` calls ``evaluate()`` first, so a Gauss-Seidel master sees
   outputs consistent with the inputs of the current communication point;
@@ -289,6 +291,25 @@ class _FastPath:
         #: finite (after a refresh or a step); a ``do_step`` that leaves it unchanged has nothing
         #: new to check (a feedthrough unit evaluated in the ``get_real`` before the step)
         self.checked_version = 0
+        #: the list of every Real output's value the unit handed over in the hook running now
+        #: (``UnitSlave.publish_outputs``); cleared before each hook the base calls
+        self.published = None
+
+    def take_published(self) -> list | None:
+        """The list the unit published in the hook just run (``UnitSlave.publish_outputs``), or None
+        if it published none; cleared. A list whose length is not the number of Real outputs is an
+        error naming the unit."""
+        published = self.published
+        if published is None:
+            return None
+        self.published = None
+        check: _GetPlan = self.output_check
+        if check is None:
+            check = self.output_check = _GetPlan(self.slave._real_output_names())
+        if len(published) != check.n:
+            raise UnitInputError(f"{self.slave.unit_name}: {len(published)} output values published "
+                                 f"for {check.n} Real outputs")
+        return published
 
     def forget_set_plans(self) -> None:
         """Drop the prepared set plans (the ranges in force changed)."""
@@ -323,10 +344,26 @@ class _FastPath:
         attributes["_dirty"] = True
 
     def refresh(self) -> None:
-        """``UnitSlave._refresh``: the outputs brought up to date with the inputs, and checked."""
-        self.slave._refresh()
+        """The outputs brought up to date with the inputs (see ``UnitSlave.get_real``): in
+        initialization mode ``start``, then ``evaluate`` for a unit with direct feedthrough; then the
+        outputs checked finite, unless the unit published them (``UnitSlave.publish_outputs``:
+        compiled, its list is then what the next get of every output returns)."""
+        slave = self.slave
+        attributes: dict = self.attributes
+        self.published = None
+        if attributes["_initializing"]:
+            slave.start()
+        if attributes["_has_feedthrough"]:
+            slave.evaluate()
+        published = self.take_published()
+        if published is None:
+            slave._check_outputs()
+        attributes["_dirty"] = False
         if _COMPILED and _DICT_VERSIONED:  # noqa: F821 (facade.pxd)
-            self.checked_version = _dict_version(self.attributes)  # noqa: F821 (facade.pxd)
+            self.checked_version = _dict_version(attributes)  # noqa: F821 (facade.pxd)
+            if published is not None:
+                self.snapshot = published
+                self.snapshot_version = self.checked_version
 
     def real_plan(self, vrs) -> _GetPlan:
         """The get plan of the Real value references ``vrs``, after refreshing the feedthrough
@@ -398,7 +435,15 @@ class _FastPath:
         slave = self.slave
         if self.inputs_unchecked:
             slave._check_inputs()
+        self.published = None
         slave.step(current_time, step_size)
+        published = self.take_published()
+        if published is not None:    # written and found finite by the unit
+            if _COMPILED and _DICT_VERSIONED:  # noqa: F821 (facade.pxd)
+                self.snapshot = published
+                self.snapshot_version = _dict_version(self.attributes)  # noqa: F821 (facade.pxd)
+                self.checked_version = self.snapshot_version
+            return True
         check: _GetPlan = self.output_check
         if check is not None and _COMPILED and _DICT_VERSIONED:  # noqa: F821 (facade.pxd)
             if _dict_version(self.attributes) == self.checked_version:  # noqa: F821 (facade.pxd)
@@ -662,15 +707,6 @@ class UnitSlave(Fmi2Slave):
         """True between enter_ and exit_initialization_mode."""
         return self._initializing
 
-    def _refresh(self) -> None:
-        """Bring the outputs up to date with the inputs (see ``get_real``)."""
-        if self._initializing:
-            self.start()
-        if self._has_feedthrough:
-            self.evaluate()
-        self._check_outputs()
-        self._dirty = False
-
     def _check_inputs(self) -> None:
         """Check every input against its range (first doStep), then check each set from now on."""
         attributes = self.__dict__
@@ -694,6 +730,15 @@ class UnitSlave(Fmi2Slave):
         if position >= 0:
             name = check.names[position]
             self.fail(f"output '{name}' = {getattr(self, name)} is not finite")
+
+    def publish_outputs(self, values: list) -> None:
+        """Hand the base every Real output's value, in value-reference order (the order of the
+        outputs' declaration), as a new list that this unit has just written into its attributes and
+        found finite; call it at the end of ``step`` or ``evaluate``, after the last write of an
+        output. The base then skips its own read and check of the outputs after that hook and
+        (compiled) returns this list to the next ``get_real`` of every output while no value
+        changed since; the list is the base's from then on."""
+        self._fast.published = values
 
     # ------------------------------------------------------------------ errors
     def fail(self, message: str) -> None:
