@@ -1,8 +1,8 @@
 """The aero core's state read once per evaluation (``StateValues``) and the facade's outputs written
-from the result buffer (``AeroModel.write_outputs``): the same values as the state and the buffer,
-the same errors, uncompiled and compiled (the last test runs this file again in a fresh process
-on the core ``upset build`` compiled). The evaluations through them are held to the recorded
-outputs bit for bit by tests/aero/test_aero_replay.py."""
+from the result buffer (``AeroModel.write_outputs``, ``write_output_list``): the same values as
+the state and the buffer, the same errors, uncompiled and compiled (the last test runs this file
+again in a fresh process on the core ``upset build`` compiled). The evaluations through them are
+held to the recorded outputs bit for bit by tests/aero/test_aero_replay.py."""
 
 from __future__ import annotations
 
@@ -91,6 +91,26 @@ def test_a_non_finite_output_is_named_and_nothing_written(model, position):
     model.result.values[position] = math.inf if position % 2 else math.nan
     attributes = {"CL": "untouched"}
     assert model.write_outputs(attributes, OUTPUT_NAMES) == position
+    assert attributes == {"CL": "untouched"}
+
+
+def test_the_output_list_holds_the_floats_written_in_name_order(model):
+    """``write_output_list``: what ``write_outputs`` writes, and the same float objects as a list."""
+    res = model.evaluate(STATE)
+    attributes: dict = {}
+    listed = model.write_output_list(attributes, OUTPUT_NAMES)
+    assert type(listed) is list
+    assert listed == res.values.tolist()[:len(OUTPUT_NAMES)]
+    assert all(item is attributes[name] for item, name in zip(listed, OUTPUT_NAMES, strict=True))
+    assert all(type(item) is float for item in listed)
+
+
+@pytest.mark.parametrize("position", [0, 11, len(OUTPUT_NAMES) - 1])
+def test_no_output_list_and_nothing_written_when_a_value_is_not_finite(model, position):
+    model.evaluate(STATE)
+    model.result.values[position] = math.nan
+    attributes = {"CL": "untouched"}
+    assert model.write_output_list(attributes, OUTPUT_NAMES) is None
     assert attributes == {"CL": "untouched"}
 
 
