@@ -9,7 +9,7 @@ from libc cimport math
 
 from . cimport pseudo_codes
 from .state cimport StateValues, to_stability_rows
-from .tables cimport KeptLookup, PreLookup, PreLookups
+from .tables cimport KeptLookup, PreLookup, PreLookups, locate_group
 
 cdef Py_ssize_t _S_dCLalphadot, _S_dCLqdot_0, _S_dCLqdot_1, _S_Cyp_0, _S_Cyp_1, _S_Cyp_2, _S_Cyp_3
 cdef Py_ssize_t _S_Cyr_0, _S_Cyr_1, _S_Clp_0, _S_Clp_1, _S_Clr, _S_dClraeroelastic, _S_dCmrateaoa_0
@@ -41,6 +41,8 @@ cdef class EnhancedDynamic:
     cdef public KeptLookup _shape_q, _shape_p, _shape_r, _t2_q_kept, _t2_q_raw_kept, _t2_p_kept
     cdef public KeptLookup _clq_kept, _cmq_kept
     cdef double[::1] _body, _t2_row, _b747_row
+    cdef public list _rho_alt_pls, _q_hat_osc_pls, _alpha_q_pls, _p_hat_osc_pls, _q_hat_s_pls, _p_hat_s_pls
+    cdef public list _r_hat_s_pls
 
     @cython.locals(pl=PreLookup)
     cpdef bint rate_beyond_shapes(self)
@@ -49,13 +51,13 @@ cdef class EnhancedDynamic:
                          double ca, double sa, double[::1] v, double[::1] t2_flat, Py_ssize_t t2_at, double p_hat_osc,
                          double q_hat_osc, double k_clp) except *
     cpdef tuple b747_pitch_derivatives(self, StateValues state)
-    @cython.locals(pl=PreLookups, q_raw="double[::1]", q_used="double[::1]", k_lift=double, k_pitch=double,
+    @cython.locals(q_raw="double[::1]", q_used="double[::1]", k_lift=double, k_pitch=double,
                    body="double[::1]", fo_p="double[::1]", j=Py_ssize_t)
     cpdef void t2_term_into(self, double[::1] out, double[::1] t2_flat, Py_ssize_t t2_at, double a_deg,
                             double ca, double sa, double clq_b, double cmq_b, double p_hat_osc,
                             double q_hat_osc, double k_clp) except *
     @cython.locals(v_tas=double, ci2v=double, bi2v=double, q_hat=double, p_s=double, r_s=double,
-                   p_hat=double, r_hat=double, pl=PreLookups, lk=KeptLookup, s_q="double[::1]",
+                   p_hat=double, r_hat=double, lk=KeptLookup, s_q="double[::1]",
                    s_p="double[::1]", s_r="double[::1]")
     cpdef void b747_term_into(self, double[::1] out, Py_ssize_t o, double[::1] v, StateValues st,
                               double ca, double sa) except *

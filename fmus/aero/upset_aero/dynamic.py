@@ -27,7 +27,7 @@ from . import pseudo_codes
 from .b747_build_up import B_REF, CBAR_REF, CG_REF_FRAC, TABLE_KEYS, density_altitude_ft
 from .database import AeroDatabase
 from .state import AeroState, to_stability_rows
-from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table
+from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table, locate_group
 
 #: GTM_DesignSim clips TAS to [1, 10000] kt [m/s] before making rates nondimensional.
 TAS_MIN = 1.0 * KNOT
@@ -152,6 +152,10 @@ class EnhancedDynamic:
         #: scratch rows of 6 (float64): the T2 Kalviste row less its pitch part (body axes), D_T2 and
         #: D_B747 (stability axes)
         self._body, self._t2_row, self._b747_row = (array("d", bytes(8 * 6)) for _ in range(3))
+        #: the pre-lookups of each variable the term locates (PreLookups.group)
+        (self._rho_alt_pls, self._q_hat_osc_pls, self._alpha_q_pls, self._p_hat_osc_pls, self._q_hat_s_pls,
+         self._p_hat_s_pls, self._r_hat_s_pls) = (reg.group(n) for n in (
+             "rho_alt", "q_hat_osc", "alpha_q", "p_hat_osc", "q_hat_s", "p_hat_s", "r_hat_s"))
 
     def lookups(self) -> list[SharedLookup]:
         """Every table lookup of the dynamic term."""
@@ -188,7 +192,7 @@ class EnhancedDynamic:
 
     def b747_pitch_derivatives(self, state: AeroState) -> tuple[float, float]:
         """B-747 CL_q (graph 2.0-14 with its CG factor, at 25 % MAC) and Cm_q (4.0-16), per rad."""
-        self._pl.set("rho_alt", density_altitude_ft(state.rho))      # mach is located already
+        locate_group(self._rho_alt_pls, density_altitude_ft(state.rho))      # mach is located already
         self._clq_kept.update()
         self._cmq_kept.update()
         return self._clq_cg * self._clq_kept.vals[0], self._cmq_kept.vals[0]
@@ -198,12 +202,11 @@ class EnhancedDynamic:
         """D_T2 into ``out[0:6]`` (stability axes): the T2 Kalviste term ``t2_flat[t2_at:t2_at + 6]``
         (body axes) with its pitch forced-oscillation part scaled by the B-747 CL_q, Cm_q over T2's
         at 25 deg (fig 3.13), and the roll variant's Cl_p multiplier."""
-        pl = self._pl
-        pl.set("q_hat_osc", q_hat_osc)
+        locate_group(self._q_hat_osc_pls, q_hat_osc)
         self._t2_q_raw_kept.update()
         q_raw = self._t2_q_raw_kept.vals
         if self.pitch_fo_hold and a_deg > PITCH_FO_ALPHA_MAX:
-            pl.set("alpha_q", PITCH_FO_ALPHA_MAX)
+            locate_group(self._alpha_q_pls, PITCH_FO_ALPHA_MAX)
             self._t2_q_kept.update()
             q_used = self._t2_q_kept.vals
         else:
@@ -217,7 +220,7 @@ class EnhancedDynamic:
         body[4] += k_pitch * q_used[4]
         to_stability_rows(body, 0, out, 0, 1, ca, sa)                 # eqs 3.15-3.20
         if self.roll:
-            pl.set("p_hat_osc", p_hat_osc)
+            locate_group(self._p_hat_osc_pls, p_hat_osc)
             self._t2_p_kept.update()
             fo_p = self._t2_p_kept.vals
             out[3] += (k_clp - 1.0) * (fo_p[3] * ca + fo_p[5] * sa)    # its Cl in stability axes (3.18)
@@ -233,10 +236,9 @@ class EnhancedDynamic:
         p_s, r_s = body_to_stability_rates(st.p, st.r, ca, sa)
         p_hat = p_s * bi2v                                     # eq 3.24
         r_hat = r_s * bi2v                                     # eq 3.26
-        pl = self._pl
-        pl.set("q_hat_s", q_hat)
-        pl.set("p_hat_s", p_hat)
-        pl.set("r_hat_s", r_hat)
+        locate_group(self._q_hat_s_pls, q_hat)
+        locate_group(self._p_hat_s_pls, p_hat)
+        locate_group(self._r_hat_s_pls, r_hat)
         for lk in (self._shape_q, self._shape_p, self._shape_r):
             lk.update()
         s_q = self._shape_q.vals                               # CL CD Cm

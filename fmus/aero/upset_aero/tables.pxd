@@ -29,6 +29,11 @@ cdef class PreLookups:
     cdef public dict _by_name
     @cython.locals(pl=PreLookup)
     cpdef void set(self, str name, double value)
+    cpdef list group(self, str name)
+
+
+@cython.locals(pl=PreLookup)
+cpdef void locate_group(list group, double value)
 
 
 cdef class KeptLookup:

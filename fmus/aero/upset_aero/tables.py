@@ -627,6 +627,18 @@ class PreLookups:
         for pl in self._by_name[name]:
             pl.locate(value)
 
+    def group(self, name: str) -> list:
+        """The pre-lookups of variable ``name``, as the list that pre-lookups made later for it join:
+        what :meth:`set` locates, for :func:`locate_group` (a caller holds it instead of the name)."""
+        return self._by_name.setdefault(name, [])
+
+
+def locate_group(group: list, value: float) -> None:
+    """Locate ``value`` on every pre-lookup of ``group`` (:meth:`PreLookups.group`): :meth:`PreLookups.set`
+    without finding the variable by its name."""
+    for pl in group:
+        pl.locate(value)
+
 
 class SharedLookup:
     """A table whose axes read the shared pre-lookups of named variables (:class:`PreLookups`)."""

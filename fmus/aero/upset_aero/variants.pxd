@@ -13,7 +13,7 @@ from .b747_build_up cimport B747Original
 from .dynamic cimport EnhancedDynamic
 from .state cimport StateValues, to_stability_rows, values_of
 from .t2_build_up cimport T2Model
-from .tables cimport KeptLookup, PreLookups
+from .tables cimport KeptLookup, PreLookups, locate_group
 
 cdef Py_ssize_t _COEF, _BD, _BASIC, _DYNAMIC, _CONTROLS, _ELEVATOR, _FLAPS, _OTHER, _CG
 cdef Py_ssize_t _B_BASIC, _B_AEROELASTIC, _B_NZ, _B_GROUND_EFFECT
@@ -37,6 +37,7 @@ cdef class EnhancedB747:
     cdef public StateValues _state_values
     cdef public dict control_scale
     cdef public tuple _control_rows, _t2_rows_used
+    cdef public list _alpha_pls, _flaps_pls, _mach_pls, _beta_pls, _x_pre_pls, _x_post_pls
     cdef public KeptLookup _k_fit_flaps, _k_fit_up, _k_stall_down, _k_stall_up, _k_switch, _k_clb_pre
     cdef public KeptLookup _k_clb_post, _k_alpha_1d, _k_t2_beta0
     cdef double[::1] _t2s
@@ -46,7 +47,7 @@ cdef class EnhancedB747:
     cdef double[::1] _b747_terms, _b747_values, _zero_terms
 
     @cython.locals(a_deg=double, b_deg=double, ff=double, fb=double, ca=double, sa=double, flags=int,
-                   b_flags=int, t2=T2Model, t2s="double[::1]", use_b747=bint, pl=PreLookups,
+                   b_flags=int, t2=T2Model, t2s="double[::1]", use_b747=bint,
                    out="double[::1]", zero="double[::1]", z_body="double[::1]", t2_body="double[::1]",
                    j=Py_ssize_t, k_clp=double, p_hat_osc=double, q_hat_osc=double, st=StateValues,
                    bterm="double[::1]", v="double[::1]")

@@ -64,7 +64,16 @@ from .dynamic import EnhancedDynamic
 from .pseudo_codes import LATERAL_RATIO_BAND, Bands
 from .state import AeroState, AeroTerms, OutOfDatabase, StateValues, to_stability_rows, values_of
 from .t2_build_up import BODY, N_TERMS, T2Model, T2Options, T2SurfaceMap
-from .tables import Axis, OutOfRange, PreLookups, SharedLookup, Table, resample_linear, stack_tables
+from .tables import (
+    Axis,
+    OutOfRange,
+    PreLookups,
+    SharedLookup,
+    Table,
+    locate_group,
+    resample_linear,
+    stack_tables,
+)
 
 VARIANTS = ("t2", "original_hold", "original_extrapolate", "enhanced", "roll")
 #: Breakdown groups (rows of AeroResult.breakdown), stability axes.
@@ -267,6 +276,10 @@ class EnhancedB747:
         (self._k_fit_flaps, self._k_fit_up, self._k_stall_down, self._k_stall_up, self._k_switch,
          self._k_clb_pre, self._k_clb_post, self._k_alpha_1d, self._k_t2_beta0) = (
             lk.kept for lk in self._static())
+        #: the pre-lookups of each variable the blend locates (PreLookups.group)
+        (self._alpha_pls, self._flaps_pls, self._mach_pls, self._beta_pls, self._x_pre_pls,
+         self._x_post_pls) = (self._pl.group(n) for n in ("alpha", "flaps", "mach", "beta", "x_pre",
+                                                          "x_post"))
 
     def _static(self) -> list[SharedLookup]:
         """The lookups of the basic static term (:meth:`_static_lookups`)."""
@@ -346,11 +359,10 @@ class EnhancedB747:
             b_flags = self.b747.evaluate_buffers(st)
             bterm, v = self._b747_terms, self._b747_values            # b747 TERM_GROUPS rows, table slots
             flags |= b_flags & _B747_KEPT
-        pl = self._pl
-        pl.set("alpha", a_deg)
-        pl.set("flaps", st.flaps / RAD_PER_DEG)
-        pl.set("mach", st.mach)
-        pl.set("beta", b_deg)
+        locate_group(self._alpha_pls, a_deg)
+        locate_group(self._flaps_pls, st.flaps / RAD_PER_DEG)
+        locate_group(self._mach_pls, st.mach)
+        locate_group(self._beta_pls, b_deg)
         out = self._out
         self._basic(out, ff, fb, a_deg, ca, sa, t2s, bterm, v, st.gear)
         zero = t2s                                               # fb = 1: no T2 sideslip part
@@ -397,11 +409,11 @@ class EnhancedB747:
         cl0 = pseudo_codes.pseudo_code_1_scalar(ff, b_cl, fit_cl)
         x = cl0 / cl_max
         if a_deg < alpha_stall:
-            self._pl.set("x_pre", x)
+            locate_group(self._x_pre_pls, x)
             self._k_clb_pre.update()
             d_cl_t2 = cl_max * self._k_clb_pre.vals[0]
         else:
-            self._pl.set("x_post", x)
+            locate_group(self._x_post_pls, x)
             self._k_clb_post.update()
             d_cl_t2 = cl_max * self._k_clb_post.vals[0]
         o = _BASIC
@@ -442,7 +454,7 @@ class EnhancedB747:
         bterm, v = self._b747_terms, self._b747_values
         t2_b, flags = self.t2.basic_row(st.alpha, st.beta)
         flags |= b_flags & _B747_KEPT
-        self._pl.set("alpha", a_deg)
+        locate_group(self._alpha_pls, a_deg)
         a1d = self._k_alpha_1d
         a1d.update()
         slope_t2_cy, slope_t2_cl, slope_t2_cn, asym = a1d.vals[0], a1d.vals[1], a1d.vals[2], a1d.vals[6]
