@@ -160,16 +160,13 @@ class AeroModel:
 
         Compiled, a C loop on the buffer (a finiteness test per value, then one float made and set
         per name); uncompiled, one ``dict.update``. The same floats either way."""
-        values = self._values
-        n = len(names)
-        if n > len(values):
-            raise ValueError(f"aero: {n} output names for a result of {len(values)} values")
+        n = self._checked_count(names)
         if not _COMPILED:
             return _write_outputs_python(attributes, names, self.result.values.tolist())
-        for i in range(n):
-            x = values[i]
-            if x - x != 0.0:     # NaN for NaN and infinities
-                return i
+        values = self._values
+        bad = self._first_not_finite(n)
+        if bad >= 0:
+            return bad
         for i in range(n):
             attributes[names[i]] = values[i]
         return -1
@@ -180,23 +177,35 @@ class AeroModel:
         nothing is written; :meth:`write_outputs` gives its position).
 
         Compiled, the C loop of :meth:`write_outputs` that also fills the list."""
-        values = self._values
-        n = len(names)
-        if n > len(values):
-            raise ValueError(f"aero: {n} output names for a result of {len(values)} values")
+        n = self._checked_count(names)
         if not _COMPILED:
             listed = self.result.values.tolist()[:n]
             return None if _write_outputs_python(attributes, names, listed) >= 0 else listed
-        for i in range(n):
-            x = values[i]
-            if x - x != 0.0:     # NaN for NaN and infinities
-                return None
+        values = self._values
+        if self._first_not_finite(n) >= 0:
+            return None
         out = []
         for i in range(n):
             item = values[i]
             out.append(item)
             attributes[names[i]] = item
         return out
+
+    def _checked_count(self, names: tuple) -> int:
+        """How many outputs ``names`` asks for; more than the result's buffer holds is an error."""
+        n = len(names)
+        if n > len(self._values):
+            raise ValueError(f"aero: {n} output names for a result of {len(self._values)} values")
+        return n
+
+    def _first_not_finite(self, n) -> int:
+        """Position of the first NaN or infinite value among the buffer's first ``n``, else -1."""
+        values = self._values
+        for i in range(n):
+            x = values[i]
+            if x - x != 0.0:     # NaN for NaN and infinities
+                return i
+        return -1
 
 
 def _write_outputs_python(attributes: dict, names: tuple, values: list) -> int:
