@@ -126,6 +126,9 @@ def test_libcosim_runs_the_packed_system_from_the_defaults(default_ssp):
 
 _CONTAINER_SCRIPT = textwrap.dedent("""
     import json, sys
+    sys.path.insert(0, sys.argv[4])
+    # the container loads the units' pythonfmu binaries: the same exit-time release as libcosim's
+    import master.instances  # noqa: F401
     from pathlib import Path
     import numpy as np
     from fmpy import simulate_fmu
@@ -145,7 +148,8 @@ def test_an_fmu_container_of_the_seven_units_runs_in_fmpy(default_ssp, tmp_path)
     pytest.importorskip("fmu_manipulation_toolbox")
     shutil.copy(default_ssp, tmp_path / "default.ssp")
     duration = 1.0
-    command = [sys.executable, "-c", _CONTAINER_SCRIPT, str(tmp_path), str(duration), str(STEP)]
+    command = [sys.executable, "-c", _CONTAINER_SCRIPT, str(tmp_path), str(duration), str(STEP),
+               str(PROJECT_ROOT)]
     done = subprocess.run(command, capture_output=True, text=True, timeout=600)
     lines = [line for line in done.stdout.splitlines() if line.startswith("RESULT ")]
     assert done.returncode == 0 and lines, done.stderr[-2000:] + done.stdout[-2000:]
