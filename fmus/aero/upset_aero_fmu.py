@@ -117,6 +117,7 @@ class Aero(UnitSlave):
         self._state_values = StateValues()
         if self._real_output_names() != OUTPUT_NAMES:   # what evaluate() publishes
             raise TypeError("aero facade: the Real outputs are not declared in OUTPUT_NAMES order")
+        self.hold_outputs()   # the Real outputs are the list evaluate() publishes, not attributes
 
     # ------------------------------------------------------------------ model
     def _ensure_model(self) -> AeroModel:
@@ -154,12 +155,11 @@ class Aero(UnitSlave):
             res = model.evaluate(state)
         except ValueError as error:
             self.fail(str(error))
-        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer: written into
-        # this instance's attributes unless one is not finite (compiled: a C loop), and published
-        # (the base then neither reads nor checks them again)
-        values = model.write_output_list(d, OUTPUT_NAMES)
+        # the Real outputs in OUTPUT_NAMES order are the start of the result's buffer: published as
+        # one list unless one is not finite (compiled: a C loop); the base holds them
+        values = model.output_list(N_REAL_OUTPUTS)
         if values is None:
-            self._fail_not_finite(res, model.write_outputs(d, OUTPUT_NAMES))
+            self._fail_not_finite(res, model.first_not_finite(N_REAL_OUTPUTS))
         self.out_of_database = res.flags
         self.publish_outputs(values)
 

@@ -1,8 +1,8 @@
-"""The aero core's state read once per evaluation (``StateValues``) and the facade's outputs written
-from the result buffer (``AeroModel.write_outputs``, ``write_output_list``): the same values as
-the state and the buffer, the same errors, uncompiled and compiled (the last test runs this file
-again in a fresh process on the core ``upset build`` compiled). The evaluations through them are
-held to the recorded outputs bit for bit by tests/aero/test_aero_replay.py."""
+"""The aero core's state read once per evaluation (``StateValues``) and the facade's outputs taken
+from the result buffer (``AeroModel.output_list``): the same values as the state and the buffer,
+the same errors, uncompiled and compiled (the last test runs this file again in a fresh process
+on the core ``upset build`` compiled). The evaluations through them are held to the recorded
+outputs bit for bit by tests/aero/test_aero_replay.py."""
 
 from __future__ import annotations
 
@@ -76,47 +76,27 @@ def model(tmp_path_factory):
     return AeroModel("t2", prebuild(DATA_DIR, tmp_path_factory.mktemp("state_values"))[0])
 
 
-def test_outputs_written_are_the_result_buffer(model):
+def test_the_output_list_is_the_result_buffer_as_floats(model):
     res = model.evaluate(STATE)
-    attributes: dict = {}
-    assert model.write_outputs(attributes, OUTPUT_NAMES) == -1
-    assert list(attributes) == list(OUTPUT_NAMES)
-    assert [attributes[name] for name in OUTPUT_NAMES] == res.values.tolist()[:len(OUTPUT_NAMES)]
-    assert all(type(attributes[name]) is float for name in OUTPUT_NAMES)
-
-
-@pytest.mark.parametrize("position", [0, 5, 6, len(OUTPUT_NAMES) - 1])
-def test_a_non_finite_output_is_named_and_nothing_written(model, position):
-    model.evaluate(STATE)
-    model.result.values[position] = math.inf if position % 2 else math.nan
-    attributes = {"CL": "untouched"}
-    assert model.write_outputs(attributes, OUTPUT_NAMES) == position
-    assert attributes == {"CL": "untouched"}
-
-
-def test_the_output_list_holds_the_floats_written_in_name_order(model):
-    """``write_output_list``: what ``write_outputs`` writes, and the same float objects as a list."""
-    res = model.evaluate(STATE)
-    attributes: dict = {}
-    listed = model.write_output_list(attributes, OUTPUT_NAMES)
+    listed = model.output_list(len(OUTPUT_NAMES))
     assert type(listed) is list
     assert listed == res.values.tolist()[:len(OUTPUT_NAMES)]
-    assert all(item is attributes[name] for item, name in zip(listed, OUTPUT_NAMES, strict=True))
     assert all(type(item) is float for item in listed)
+    assert model.output_list(len(OUTPUT_NAMES)) is not listed          # a new list each call
 
 
-@pytest.mark.parametrize("position", [0, 11, len(OUTPUT_NAMES) - 1])
-def test_no_output_list_and_nothing_written_when_a_value_is_not_finite(model, position):
+@pytest.mark.parametrize("position", [0, 5, 6, 11, len(OUTPUT_NAMES) - 1])
+def test_a_non_finite_value_gives_no_list_and_its_position(model, position):
     model.evaluate(STATE)
-    model.result.values[position] = math.nan
-    attributes = {"CL": "untouched"}
-    assert model.write_output_list(attributes, OUTPUT_NAMES) is None
-    assert attributes == {"CL": "untouched"}
+    model.result.values[position] = math.inf if position % 2 else math.nan
+    assert model.output_list(len(OUTPUT_NAMES)) is None
+    assert model.first_not_finite(len(OUTPUT_NAMES)) == position
+    assert model.output_list(position) is not None                     # the values before it are
 
 
-def test_more_names_than_values_is_an_error(model):
-    with pytest.raises(ValueError, match="output names for a result of"):
-        model.write_outputs({}, OUTPUT_NAMES + ("x",) * 200)
+def test_more_outputs_than_values_is_an_error(model):
+    with pytest.raises(ValueError, match="outputs asked of a result of"):
+        model.output_list(len(OUTPUT_NAMES) + 200)
 
 
 #: Set in the process that runs this file on the compiled core: the folder of that core.

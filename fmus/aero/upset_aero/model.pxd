@@ -20,13 +20,11 @@ cdef class AeroModel:
     cdef StateValues _state_values
     @cython.locals(st=StateValues)
     cpdef object evaluate(self, object state)
-    @cython.locals(values="double[::1]", n=Py_ssize_t, i=Py_ssize_t, bad=Py_ssize_t)
-    cpdef Py_ssize_t write_outputs(self, dict attributes, tuple names) except? -2
-    @cython.locals(values="double[::1]", n=Py_ssize_t, i=Py_ssize_t, out=list, item=object)
-    cpdef list write_output_list(self, dict attributes, tuple names)
-    cpdef Py_ssize_t _checked_count(self, tuple names) except -1
+    @cython.locals(values="double[::1]", i=Py_ssize_t, out=list)
+    cpdef list output_list(self, Py_ssize_t n)
+    cpdef Py_ssize_t _checked_count(self, Py_ssize_t n) except -1
     @cython.locals(values="double[::1]", i=Py_ssize_t, x=double)
-    cpdef Py_ssize_t _first_not_finite(self, Py_ssize_t n) except? -2
+    cpdef Py_ssize_t first_not_finite(self, Py_ssize_t n) except? -2
 
 
 @cython.locals(ca=double, sa=double, c=Py_ssize_t, lift=double, drag=double, cy=double, cl=double,

@@ -152,53 +152,32 @@ class AeroModel:
         _forces_into(self._values, st.alpha, st.rho, st.V_tas, self._area, self._span, self._chord)
         return res
 
-    def write_outputs(self, attributes: dict, names: tuple) -> int:
-        """The last result's values, in :data:`upset_aero.variants` layout order, as floats under
-        ``names`` in ``attributes`` (a facade's instance ``__dict__``; ``len(names)`` values, at most
-        the buffer's size), unless one of them is NaN or infinite: then nothing is written and its
-        position is returned. -1 when written.
-
-        Compiled, a C loop on the buffer (a finiteness test per value, then one float made and set
-        per name); uncompiled, one ``dict.update``. The same floats either way."""
-        n = self._checked_count(names)
-        if not _COMPILED:
-            return _write_outputs_python(attributes, names, self.result.values.tolist())
-        values = self._values
-        bad = self._first_not_finite(n)
-        if bad >= 0:
-            return bad
-        for i in range(n):
-            attributes[names[i]] = values[i]
-        return -1
-
-    def write_output_list(self, attributes: dict, names: tuple) -> list | None:
-        """:meth:`write_outputs`, returning the floats written as a new list in ``names`` order (the
-        same objects as in ``attributes``), or None when one of the values is NaN or infinite (then
-        nothing is written; :meth:`write_outputs` gives its position).
-
-        Compiled, the C loop of :meth:`write_outputs` that also fills the list."""
-        n = self._checked_count(names)
+    def output_list(self, n) -> list | None:
+        """The last result's first ``n`` values (:data:`upset_aero.variants` layout order; at most
+        the buffer's size) as a new list of floats, or None when one of them is NaN or infinite
+        (:meth:`first_not_finite` gives its position). Compiled, a C loop on the buffer."""
+        self._checked_count(n)
         if not _COMPILED:
             listed = self.result.values.tolist()[:n]
-            return None if _write_outputs_python(attributes, names, listed) >= 0 else listed
+            total = sum(listed)
+            if total - total and self.first_not_finite(n) >= 0:   # NaN when a value is not finite
+                return None
+            return listed
         values = self._values
-        if self._first_not_finite(n) >= 0:
+        if self.first_not_finite(n) >= 0:
             return None
-        out = []
+        out = [None] * n
         for i in range(n):
-            item = values[i]
-            out.append(item)
-            attributes[names[i]] = item
+            out[i] = values[i]
         return out
 
-    def _checked_count(self, names: tuple) -> int:
-        """How many outputs ``names`` asks for; more than the result's buffer holds is an error."""
-        n = len(names)
+    def _checked_count(self, n) -> int:
+        """``n``, the number of values asked for; more than the result's buffer holds is an error."""
         if n > len(self._values):
-            raise ValueError(f"aero: {n} output names for a result of {len(self._values)} values")
+            raise ValueError(f"aero: {n} outputs asked of a result of {len(self._values)} values")
         return n
 
-    def _first_not_finite(self, n) -> int:
+    def first_not_finite(self, n) -> int:
         """Position of the first NaN or infinite value among the buffer's first ``n``, else -1."""
         values = self._values
         for i in range(n):
@@ -206,18 +185,6 @@ class AeroModel:
             if x - x != 0.0:     # NaN for NaN and infinities
                 return i
         return -1
-
-
-def _write_outputs_python(attributes: dict, names: tuple, values: list) -> int:
-    """:meth:`AeroModel.write_outputs` uncompiled, ``values`` the buffer as a list."""
-    n = len(names)
-    total = sum(values[:n])
-    if total - total:   # NaN when a value is NaN or infinite (or the sum overflowed: then look)
-        for i in range(n):
-            if not math.isfinite(values[i]):
-                return i
-    attributes.update(zip(names, values))  # noqa: B905 (zip stops at the n names)
-    return -1
 
 
 def _forces_into(v, alpha: float, rho: float, v_tas: float, area: float, span: float, chord: float) -> None:

@@ -28,10 +28,14 @@ cdef class _GetPlan:
     cdef public tuple names
     cdef public Py_ssize_t n
     cdef public object pick
+    cdef public tuple held_at
+    cdef public bint all_held
     @cython.locals(i=Py_ssize_t, out=list)
-    cpdef list values(self, dict attributes)
+    cpdef list values(self, dict attributes, list held=*)
+    @cython.locals(i=Py_ssize_t, out=list, position=Py_ssize_t)
+    cpdef list held_values(self, dict attributes, list held)
     @cython.locals(i=Py_ssize_t)
-    cpdef values_into(self, dict attributes, double[:] out)
+    cpdef values_into(self, dict attributes, double[:] out, list held=*)
     @cython.locals(i=Py_ssize_t)
     cpdef copy_into(self, list values, double[:] out)
     @cython.locals(i=Py_ssize_t, out=list)
@@ -73,6 +77,9 @@ cdef class _FastPath:
     cdef public unsigned long long snapshot_version
     cdef public unsigned long long checked_version
     cdef public list published
+    cdef public list held
+    cdef public dict held_index
+    cdef public Py_ssize_t held_dict_len
     @cython.locals(published=list, check=_GetPlan)
     cpdef list take_published(self)
     @cython.locals(published=list, attributes=dict)

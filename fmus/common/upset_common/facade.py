@@ -35,7 +35,9 @@ What the base class does for every unit:
 * checks after ``start`` and every ``step`` that each Real output is finite (compiled: into the
   list that the next ``get_real`` of every output returns while nothing changed since the step);
   a unit that writes and checks its outputs itself hands the base that list instead
-  (``publish_outputs``, from ``step`` or ``evaluate``), and the base skips its own read;
+  (``publish_outputs``, from ``step`` or ``evaluate``), and the base skips its own read; a unit
+  that also calls ``hold_outputs`` writes no output attribute at all: the published list is
+  where its Real outputs are, read by value reference or, by name, through ``__getattr__``;
 * re-evaluates direct-feedthrough outputs lazily: after an input changed, the
   next ``get_real`` calls ``evaluate()`` first, so a Gauss-Seidel master sees
   outputs consistent with the inputs of the current communication point;
@@ -45,11 +47,12 @@ What the base class does for every unit:
   without direct feedthrough), Integer variables ``discrete``, and a GUID that
   is a hash of the FMU's resources (stable for a given source version).
 
-This module is bundled into each FMU under a private name
-(``upset_<unit>_common``) by the build, so FMUs never share it at run time; the build compiles
-it with Cython (pure-Python mode: this file, uncompiled, is the fallback), so it imports its
-siblings relatively and the compiled module is the same in every FMU. At instantiation each FMU
-logs which of its packages run compiled ("compiled core") or as Python ("pure-Python core").
+The build bundles this package into each FMU as ``upset_common_<digest>``, a name made from its
+files (``upset.build.common_package_name``), so the FMUs of one build share one copy in a process
+and no other version is mistaken for it; the build compiles it with Cython (pure-Python mode:
+this file, uncompiled, is the fallback), so it imports its siblings relatively. At instantiation
+each FMU logs which of its packages run compiled ("compiled core") or as Python ("pure-Python
+core").
 """
 
 from __future__ import annotations
@@ -127,16 +130,26 @@ _OUTPUT, _INPUT, _PARAMETER = 0, 1, 2
 
 
 class _GetPlan:
-    """A prepared read of one tuple of value references: their names in the instance ``__dict__``."""
+    """A prepared read of one tuple of value references: their names in the instance ``__dict__``
+    or, for a unit holding its outputs (``UnitSlave.hold_outputs``), their positions in the list of
+    its outputs (``held_at``)."""
 
-    def __init__(self, names: tuple[str, ...]) -> None:
+    def __init__(self, names: tuple[str, ...], held_at: tuple[int, ...] | None = None) -> None:
         self.names = names
         self.n = len(names)
         #: the uncompiled path's reader (one C call); unused when compiled
         self.pick = operator.itemgetter(*names) if len(names) > 1 else None
+        #: per name, its position in the held outputs, or -1 for a name in the instance
+        #: ``__dict__``; None when the unit holds no outputs
+        self.held_at = held_at
+        #: the plan reads every held output, in order (its values are the held list)
+        self.all_held = held_at is not None and held_at == tuple(range(len(names)))
 
-    def values(self, attributes: dict) -> list:
-        """The values under ``names``, in order, as a new list (the list pythonfmu's bridge reads)."""
+    def values(self, attributes: dict, held: list | None = None) -> list:
+        """The values under ``names``, in order, as a new list (the list pythonfmu's bridge reads);
+        ``held``: the unit's held outputs, if it holds them."""
+        if self.held_at is not None:
+            return self.held_values(attributes, held)
         if _COMPILED:
             out = [None] * self.n
             for i in range(self.n):
@@ -146,8 +159,20 @@ class _GetPlan:
             return [attributes[name] for name in self.names]
         return list(self.pick(attributes))
 
-    def values_into(self, attributes: dict, out) -> None:
+    def held_values(self, attributes: dict, held: list) -> list:
+        """The values in order as a new list: each from ``held`` at its position in ``held_at``,
+        or from ``attributes`` under its name where that position is -1."""
+        out = [None] * self.n
+        for i in range(self.n):
+            position = self.held_at[i]
+            out[i] = held[position] if position >= 0 else attributes[self.names[i]]
+        return out
+
+    def values_into(self, attributes: dict, out, held: list | None = None) -> None:
         """The values under ``names``, in order, written into ``out`` (float64, one per name)."""
+        if self.held_at is not None:
+            self.copy_into(self.held_values(attributes, held), out)
+            return
         for i in range(self.n):
             out[i] = attributes[self.names[i]]
 
@@ -294,6 +319,12 @@ class _FastPath:
         #: the list of every Real output's value the unit handed over in the hook running now
         #: (``UnitSlave.publish_outputs``); cleared before each hook the base calls
         self.published = None
+        #: a unit holding its outputs (``UnitSlave.hold_outputs``): the last list it published (at
+        #: first the start values), each output's position in it, and the length of the instance
+        #: ``__dict__`` when no output name was in it (a longer one is searched for one)
+        self.held = None
+        self.held_index = None
+        self.held_dict_len = 0
 
     def take_published(self) -> list | None:
         """The list the unit published in the hook just run (``UnitSlave.publish_outputs``), or None
@@ -305,10 +336,14 @@ class _FastPath:
         self.published = None
         check: _GetPlan = self.output_check
         if check is None:
-            check = self.output_check = _GetPlan(self.slave._real_output_names())
+            check = self.output_check = self.slave._output_plan()
         if len(published) != check.n:
             raise UnitInputError(f"{self.slave.unit_name}: {len(published)} output values published "
                                  f"for {check.n} Real outputs")
+        if self.held is not None:
+            if len(self.attributes) != self.held_dict_len:
+                self.slave._check_no_output_attribute()
+            self.held = published
         return published
 
     def forget_set_plans(self) -> None:
@@ -361,7 +396,7 @@ class _FastPath:
         attributes["_dirty"] = False
         if _COMPILED and _DICT_VERSIONED:  # noqa: F821 (facade.pxd)
             self.checked_version = _dict_version(attributes)  # noqa: F821 (facade.pxd)
-            if published is not None:
+            if published is not None and self.held is None:
                 self.snapshot = published
                 self.snapshot_version = self.checked_version
 
@@ -397,20 +432,25 @@ class _FastPath:
     def get_real(self, vrs) -> list:
         """``UnitSlave.get_real``."""
         plan: _GetPlan = self.real_plan(vrs)
+        if plan.all_held:
+            return list(self.held)   # a copy: the held list stays the base's
         snapshot = self.fresh_snapshot(plan)
         if snapshot is not None:
             return snapshot
-        return plan.values(self.attributes)
+        return plan.values(self.attributes, self.held)
 
     def get_real_into(self, vrs, out) -> None:
         """``get_real`` of ``vrs`` written into ``out``, a writable float64 buffer with one item
         per value reference (:data:`READ_INTO`)."""
         plan: _GetPlan = self.real_plan(vrs)
+        if plan.all_held:
+            plan.copy_into(self.held, out)
+            return
         snapshot = self.fresh_snapshot(plan)
         if snapshot is not None:
             plan.copy_into(snapshot, out)
         else:
-            plan.values_into(self.attributes, out)
+            plan.values_into(self.attributes, out, self.held)
 
     def get_integer(self, vrs) -> list:
         """``UnitSlave.get_integer``."""
@@ -438,6 +478,8 @@ class _FastPath:
         self.published = None
         slave.step(current_time, step_size)
         published = self.take_published()
+        if self.held is not None:    # published and found finite by the unit, now or before
+            return True
         if published is not None:    # written and found finite by the unit
             if _COMPILED and _DICT_VERSIONED:  # noqa: F821 (facade.pxd)
                 self.snapshot = published
@@ -592,6 +634,8 @@ class UnitSlave(Fmi2Slave):
         if isinstance(getattr(type(self), name, None), property):
             raise TypeError(f"{self.unit_name}: Real variable '{name}' must be a plain attribute, "
                             "not a property (get_real/set_real use the instance __dict__)")
+        if self._fast.held is not None:
+            raise TypeError(f"{self.unit_name}: Real variable '{name}' declared after hold_outputs()")
         setattr(self, name, float(start))
         kwargs = dict(causality=causality, description=description or None)
         if variability is not None:
@@ -724,21 +768,73 @@ class UnitSlave(Fmi2Slave):
         """Fail naming the first Real output that is NaN or infinite."""
         fast = self._fast
         if fast.output_check is None:
-            fast.output_check = _GetPlan(self._real_output_names())
+            fast.output_check = self._output_plan()
         check = fast.output_check
-        position = check.first_not_finite(self.__dict__)
+        if fast.held is not None:
+            position = next((i for i, value in enumerate(fast.held) if not math.isfinite(value)), -1)
+        else:
+            position = check.first_not_finite(self.__dict__)
         if position >= 0:
             name = check.names[position]
             self.fail(f"output '{name}' = {getattr(self, name)} is not finite")
 
+    def _output_plan(self) -> _GetPlan:
+        """The get plan of every Real output, in value-reference order."""
+        names = self._real_output_names()
+        return _GetPlan(names, None if self._fast.held is None else tuple(range(len(names))))
+
     def publish_outputs(self, values: list) -> None:
         """Hand the base every Real output's value, in value-reference order (the order of the
-        outputs' declaration), as a new list that this unit has just written into its attributes and
-        found finite; call it at the end of ``step`` or ``evaluate``, after the last write of an
-        output. The base then skips its own read and check of the outputs after that hook and
-        (compiled) returns this list to the next ``get_real`` of every output while no value
-        changed since; the list is the base's from then on."""
+        outputs' declaration), as a new list that this unit has just written into its attributes
+        (or, holding its outputs, instead of them: :meth:`hold_outputs`) and found finite; call it at
+        the end of ``step`` or ``evaluate``, after the last write of an output. The base then skips
+        its own read and check of the outputs after that hook and (compiled) returns this list to
+        the next ``get_real`` of every output while no value changed since; the list is the base's
+        from then on."""
         self._fast.published = values
+
+    def hold_outputs(self) -> None:
+        """Keep this unit's Real outputs out of its attributes, in the list it publishes instead.
+
+        Call it in ``__init__`` after the last output is declared. The start values move from the
+        attributes into the base's held list; from then on every hook that changes an output
+        publishes the whole list (:meth:`publish_outputs`) and writes no output attribute. A read
+        by value reference takes the values from the held list, a read by name (``unit.CL``) finds
+        them through ``__getattr__``; no output is written into the instance ``__dict__`` per step
+        (for a unit with many outputs, most of a step's dictionary work). Setting a held output
+        is an error, as FMI 2.0 allows no ``fmi2SetReal`` of a calculated output."""
+        fast = self._fast
+        if fast.held is not None:
+            return
+        if fast.real_getters or fast.output_check is not None:
+            raise TypeError(f"{self.unit_name}: hold_outputs() after the outputs were first read")
+        names = self._real_output_names()
+        attributes = self.__dict__
+        fast.held = [attributes.pop(name) for name in names]
+        remaining = dict(attributes)
+        attributes.clear()          # a fresh table: the removed keys would leave dummy slots that
+        attributes.update(remaining)  # every later lookup in this dict probes past
+        fast.held_index = {name: position for position, name in enumerate(names)}
+        fast.held_dict_len = len(self.__dict__)
+        fast.forget_set_plans()
+
+    def __getattr__(self, name: str):
+        """A held output read by name (:meth:`hold_outputs`): its value in the held list."""
+        fast = self.__dict__.get("_fast")
+        index = None if fast is None else fast.held_index
+        if index is not None and name in index:
+            return fast.held[index[name]]
+        raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
+
+    def _check_no_output_attribute(self) -> None:
+        """Fail naming a held output found in the instance ``__dict__`` (written by name, where it
+        would hide the held value); else note the ``__dict__``'s new length."""
+        fast = self._fast
+        written = [name for name in fast.held_index if name in self.__dict__]
+        if written:
+            self.fail(f"output '{written[0]}' written as an attribute; a unit holding its outputs "
+                      "publishes them (publish_outputs)")
+        fast.held_dict_len = len(self.__dict__)
 
     # ------------------------------------------------------------------ errors
     def fail(self, message: str) -> None:
@@ -757,6 +853,9 @@ class UnitSlave(Fmi2Slave):
             if entry is None:
                 raise UnitInputError(f"{self.unit_name}: value reference {vr} is not a Real variable")
             name, low, high, is_parameter = entry
+            if low is None and self._fast.held is not None:
+                raise UnitInputError(f"{self.unit_name}: output '{name}' is calculated by the unit "
+                                     "and cannot be set")
             names.append(name)
             if low is None:
                 kinds.append(_OUTPUT)
@@ -787,7 +886,9 @@ class UnitSlave(Fmi2Slave):
             raise UnitInputError(f"{self.unit_name}: value reference {unknown[0]} is not a Real variable")
         plan_names = tuple(names[vr] for vr in key)
         outputs = self._real_output_names()
-        return _GetPlan(outputs if plan_names == outputs else plan_names)
+        index = self._fast.held_index
+        held_at = None if index is None else tuple(index.get(name, -1) for name in plan_names)
+        return _GetPlan(outputs if plan_names == outputs else plan_names, held_at)
 
     def _real_output_names(self) -> tuple[str, ...]:
         """The names of every Real output in value-reference order, one tuple for the instance
