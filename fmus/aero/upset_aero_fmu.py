@@ -20,7 +20,7 @@ from pathlib import Path
 from upset_aero.model import GROUPS, VARIANTS, AeroModel
 from upset_aero.state import COEFFICIENTS, AeroState, StateValues
 from upset_aero.variants import BODY_AT, BREAKDOWN_AT, COEFFICIENTS_AT, FORCES_AT, MOMENTS_AT
-from upset_common.facade import UnitSlave
+from upset_common.facade import HoldingUnitSlave
 
 #: name, description (ICD Aero inputs; unit, range and start value from upset_common.signals).
 INPUTS: tuple[tuple[str, str], ...] = (
@@ -80,7 +80,7 @@ def shared_model(data_dir: str, variant: str, aero_asym: int, cg_frac_mac: float
                      t2_subtract_fo_zero_rate=not t2_keep_fo_offsets)
 
 
-class Aero(UnitSlave):
+class Aero(HoldingUnitSlave):
     """Aerodynamic database: coefficients (stability axes), breakdown, body forces and moments."""
 
     unit_name = "aero"

@@ -1,7 +1,7 @@
 """A unit that writes and checks its outputs itself hands them to the facade base
 (``UnitSlave.publish_outputs``): the reads after its ``step`` or ``evaluate`` return the values it
 wrote, compiled and pure, and a published list of the wrong length is an error naming the unit.
-A unit holding its outputs (``UnitSlave.hold_outputs``) writes no output attribute: the same reads,
+A unit holding its outputs (``HoldingUnitSlave.hold_outputs``) writes no output attribute: the same reads,
 by value reference in any block and by name, return what it published."""
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ def make_publisher(module, hold: bool = False):
     them (only ``y`` when ``short``); with ``hold``, it holds its outputs and publishes
     ``[2 a, a + 1]`` without writing them."""
 
-    class Publisher(module.UnitSlave):
+    class Publisher(module.HoldingUnitSlave if hold else module.UnitSlave):
         unit_name = "publisher"
 
         def __init__(self, **kwargs) -> None:
@@ -82,6 +82,7 @@ def test_a_published_list_of_the_wrong_length_names_the_unit(facade, hold):
 
 def test_held_outputs_are_no_attributes_and_are_read_by_name_and_in_any_block(facade):
     unit = make_publisher(facade, hold=True)
+    assert "__getattr__" not in vars(facade.UnitSlave)   # it would hook every attribute read of every unit
     assert "y" not in unit.__dict__ and "w" not in unit.__dict__
     unit.set_real(refs(unit, "a"), [2.5])
     unit.do_step(0.0, 0.01)
@@ -111,7 +112,7 @@ def test_the_held_start_values_are_read_before_the_first_publication(facade):
     unit = make_publisher(facade, hold=True)     # initialized with a = 0: published [0, 1]
     assert unit.get_real(refs(unit, "y", "w")) == [0.0, 1.0]
 
-    class Late(facade.UnitSlave):
+    class Late(facade.HoldingUnitSlave):
         unit_name = "late"
 
         def __init__(self, **kwargs) -> None:
@@ -135,7 +136,7 @@ def test_setting_or_writing_a_held_output_is_an_error_naming_it(facade):
 
 
 def test_a_non_finite_held_start_value_fails_naming_the_output(facade):
-    class Bad(facade.UnitSlave):
+    class Bad(facade.HoldingUnitSlave):
         unit_name = "bad"
 
         def __init__(self, **kwargs) -> None:
@@ -150,7 +151,7 @@ def test_a_non_finite_held_start_value_fails_naming_the_output(facade):
 
 
 def test_outputs_declared_after_holding_or_held_after_a_read_are_errors(facade):
-    class Declares(facade.UnitSlave):
+    class Declares(facade.HoldingUnitSlave):
         unit_name = "declares"
 
         def __init__(self, late_output: bool, **kwargs) -> None:

@@ -36,8 +36,8 @@ What the base class does for every unit:
   list that the next ``get_real`` of every output returns while nothing changed since the step);
   a unit that writes and checks its outputs itself hands the base that list instead
   (``publish_outputs``, from ``step`` or ``evaluate``), and the base skips its own read; a unit
-  that also calls ``hold_outputs`` writes no output attribute at all: the published list is
-  where its Real outputs are, read by value reference or, by name, through ``__getattr__``;
+  on :class:`HoldingUnitSlave` writes no output attribute at all (``hold_outputs``): the published
+  list is where its Real outputs are, read by value reference or, by name, through ``__getattr__``;
 * re-evaluates direct-feedthrough outputs lazily: after an input changed, the
   next ``get_real`` calls ``evaluate()`` first, so a Gauss-Seidel master sees
   outputs consistent with the inputs of the current communication point;
@@ -131,7 +131,7 @@ _OUTPUT, _INPUT, _PARAMETER = 0, 1, 2
 
 class _GetPlan:
     """A prepared read of one tuple of value references: their names in the instance ``__dict__``
-    or, for a unit holding its outputs (``UnitSlave.hold_outputs``), their positions in the list of
+    or, for a unit holding its outputs (``HoldingUnitSlave``), their positions in the list of
     its outputs (``held_at``)."""
 
     def __init__(self, names: tuple[str, ...], held_at: tuple[int, ...] | None = None) -> None:
@@ -319,7 +319,7 @@ class _FastPath:
         #: the list of every Real output's value the unit handed over in the hook running now
         #: (``UnitSlave.publish_outputs``); cleared before each hook the base calls
         self.published = None
-        #: a unit holding its outputs (``UnitSlave.hold_outputs``): the last list it published (at
+        #: a unit holding its outputs (``HoldingUnitSlave``): the last list it published (at
         #: first the start values), each output's position in it, and the length of the instance
         #: ``__dict__`` when no output name was in it (a longer one is searched for one)
         self.held = None
@@ -786,55 +786,13 @@ class UnitSlave(Fmi2Slave):
     def publish_outputs(self, values: list) -> None:
         """Hand the base every Real output's value, in value-reference order (the order of the
         outputs' declaration), as a new list that this unit has just written into its attributes
-        (or, holding its outputs, instead of them: :meth:`hold_outputs`) and found finite; call it at
+        (or, holding its outputs, instead of them: :meth:`HoldingUnitSlave.hold_outputs`) and found
+        finite; call it at
         the end of ``step`` or ``evaluate``, after the last write of an output. The base then skips
         its own read and check of the outputs after that hook and (compiled) returns this list to
         the next ``get_real`` of every output while no value changed since; the list is the base's
         from then on."""
         self._fast.published = values
-
-    def hold_outputs(self) -> None:
-        """Keep this unit's Real outputs out of its attributes, in the list it publishes instead.
-
-        Call it in ``__init__`` after the last output is declared. The start values move from the
-        attributes into the base's held list; from then on every hook that changes an output
-        publishes the whole list (:meth:`publish_outputs`) and writes no output attribute. A read
-        by value reference takes the values from the held list, a read by name (``unit.CL``) finds
-        them through ``__getattr__``; no output is written into the instance ``__dict__`` per step
-        (for a unit with many outputs, most of a step's dictionary work). Setting a held output
-        is an error, as FMI 2.0 allows no ``fmi2SetReal`` of a calculated output."""
-        fast = self._fast
-        if fast.held is not None:
-            return
-        if fast.real_getters or fast.output_check is not None:
-            raise TypeError(f"{self.unit_name}: hold_outputs() after the outputs were first read")
-        names = self._real_output_names()
-        attributes = self.__dict__
-        fast.held = [attributes.pop(name) for name in names]
-        remaining = dict(attributes)
-        attributes.clear()          # a fresh table: the removed keys would leave dummy slots that
-        attributes.update(remaining)  # every later lookup in this dict probes past
-        fast.held_index = {name: position for position, name in enumerate(names)}
-        fast.held_dict_len = len(self.__dict__)
-        fast.forget_set_plans()
-
-    def __getattr__(self, name: str):
-        """A held output read by name (:meth:`hold_outputs`): its value in the held list."""
-        fast = self.__dict__.get("_fast")
-        index = None if fast is None else fast.held_index
-        if index is not None and name in index:
-            return fast.held[index[name]]
-        raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
-
-    def _check_no_output_attribute(self) -> None:
-        """Fail naming a held output found in the instance ``__dict__`` (written by name, where it
-        would hide the held value); else note the ``__dict__``'s new length."""
-        fast = self._fast
-        written = [name for name in fast.held_index if name in self.__dict__]
-        if written:
-            self.fail(f"output '{written[0]}' written as an attribute; a unit holding its outputs "
-                      "publishes them (publish_outputs)")
-        fast.held_dict_len = len(self.__dict__)
 
     # ------------------------------------------------------------------ errors
     def fail(self, message: str) -> None:
@@ -1004,3 +962,52 @@ class UnitSlave(Fmi2Slave):
         for el in elements:
             if el.get("causality") == "output" and el.get("initial") is None:
                 el.set("initial", Fmi2Initial.calculated.name)
+
+
+class HoldingUnitSlave(UnitSlave):
+    """A facade base whose unit keeps its Real outputs in the list it publishes, not in attributes
+    (:meth:`hold_outputs`). Only such classes define ``__getattr__``, which CPython then consults
+    on every attribute read of their instances; the other units' reads stay unhooked."""
+
+    def hold_outputs(self) -> None:
+        """Keep this unit's Real outputs out of its attributes, in the list it publishes.
+
+        Call it in ``__init__`` after the last output is declared. The start values move from the
+        attributes into the base's held list; from then on every hook that changes an output
+        publishes the whole list (:meth:`publish_outputs`) and writes no output attribute. A read
+        by value reference takes the values from the held list, a read by name (``unit.CL``) finds
+        them through ``__getattr__``; no output is written into the instance ``__dict__`` per step
+        (for a unit with many outputs, most of a step's dictionary work). Setting a held output
+        is an error, as FMI 2.0 allows no ``fmi2SetReal`` of a calculated output."""
+        fast = self._fast
+        if fast.held is not None:
+            return
+        if fast.real_getters or fast.output_check is not None:
+            raise TypeError(f"{self.unit_name}: hold_outputs() after the outputs were first read")
+        names = self._real_output_names()
+        attributes = self.__dict__
+        fast.held = [attributes.pop(name) for name in names]
+        remaining = dict(attributes)
+        attributes.clear()          # a fresh table: the removed keys would leave dummy slots that
+        attributes.update(remaining)  # every later lookup in this dict probes past
+        fast.held_index = {name: position for position, name in enumerate(names)}
+        fast.held_dict_len = len(self.__dict__)
+        fast.forget_set_plans()
+
+    def __getattr__(self, name: str):
+        """A held output read by name (:meth:`hold_outputs`): its value in the held list."""
+        fast = self.__dict__.get("_fast")
+        index = None if fast is None else fast.held_index
+        if index is not None and name in index:
+            return fast.held[index[name]]
+        raise AttributeError(f"'{type(self).__name__}' object has no attribute '{name}'")
+
+    def _check_no_output_attribute(self) -> None:
+        """Fail naming a held output found in the instance ``__dict__`` (written by name, where it
+        would hide the held value); else note the ``__dict__``'s new length."""
+        fast = self._fast
+        written = [name for name in fast.held_index if name in self.__dict__]
+        if written:
+            self.fail(f"output '{written[0]}' written as an attribute; a unit holding its outputs "
+                      "publishes them (publish_outputs)")
+        fast.held_dict_len = len(self.__dict__)
