@@ -9,11 +9,14 @@ What it does, in one process:
 2. flies the scenario for 90 s simulated at 100 Hz with the MCAP log on (no profiler), ``--repeat``
    times with the default engine (``in_process``: pythonfmu FMUs called directly, see
    :mod:`master.inprocess`) and as often through every FMU's FMI binary (engine ``fmi``);
-3. steps the ``jsbsim`` package's B747 model (the PyPI wheel ships ``aircraft/B747``) for the same
-   90 s at 100 Hz (``set_dt(0.01)``, from a level initial condition at the scenario's altitude and
-   airspeed, engines running) before the first closed-loop run and after each one. A run's JSBSim
-   ratio is the mean of the JSBSim real-time factors just before and after it divided by its own,
-   so the two are measured adjacent in time and a drift of the shared host's speed moves both;
+3. steps the ``jsbsim`` package's B747 model (the PyPI wheel ships ``aircraft/B747``) at 100 Hz
+   (``set_dt(0.01)``, from a level trimmed condition at the scenario's altitude and airspeed,
+   engines running, restarted every 90 s simulated) in slices of 500 steps interleaved into each
+   closed-loop run: the run's ``step_hook`` runs one slice every 50 of its steps, both are timed
+   separately, and a run's JSBSim ratio is JSBSim's real-time factor over the slices inside it
+   divided by the run's own without them. The shared host's speed changes within seconds; both
+   sides are sampled a few milliseconds apart all through the run, so such a change moves both
+   alike (each slice also costs both sides a cache warm-up, once per 50 steps);
 4. flies it again under :mod:`cProfile` (``--profile-duration`` simulated seconds, default engine)
    and prints where the time goes: per unit the cumulative time of the facade's Python methods
    (``do_step``, ``evaluate``, ...), the facades' compiled FMI calls (invisible to cProfile, so
@@ -21,10 +24,10 @@ What it does, in one process:
 
 Figures (``key: value``, recorded in ``bench/results/closed_loop.json`` unless ``--no-record``):
 with ``--units``, ``unit_<name>_us`` (wall microseconds per replayed step of each unit alone); then
-``jsbsim_rtf`` (the median of the JSBSim runs), ``closed_loop_fmi_rtf`` (best ``fmi`` run) and
-``jsbsim_ratio_fmi`` (median of the ``fmi`` runs' ratios), ``jsbsim_ratio`` (median of the
-default engine's runs' ratios) and, last, ``closed_loop_rtf: <simulated seconds per wall second>``
-(the default engine's best run).
+``jsbsim_rtf`` (the median over the runs of JSBSim's slices inside them), ``closed_loop_fmi_rtf``
+(best ``fmi`` run) and ``jsbsim_ratio_fmi`` (median of the ``fmi`` runs' ratios), ``jsbsim_ratio``
+(median of the default engine's runs' ratios) and, last,
+``closed_loop_rtf: <simulated seconds per wall second>`` (the default engine's best run).
 
 Usage: ``.venv/bin/python bench/closed_loop.py [--duration 90] [--profile-duration 30] [--repeat 1]
 [--units] [--no-record]``
@@ -109,11 +112,13 @@ def setup() -> tuple:
         return scenario, simulation, variant, result, note
 
 
-def timed_run(simulation: Simulation, duration: float, log_dir: Path) -> tuple[float, float]:
-    """(wall, process CPU) seconds of one logged run of ``duration`` simulated seconds."""
+def timed_run(simulation: Simulation, duration: float, log_dir: Path,
+              step_hook: Callable[[float], None] | None = None) -> tuple[float, float]:
+    """(wall, process CPU) seconds of one logged run of ``duration`` simulated seconds, with
+    ``step_hook`` called at every communication point (its own time included)."""
     log_path = log_dir / "closed_loop.mcap"
     start, start_cpu = time.perf_counter(), time.process_time()
-    result = simulation.run(duration, log_path=log_path, record=False)
+    result = simulation.run(duration, log_path=log_path, record=False, step_hook=step_hook)
     wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
     assert result.steps == int(round(duration / simulation.step))
     return wall, cpu
@@ -121,7 +126,7 @@ def timed_run(simulation: Simulation, duration: float, log_dir: Path) -> tuple[f
 
 @dataclass
 class EnginePairs:
-    """One engine's timed runs, each with the JSBSim real-time factor measured around it."""
+    """One engine's timed runs, each with the JSBSim real-time factor measured inside it."""
 
     runs: list[tuple[float, float]] = field(default_factory=list)   # (wall, process CPU) s
     ratios: list[float] = field(default_factory=list)
@@ -139,28 +144,76 @@ class PairedRuns(dict):
     jsbsim_what: str
 
 
-def paired_runs(simulation: Simulation, duration: float, log_dir: Path, repeat: int,
-                reference: Callable[[], tuple[float, str]]) -> PairedRuns:
-    """``repeat`` runs of each engine, alternating with JSBSim reference runs.
+#: closed-loop steps between two JSBSim slices, and JSBSim steps per slice
+SLICE_EVERY = 50
+SLICE_STEPS = 500
 
-    The order is JSBSim, in_process, JSBSim, fmi, JSBSim, in_process, ... JSBSim. Each closed-loop
-    run's ratio divides the mean of the JSBSim real-time factors just before and just after it by
-    its own, so a drift of the shared host's speed during the bench moves both alike.
-    """
+
+class InterleavedReference:
+    """JSBSim stepped in slices from a closed-loop run's ``step_hook``, each slice timed.
+
+    ``make()`` returns a fresh trimmed JSBSim (an ``FGFDMExec``) and its description; after
+    ``restart_steps`` steps the next slice starts from a fresh one (made outside the timing)."""
+
+    def __init__(self, make: Callable[[], tuple[object, str]], restart_steps: int) -> None:
+        self.make = make
+        self.restart_steps = restart_steps
+        self.fdm, self.what = make()
+        self.done = 0
+        self.wall = self.cpu = 0.0
+        self.steps = 0
+        self.calls = 0
+
+    def reset_timing(self) -> None:
+        self.wall = self.cpu = 0.0
+        self.steps = self.calls = 0
+
+    def slice(self) -> None:
+        """JSBSim's next :data:`SLICE_STEPS` steps, timed (wall and process CPU)."""
+        if self.done >= self.restart_steps:
+            self.fdm, _ = self.make()
+            self.done = 0
+        run = self.fdm.run
+        start, start_cpu = time.perf_counter(), time.process_time()
+        for _ in range(SLICE_STEPS):
+            run()
+        self.wall += time.perf_counter() - start
+        self.cpu += time.process_time() - start_cpu
+        self.steps += SLICE_STEPS
+        self.done += SLICE_STEPS
+
+    def hook(self, _t: float) -> None:
+        """The closed loop's ``step_hook``: a slice every :data:`SLICE_EVERY` calls."""
+        self.calls += 1
+        if self.calls % SLICE_EVERY == 0:
+            self.slice()
+
+    def rtf(self, step: float) -> float:
+        """JSBSim's real-time factor over the slices since the last :meth:`reset_timing`."""
+        return self.steps * step / self.wall
+
+
+def paired_runs(simulation: Simulation, duration: float, log_dir: Path, repeat: int,
+                reference: InterleavedReference) -> PairedRuns:
+    """``repeat`` runs of each engine (in_process, fmi, in_process, ...), JSBSim interleaved.
+
+    Each run's wall and CPU time are the run's minus the JSBSim slices inside it; its ratio
+    divides JSBSim's real-time factor over those slices by the run's own."""
     result = PairedRuns(in_process=EnginePairs(), fmi=EnginePairs())
-    before, result.jsbsim_what = reference()
-    result.jsbsim_rtfs = [before]
+    result.jsbsim_what = reference.what
+    result.jsbsim_rtfs = []
     default_engine = simulation.engine
     try:
         for _ in range(repeat):
             for engine in ("in_process", "fmi"):
                 simulation.engine = engine
-                wall, cpu = timed_run(simulation, duration, log_dir)
-                after, _ = reference()
-                result.jsbsim_rtfs.append(after)
+                reference.reset_timing()
+                wall, cpu = timed_run(simulation, duration, log_dir, reference.hook)
+                wall, cpu = wall - reference.wall, cpu - reference.cpu
+                jsbsim = reference.rtf(simulation.step)
+                result.jsbsim_rtfs.append(jsbsim)
                 result[engine].runs.append((wall, cpu))
-                result[engine].ratios.append(0.5 * (before + after) / (duration / wall))
-                before = after
+                result[engine].ratios.append(jsbsim / (duration / wall))
     finally:
         simulation.engine = default_engine
     return result
@@ -359,8 +412,9 @@ def unit_table(simulation: Simulation, duration: float) -> list[tuple]:
 
 
 # --------------------------------------------------------------------------- jsbsim reference
-def jsbsim_rtf(duration: float, step: float, altitude_m: float, airspeed_ms: float) -> tuple[float, str]:
-    """(real-time factor, description) of JSBSim's B747 stepped at ``step`` for ``duration``."""
+def jsbsim_b747(step: float, altitude_m: float, airspeed_ms: float) -> tuple[object, str]:
+    """(JSBSim ``FGFDMExec`` of the B747 at ``step`` s, trimmed level at the given altitude and
+    airspeed with flaps and gear down, engines running; its description)."""
     import jsbsim
 
     fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
@@ -382,14 +436,7 @@ def jsbsim_rtf(duration: float, step: float, altitude_m: float, airspeed_ms: flo
         fdm["simulation/do_simple_trim"] = 1
     except Exception:  # noqa: BLE001 - JSBSim raises when the trim does not converge
         trimmed = "untrimmed (trim did not converge)"
-    steps = int(round(duration / step))
-    start = time.perf_counter()
-    for _ in range(steps):
-        fdm.run()
-    wall = time.perf_counter() - start
-    what = (f"JSBSim {jsbsim.__version__} aircraft {aircraft}, {trimmed}, {steps} steps of {step} s; "
-            f"end altitude {fdm['position/h-sl-ft'] * FT:.0f} m, airspeed {fdm['velocities/vc-kts']:.0f} kt")
-    return duration / wall, what
+    return fdm, f"JSBSim {jsbsim.__version__} aircraft {aircraft}, {trimmed}, steps of {step} s"
 
 
 # --------------------------------------------------------------------------- main
@@ -429,8 +476,9 @@ def main() -> None:
     print(f"order: {' '.join(simulation.schedule.order)}; BLAS threads: "
           f"{'library default' if BLAS_DEFAULT else os.environ.get('OPENBLAS_NUM_THREADS')}")
 
-    reference = functools.partial(jsbsim_rtf, args.duration, scenario.step, scenario.initial["altitude"],
-                                  scenario.initial["airspeed"])
+    make = functools.partial(jsbsim_b747, scenario.step, scenario.initial["altitude"],
+                             scenario.initial["airspeed"])
+    reference = InterleavedReference(make, int(round(args.duration / scenario.step)))
     with tempfile.TemporaryDirectory(prefix="closed_loop_") as folder:
         log_dir = Path(folder)
         paired = paired_runs(simulation, args.duration, log_dir, max(1, args.repeat), reference)
@@ -448,7 +496,7 @@ def main() -> None:
         print(f"the same through every FMU's FMI binary (engine fmi): {fmi_wall:.2f} s wall "
               f"({fmi_wall / steps * 1e6:.0f} us per step), real-time factor {fmi_rtf:.2f}")
         for engine, pairs in paired.items():
-            print(f"  JSBSim ratio per run, engine {engine} (JSBSim's real-time factor around the run / "
+            print(f"  JSBSim ratio per run, engine {engine} (JSBSim's real-time factor inside the run / "
                   f"the run's): {', '.join(f'{r:.1f}' for r in pairs.ratios)}; median {pairs.ratio:.1f}")
         if args.profile_duration > 0:
             rows = profiled_run(simulation, args.profile_duration, log_dir)
@@ -471,8 +519,9 @@ def main() -> None:
             print(f"  {'sum':<12s} {'':3s} {'':4s} {total:13.1f} {total_cpu:12.1f}")
 
     jsb_rtf, jsb_what = statistics.median(paired.jsbsim_rtfs), paired.jsbsim_what
-    print(f"jsbsim reference: {jsb_what}: real-time factor {jsb_rtf:.0f} (median of "
-          f"{len(paired.jsbsim_rtfs)} runs: {', '.join(f'{r:.0f}' for r in paired.jsbsim_rtfs)})")
+    print(f"jsbsim reference: {jsb_what}, {SLICE_STEPS} steps after every {SLICE_EVERY} of each "
+          f"closed-loop run, restarted every {args.duration:g} s simulated: real-time factor "
+          f"{jsb_rtf:.0f} (median over the runs: {', '.join(f'{r:.0f}' for r in paired.jsbsim_rtfs)})")
     if not math.isfinite(rtf):
         raise SystemExit("no figure")
     figures.add("jsbsim_rtf", jsb_rtf, 0)
