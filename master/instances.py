@@ -275,17 +275,29 @@ SHARED_RUNTIME_PACKAGES = frozenset({"pythonfmu"})
 
 def bundled_module_names(unzipdir: str) -> set[str]:
     """Top-level names of the Python modules and packages a pythonfmu FMU bundles in ``resources/``
-    (none for other FMUs), its shared runtime (:data:`SHARED_RUNTIME_PACKAGES`) left out."""
-    resources = Path(unzipdir) / "resources"
-    if not (resources / "slavemodule.txt").is_file():
+    (none for other FMUs), its shared runtime (:data:`SHARED_RUNTIME_PACKAGES`) left out. Read
+    again only when the ``resources`` folder's listing changed (its modification time)."""
+    resources = os.path.join(unzipdir, "resources")
+    try:
+        listed = os.stat(resources).st_mtime_ns
+    except OSError:
         return set()
+    return set(_bundled_names(resources, listed))
+
+
+@functools.lru_cache(maxsize=256)
+def _bundled_names(resources: str, _listed: int) -> frozenset[str]:
+    """:func:`bundled_module_names` of the ``resources`` folder as it is listed at ``_listed``."""
+    folder = Path(resources)
+    if not (folder / "slavemodule.txt").is_file():
+        return frozenset()
     names = set()
-    for entry in resources.iterdir():
+    for entry in folder.iterdir():
         if entry.is_dir() and any(entry.glob("__init__.*")):
             names.add(entry.name)
         elif entry.is_file() and entry.suffix in (".py", ".so", ".pyd"):
             names.add(entry.name.split(".", 1)[0])
-    return names - SHARED_RUNTIME_PACKAGES
+    return frozenset(names - SHARED_RUNTIME_PACKAGES)
 
 
 @contextlib.contextmanager
@@ -297,15 +309,29 @@ def own_bundled_modules(unzipdir: str) -> Iterator[dict[str, object]]:
     (:func:`identical_copy_loaded`). Yields the hidden modules by name."""
     folder = Path(unzipdir) / "resources"
     names = {name for name in bundled_module_names(unzipdir) if not identical_copy_loaded(name, folder)}
-    hidden = {name: module for name, module in list(sys.modules.items())
-              if name.partition(".")[0] in names
-              and not _file_under(getattr(module, "__file__", None), folder)}
+    hidden = _loaded_elsewhere(names, folder)
     for name in hidden:
         del sys.modules[name]
     try:
         yield hidden
     finally:
         sys.modules.update(hidden)
+
+
+def _loaded_elsewhere(names: set[str], folder: Path) -> dict[str, object]:
+    """The imported modules named ``names`` or inside those packages whose file is not under
+    ``folder`` (or that have none), by name. ``sys.modules`` is searched only when one of the
+    top-level modules is imported from elsewhere: a package's submodules are imported from its own
+    folder, and none is imported without its package (the import system's rule; whoever removes a
+    package from ``sys.modules`` by hand removes its submodules with it, as this module does)."""
+    modules = sys.modules
+    if not any(name in modules and not _file_under(getattr(modules[name], "__file__", None), folder)
+               for name in names):
+        return {}
+    tops, dotted = tuple(names), tuple(name + "." for name in names)
+    return {key: module for key, module in list(sys.modules.items())
+            if key.startswith(tops) and (key in names or key.startswith(dotted))
+            and not _file_under(getattr(module, "__file__", None), folder)}
 
 
 def identical_copy_loaded(name: str, resources: Path) -> bool:

@@ -3,6 +3,7 @@ the host's own copies of the modules an FMU bundles."""
 
 from __future__ import annotations
 
+import os
 import sys
 import types
 
@@ -71,6 +72,34 @@ def test_an_instantiation_hides_the_hosts_copies_of_the_bundled_modules_then_put
     assert all(sys.modules[name] is module for name, module in host.items())   # the host's again
     with own_bundled_modules(str(tmp_path / "not_pythonfmu")) as hidden:
         assert hidden == {}
+
+
+def test_the_bundled_names_follow_the_resources_listing(tmp_path):
+    resources = tmp_path / "resources"
+    resources.mkdir()
+    (resources / "slavemodule.txt").write_text("demo_unit_fmu")
+    (resources / "demo_unit_fmu.py").write_text("")
+    assert bundled_module_names(str(tmp_path)) == {"demo_unit_fmu"}
+    (resources / "demo_late.py").write_text("")                 # a new entry changes the listing
+    os.utime(resources, ns=(0, resources.stat().st_mtime_ns + 1_000_000))
+    assert bundled_module_names(str(tmp_path)) == {"demo_unit_fmu", "demo_late"}
+    assert bundled_module_names(str(tmp_path / "missing")) == set()
+
+
+def test_an_instantiation_whose_modules_are_its_own_hides_nothing(tmp_path, monkeypatch):
+    resources = tmp_path / "resources"
+    (resources / "demo_core").mkdir(parents=True)
+    (resources / "slavemodule.txt").write_text("demo_unit_fmu")
+    (resources / "demo_unit_fmu.py").write_text("")
+    (resources / "demo_core" / "__init__.py").write_text("")
+    own = {"demo_core": _module("demo_core", str(resources / "demo_core" / "__init__.py")),
+           "demo_core.tables": _module("demo_core.tables", str(resources / "demo_core" / "tables.py")),
+           "demo_unit_fmu": _module("demo_unit_fmu", str(resources / "demo_unit_fmu.py"))}
+    for name, module in own.items():
+        monkeypatch.setitem(sys.modules, name, module)
+    with own_bundled_modules(str(tmp_path)) as hidden:
+        assert hidden == {}
+        assert all(sys.modules[name] is module for name, module in own.items())
 
 
 def _package(folder, name: str, text: str):
