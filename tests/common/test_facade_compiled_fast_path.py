@@ -224,3 +224,40 @@ def test_a_read_into_a_buffer_gives_the_values_get_real_returns(facade):
         assert out.tolist() == twin.get_real(outputs) == [probe.y, probe.z]
     with pytest.raises(facade.UnitInputError, match="probe: value reference 999 is not a Real variable"):
         getattr(probe, READ_INTO)([999], np.zeros(1))
+
+
+def test_in_initialization_mode_a_set_of_the_values_already_there_does_not_restart_the_unit(facade):
+    """A master sweeping its connections until they settle sets the same values again; the unit
+    restarts (``start``) only where a value changed, bit for bit (-0.0 is not 0.0)."""
+
+    class Counted(facade.UnitSlave):
+        unit_name = "counted"
+
+        def __init__(self, **kwargs) -> None:
+            super().__init__(**kwargs)
+            self.add_input("a", 0.0, "m", "ranged input", -1.0, 1.0)
+            self.add_parameter("k", 2.0, "1", "ranged parameter", 0.0, 10.0)
+            self.add_output("y", 0.0, "m", "k a", None)
+            self.starts = 0
+
+        def start(self) -> None:
+            self.starts += 1
+            self.y = self.k * self.a
+
+    unit = Counted(instance_name="counted")
+    unit.enter_initialization_mode()
+    block, y = refs(unit, "a", "k"), refs(unit, "y")
+    sweeps = [([0.5, 2.0], 1), ([0.5, 2.0], 0), ([0.5, 3.0], 1), ([0.5, 3.0], 0), ([0.0, 3.0], 1),
+              ([-0.0, 3.0], 1), ([-0.0, 3.0], 0)]
+    for values, restarts in sweeps:
+        before = unit.starts
+        unit.set_real(block, values)
+        assert unit.get_real(y) == [values[0] * values[1]]
+        assert unit.starts - before == restarts, values
+    version = unit.parameter_version
+    unit.set_real(block, [-0.0, 3.0])                  # unchanged: the parameter counts no set
+    assert unit.parameter_version == version
+    unit.exit_initialization_mode()
+    unit.do_step(0.0, 0.01)
+    unit.set_real(block, [-0.0, 3.0])                  # after initialization every set counts
+    assert unit.parameter_version == version + 1

@@ -57,6 +57,8 @@ cdef class _SetPlan:
     cdef public tuple ranged
     @cython.locals(i=Py_ssize_t, item=object, value=double, low=double, high=double, position=Py_ssize_t)
     cpdef Py_ssize_t apply(self, dict attributes, list values) except? -2
+    @cython.locals(i=Py_ssize_t, old=double, new=double)
+    cpdef bint unchanged(self, dict attributes, list values) except -1
 
 
 cdef class _FastPath:

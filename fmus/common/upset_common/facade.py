@@ -266,6 +266,16 @@ class _SetPlan:
         attributes.update(zip(self.names, values))  # noqa: B905 (lengths checked by the caller)
         return -1
 
+    def unchanged(self, attributes: dict, values: list) -> bool:
+        """True when every value is the one under its name already, bit for bit (so 0.0 is not
+        -0.0, and NaN is never unchanged)."""
+        for i in range(self.n):
+            old = attributes[self.names[i]]
+            new = values[i]
+            if not (old == new and (old != 0.0 or math.copysign(1.0, old) == math.copysign(1.0, new))):
+                return False
+        return True
+
     def parameters_before(self, position: int) -> int:
         """How many of the values before ``position`` are parameters."""
         return self.kinds[:position].count(_PARAMETER)
@@ -369,6 +379,8 @@ class _FastPath:
             raise ValueError(f"{self.slave.unit_name}: set_real of {plan.n} value references "
                              f"got {len(values)} values")
         attributes: dict = self.attributes
+        if attributes["_initializing"] and plan.unchanged(attributes, values):
+            return   # a master's sweep that brings the values already set: no restart of the unit
         position = plan.apply(attributes, values)
         if position >= 0:
             attributes["parameter_version"] += plan.parameters_before(position)
