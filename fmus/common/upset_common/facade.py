@@ -799,11 +799,10 @@ class UnitSlave(Fmi2Slave):
         """Hand the base every Real output's value, in value-reference order (the order of the
         outputs' declaration), as a new list that this unit has just written into its attributes
         (or, holding its outputs, instead of them: :meth:`HoldingUnitSlave.hold_outputs`) and found
-        finite; call it at
-        the end of ``step`` or ``evaluate``, after the last write of an output. The base then skips
-        its own read and check of the outputs after that hook and (compiled) returns this list to
-        the next ``get_real`` of every output while no value changed since; the list is the base's
-        from then on."""
+        finite; call it at the end of ``step`` or ``evaluate``, after the last write of an output.
+        The base then skips its own read and check of the outputs after that hook and (compiled)
+        returns this list to the next ``get_real`` of every output while no value changed since;
+        the list is the base's from then on."""
         self._fast.published = values
 
     # ------------------------------------------------------------------ errors
@@ -997,11 +996,7 @@ class HoldingUnitSlave(UnitSlave):
         if fast.real_getters or fast.output_check is not None:
             raise TypeError(f"{self.unit_name}: hold_outputs() after the outputs were first read")
         names = self._real_output_names()
-        attributes = self.__dict__
-        fast.held = [attributes.pop(name) for name in names]
-        remaining = dict(attributes)
-        attributes.clear()          # a fresh table: the removed keys would leave dummy slots that
-        attributes.update(remaining)  # every later lookup in this dict probes past
+        fast.held = [self.__dict__.pop(name) for name in names]
         fast.held_index = {name: position for position, name in enumerate(names)}
         fast.held_dict_len = len(self.__dict__)
         fast.forget_set_plans()
