@@ -37,17 +37,13 @@ Times: ``log_time`` = ``publish_time`` = simulation time in ns; the float ``time
 exact value. No wall-clock time is written, so the same writes give byte-identical files.
 
 Crash safety: messages are buffered in memory up to ``chunk_size`` bytes (256 KiB: about 1 s of
-the 7-unit system at 100 Hz); then the full chunk is handed to the writer's thread, which
-compresses it and writes it with its indexes and flushes the file to the OS while the run goes
-on (the chunk before it is written first: at most one is behind, and the bytes are those of a
-writer without the thread). A Python exception inside ``with RunLogger(...)`` or an explicit
-``close(error)`` writes the pending chunks, a ``summary`` metadata record with the error and the
+the 7-unit system at 100 Hz), then one compressed chunk and its indexes are written and the file is
+flushed to the OS. A Python exception inside ``with RunLogger(...)`` or an explicit
+``close(error)`` writes the pending chunk, a ``summary`` metadata record with the error and the
 MCAP summary/footer, so the file is complete and valid. A hard kill of the process (SIGKILL) loses
-the chunk still in memory and, in the millisecond or two after a chunk filled, the one being
-written: the file then has no footer, ``read_log``/``read_metadata`` still read every complete
-chunk (status ``incomplete``), and ``mcap recover`` repairs it for other tools. No fsync is done,
-so an OS crash or power loss can lose what the OS had not yet written. A chunk whose write fails
-(a full disk) raises :class:`LogError` naming the file at the next chunk or at ``close``.
+only the chunk still in memory: the file then has no footer, ``read_log``/``read_metadata`` still
+read every complete chunk (status ``incomplete``), and ``mcap recover`` repairs it for other tools.
+No fsync is done, so an OS crash or power loss can lose what the OS had not yet written.
 """
 
 from __future__ import annotations
@@ -60,7 +56,6 @@ import re
 import struct
 import zlib
 from collections.abc import Callable
-from concurrent.futures import Future, ThreadPoolExecutor
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from types import TracebackType
@@ -251,24 +246,14 @@ class _McapFileWriter:
         self._channel_counts: dict[int, int] = {}
         self._message_count = 0
         self._start_time = self._end_time = 0
-        #: the thread that compresses and writes full chunks behind the caller (made at the first),
-        #: and the chunk it is writing
-        self._behind: ThreadPoolExecutor | None = None
-        self._pending: Future | None = None
         self._stream.write(_MCAP_MAGIC)
         Header(profile="", library=library).write(self._records)
         self._emit()
 
     def _emit(self) -> int:
-        """Write the records built so far, after the chunk being written behind (if any); returns
-        the file offset where they start."""
-        self.drain()
-        return self._write_records(self._records)
-
-    def _write_records(self, builder: RecordBuilder) -> int:
-        """Write the records of ``builder``; returns the file offset where they start."""
+        """Write the records built so far; returns the file offset where they start."""
         offset = self._stream.tell()
-        self._stream.write(builder.end())
+        self._stream.write(self._records.end())
         return offset
 
     def register_schema(self, name: str, encoding: str, data: bytes) -> int:
@@ -388,60 +373,36 @@ class _McapFileWriter:
             self._chunk_start = stamp
 
     def flush_chunk(self) -> None:
-        """Write the chunk in memory (if any) with its message indexes, after the chunk being
-        written behind (if any)."""
-        self.drain()
-        taken = self._take_chunk()
-        if taken is not None:
-            try:
-                self._write_chunk(*taken)
-            except Exception as error:  # the stream's or the compressor's, whatever their type
-                raise self._chunk_error(error) from error
-
-    def flush_chunk_behind(self) -> None:
-        """:meth:`flush_chunk` on the writer's thread: the chunk in memory is taken (its bytes and
-        message indexes) and then compressed, written and flushed to the OS while the caller goes
-        on. The chunk before it is written first, so at most one chunk is behind; zstd, lz4 and
-        crc32 release the GIL, so on a second core this costs the caller little but the taking."""
-        self.drain()
-        taken = self._take_chunk()
-        if taken is None:
-            return
-        if self._behind is None:
-            self._behind = ThreadPoolExecutor(max_workers=1, thread_name_prefix="mcap-chunk")
-        self._pending = self._behind.submit(self._write_chunk, *taken)
-
-    def drain(self) -> None:
-        """Wait for the chunk being written behind (if any); its failure is raised here, as a
-        :class:`LogError` naming the file."""
-        pending, self._pending = self._pending, None
-        if pending is None:
-            return
-        try:
-            pending.result()
-        except Exception as error:  # the stream's or the compressor's, whatever their type
-            raise self._chunk_error(error) from error
-
-    def _chunk_error(self, error: Exception) -> LogError:
-        """The error of a chunk that could not be written, naming the file."""
-        name = getattr(self._stream, "name", "the run log")
-        return LogError(f"{name}: writing a chunk failed ({type(error).__name__}: {error})")
-
-    def stop_behind(self) -> None:
-        """Wait for the chunk being written behind and end the writer's thread."""
-        try:
-            self.drain()
-        finally:
-            if self._behind is not None:
-                self._behind.shutdown(wait=True)
-                self._behind = None
-
-    def _take_chunk(self) -> tuple[bytes, int, int, dict[int, np.ndarray]] | None:
-        """The chunk in memory as (its bytes, first and last stamp [ns], message indexes), the
-        in-memory state cleared for the next one; None when it is empty."""
+        """Write the chunk in memory (if any) with its message indexes."""
         if not self._chunk:
-            return None
-        taken = (bytes(self._chunk), self._chunk_start, self._chunk_end, self._chunk_message_indexes())
+            return
+        raw = bytes(self._chunk)
+        if self._compression == "zstd":
+            data = self._zstd.compress(raw)
+        elif self._compression == "lz4":
+            data = lz4_frame.compress(raw)
+        else:
+            data = raw
+        Chunk(message_start_time=self._chunk_start, message_end_time=self._chunk_end,
+              uncompressed_size=len(raw), uncompressed_crc=zlib.crc32(raw),
+              compression=self._compression, data=data).write(self._records)
+        chunk_length = self._records.count
+        chunk_offset = self._emit()
+        index_offsets: dict[int, int] = {}
+        index_bytes = bytearray()
+        index_start = chunk_offset + chunk_length
+        for channel_id, pairs in sorted(self._chunk_message_indexes().items()):
+            entries = pairs.tobytes()
+            index_offsets[channel_id] = index_start + len(index_bytes)
+            index_bytes += _INDEX_HEADER.pack(Opcode.MESSAGE_INDEX, 2 + 4 + len(entries), channel_id,
+                                              len(entries))
+            index_bytes += entries
+        self._stream.write(bytes(index_bytes))
+        self._chunk_indexes.append(ChunkIndex(
+            message_start_time=self._chunk_start, message_end_time=self._chunk_end,
+            chunk_start_offset=chunk_offset, chunk_length=chunk_length,
+            message_index_offsets=index_offsets, message_index_length=len(index_bytes),
+            compression=self._compression, compressed_size=len(data), uncompressed_size=len(raw)))
         self._chunk.clear()
         self._chunk_times.clear()
         self._chunk_offsets.clear()
@@ -451,38 +412,6 @@ class _McapFileWriter:
             step.chunk_bases.clear()
             step.chunk_stamps.clear()
         self._chunk_steps.clear()
-        return taken
-
-    def _write_chunk(self, raw: bytes, start: int, end: int, indexes: dict[int, np.ndarray]) -> None:
-        """Compress ``raw`` and write it as one chunk record of messages stamped ``start`` to
-        ``end`` [ns], then its message ``indexes``, and flush the file to the OS."""
-        if self._compression == "zstd":
-            data = self._zstd.compress(raw)
-        elif self._compression == "lz4":
-            data = lz4_frame.compress(raw)
-        else:
-            data = raw
-        records = RecordBuilder()
-        Chunk(message_start_time=start, message_end_time=end, uncompressed_size=len(raw),
-              uncompressed_crc=zlib.crc32(raw), compression=self._compression, data=data).write(records)
-        chunk_length = records.count
-        chunk_offset = self._write_records(records)
-        index_offsets: dict[int, int] = {}
-        index_bytes = bytearray()
-        index_start = chunk_offset + chunk_length
-        for channel_id, pairs in sorted(indexes.items()):
-            entries = pairs.tobytes()
-            index_offsets[channel_id] = index_start + len(index_bytes)
-            index_bytes += _INDEX_HEADER.pack(Opcode.MESSAGE_INDEX, 2 + 4 + len(entries), channel_id,
-                                              len(entries))
-            index_bytes += entries
-        self._stream.write(bytes(index_bytes))
-        self._chunk_indexes.append(ChunkIndex(
-            message_start_time=start, message_end_time=end,
-            chunk_start_offset=chunk_offset, chunk_length=chunk_length,
-            message_index_offsets=index_offsets, message_index_length=len(index_bytes),
-            compression=self._compression, compressed_size=len(data), uncompressed_size=len(raw)))
-        self._stream.flush()
 
     def _chunk_message_indexes(self) -> dict[int, np.ndarray]:
         """Per channel of the chunk in memory, its (stamp, offset in the chunk) pairs in the
@@ -736,7 +665,7 @@ class RunLogger:
         state.sequence += 1
         self._message_count += 1
         if size >= self._chunk_size:
-            self._flush_behind()
+            self.flush()
 
     def write(self, channel: int, time: float, values: np.ndarray) -> None:
         """Log one step of one unit: ``values`` (float64, one per name) at simulation time [s]."""
@@ -773,7 +702,7 @@ class RunLogger:
         self._message_count += 1
         self._last_time = time
         if size >= self._chunk_size:
-            self._flush_behind()
+            self.flush()
 
     def bind_rows(self, rows: list[tuple[int, np.ndarray]]) -> BoundRows:
         """Bind ``(channel, row)`` pairs whose row buffers are written at every step (the same
@@ -804,8 +733,7 @@ class RunLogger:
             raise LogError(f"run log {self.path} is closed")
         if not time >= 0.0:
             raise LogError(f"log time must be >= 0, got {time!r}")
-        self._writer.append_records(round(time * _NS_PER_S), time, bound.step, self._chunk_size,
-                                    self._flush_behind)
+        self._writer.append_records(round(time * _NS_PER_S), time, bound.step, self._chunk_size, self.flush)
         self._message_count += len(bound.rows)
         self._last_time = time
 
@@ -841,7 +769,7 @@ class RunLogger:
         state.sequence += 1
         self._message_count += 1
         if size >= self._chunk_size:
-            self._flush_behind()
+            self.flush()
 
     def add_metadata(self, name: str, values: dict[str, object]) -> None:
         """Write a further metadata record (``run`` and ``summary`` are the logger's own)."""
@@ -852,15 +780,10 @@ class RunLogger:
         self._file.flush()
 
     def flush(self) -> None:
-        """Write the chunk in progress and flush the file to the OS (after the chunk being written
-        behind, if any)."""
+        """Write the chunk in progress and flush the file to the OS."""
         self._check_open()
         self._writer.flush_chunk()
         self._file.flush()
-
-    def _flush_behind(self) -> None:
-        """The flush of a full chunk: compressed and written on the writer's thread, behind the run."""
-        self._writer.flush_chunk_behind()
 
     # -- closing -----------------------------------------------------------------------------
     def close(self, error: str | None = None, stopped: str | None = None,
@@ -895,10 +818,7 @@ class RunLogger:
             self._writer.add_metadata(SUMMARY_METADATA_NAME, summary)
             self._writer.finish()
         finally:
-            try:
-                self._writer.stop_behind()
-            finally:
-                self._file.close()
+            self._file.close()
 
     def __enter__(self) -> RunLogger:
         return self

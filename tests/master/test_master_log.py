@@ -173,7 +173,7 @@ os.kill(os.getpid(), signal.SIGKILL)
 
 
 @pytest.mark.skipif(not hasattr(signal, "SIGKILL"), reason="needs POSIX signals")
-def test_hard_kill_loses_at_most_the_chunk_in_memory_and_the_one_being_written(tmp_path):
+def test_hard_kill_loses_at_most_the_last_chunk(tmp_path):
     path = tmp_path / "killed.mcap"
     result = subprocess.run([sys.executable, "-c", _KILLED_WRITER, str(path)], cwd=PROJECT_ROOT,
                             env={**os.environ, "PYTHONPATH": str(PROJECT_ROOT)}, timeout=60)
@@ -181,55 +181,10 @@ def test_hard_kill_loses_at_most_the_chunk_in_memory_and_the_one_being_written(t
     assert not path.read_bytes().endswith(b"\x89MCAP0\r\n")  # no footer: really cut short
     frame = read_log(path)["eom"]
     per_chunk = 4096 // (4 * 8 + 31) + 1  # messages of 32 data bytes + record overhead per chunk
-    assert 1000 - 2 * per_chunk <= len(frame) < 1000   # the writer's thread may hold the one before
+    assert 1000 - per_chunk <= len(frame) < 1000
     np.testing.assert_array_equal(frame["b"].to_numpy(), 2.0 * np.arange(len(frame)))
     meta = read_metadata(path)
     assert meta["status"] == "incomplete" and meta["seed"] == "1"
-
-
-def test_chunks_written_behind_the_run_are_the_bytes_of_a_writer_without_its_thread(tmp_path, monkeypatch):
-    import master.logging as logging_module
-
-    _write_run(tmp_path / "behind.mcap", steps=400, chunk_size=2048)
-    writer = logging_module._McapFileWriter
-    monkeypatch.setattr(writer, "flush_chunk_behind", writer.flush_chunk)   # every chunk in the caller
-    _write_run(tmp_path / "inline.mcap", steps=400, chunk_size=2048)
-    assert (tmp_path / "behind.mcap").read_bytes() == (tmp_path / "inline.mcap").read_bytes()
-    assert len(read_log(tmp_path / "behind.mcap")["eom"]) == 400
-
-
-class _FullDisk:
-    """A log stream that refuses every write after the first ``allowed`` bytes, as a full disk."""
-
-    def __init__(self, stream, allowed: int) -> None:
-        self.stream, self.allowed, self.name = stream, allowed, stream.name
-
-    def write(self, data) -> int:
-        if self.stream.tell() + len(data) > self.allowed:
-            raise OSError(28, "No space left on device")
-        return self.stream.write(data)
-
-    def tell(self) -> int:
-        return self.stream.tell()
-
-    def flush(self) -> None:
-        self.stream.flush()
-
-
-def test_a_chunk_that_fails_to_be_written_behind_the_run_is_a_log_error_naming_the_file(tmp_path):
-    path = tmp_path / "full.mcap"
-    log = RunLogger(path, {"seed": 1}, chunk_size=1024)
-    channel = log.add_channel("eom", EOM_NAMES, EOM_UNITS)
-    log._writer._stream = _FullDisk(log._file, allowed=log._file.tell() + 3000)
-    with pytest.raises(LogError, match=rf"{path}: writing a chunk failed \(OSError: .*No space left"):
-        for k in range(1000):                     # the error comes at the chunk after the failed one
-            log.write(channel, k * 0.01, _eom_values(k))
-    with pytest.raises(LogError):                  # the summary cannot be written either
-        log.close("disk full")
-    assert log.closed
-    frame = read_log(path)["eom"]                  # what was written before stays readable
-    assert 0 < len(frame) < 1000
-    np.testing.assert_array_equal(frame["V_tas"].to_numpy(), 80.0 + np.arange(len(frame)))
 
 
 def test_same_writes_give_byte_identical_files(tmp_path):
