@@ -328,9 +328,9 @@ def _loaded_elsewhere(names: set[str], folder: Path) -> dict[str, object]:
     if not any(name in modules and not _file_under(getattr(modules[name], "__file__", None), folder)
                for name in names):
         return {}
-    tops, dotted = tuple(names), tuple(name + "." for name in names)
-    return {key: module for key, module in list(sys.modules.items())
-            if key.startswith(tops) and (key in names or key.startswith(dotted))
+    dotted = tuple(name + "." for name in names)
+    return {key: module for key, module in list(modules.items())
+            if (key in names or key.startswith(dotted))
             and not _file_under(getattr(module, "__file__", None), folder)}
 
 
