@@ -64,17 +64,9 @@ def missing_extension_modules(fmu: Path, unit: str) -> list[str]:
     return missing
 
 
-#: appended to every probe: once its results are out, the process ends without its exit handlers.
-#: pythonfmu 0.7's binary reads freed memory in its exit-time finalizer (finalizePythonInterpreter,
-#: after an exit handler freed a block of createInstance; valgrind shows it for any build of any
-#: unit), which, depending on the heap layout, aborts the process ("corrupted double-linked list")
-#: after its work is done
-_EXIT_WITHOUT_FINALIZERS = "\nimport os as _os, sys as _sys\n_sys.stdout.flush()\n_os._exit(0)\n"
-
-
 def run_probe(script: str, *arguments: str) -> dict:
     """Run ``script`` (``python -c``) with ``arguments``; its last stdout line, read as JSON."""
-    done = subprocess.run([sys.executable, "-c", script + _EXIT_WITHOUT_FINALIZERS, *arguments],
+    done = subprocess.run([sys.executable, "-c", script, *arguments],
                           capture_output=True, text=True, timeout=300, cwd=PROJECT_ROOT)
     assert done.returncode == 0, done.stderr[-2000:]
     return json.loads(done.stdout.splitlines()[-1])

@@ -25,12 +25,12 @@ def host(tmp_path_factory):
     return build_host(tmp_path_factory.mktemp("host"))
 
 
-def _run(host, fmu, tmp_path, env_extra):
+def _run(host, fmu, tmp_path, env_extra, variable="y"):
     unzip = tmp_path / "fmu"
     with zipfile.ZipFile(fmu) as archive:
         archive.extractall(unzip)
     info = read_interface(fmu)
-    vr = info.variables["y"].value_reference
+    vr = info.variables[variable].value_reference
     env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON") and k != "LD_PRELOAD"}
     env.update(env_extra)
     binary = unzip / "binaries" / "linux64" / f"{info.model_identifier}.so"
@@ -49,3 +49,16 @@ def test_host_with_libpython_preloaded_runs_the_fmu(host, test_fmus, tmp_path):
     assert result.returncode == 0, result.stderr
     values = [float(v) for v in result.stdout.split()]
     assert values == pytest.approx([2.0 * math.sin(3.0 * 0.1 * (k + 1)) for k in range(10)], abs=1e-14)
+
+
+def test_host_with_libpython_preloaded_runs_a_unit_of_the_project_and_exits_cleanly(host, built_fmus,
+                                                                                   tmp_path):
+    # pythonfmu starts the interpreter here, so the unit registers no exit release of its own
+    # (upset_common.exit_release); the host releases the state itself after freeing the instance
+    result = _run(host, built_fmus["atmosphere"], tmp_path, python_environment(), variable="rho")
+    assert result.returncode == 0, result.stderr
+    height = 300.0                                    # the default pos_down, above a field at 0 m
+    temperature = 288.15 - 0.0065 * height            # ISA troposphere
+    pressure = 101325.0 * (temperature / 288.15) ** (9.80665 / (0.0065 * 287.05287))
+    assert [float(v) for v in result.stdout.split()] == pytest.approx(
+        [pressure / (287.05287 * temperature)] * 10, rel=1e-5)

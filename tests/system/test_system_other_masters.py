@@ -25,7 +25,6 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from upset.build import PROJECT_ROOT
 from upset.system_file import DEFAULT_SSD, write_system_ssp
 from upset_common.signals import DEFAULT_FLIGHT_CONDITION
 
@@ -76,10 +75,6 @@ def test_fmpy_ssp_simulation_runs_the_packed_system(default_ssp):
 
 _LIBCOSIM_SCRIPT = textwrap.dedent("""
     import json, sys
-    sys.path.insert(0, sys.argv[4])
-    # the host's part of pythonfmu 0.7's exit double release (docs/third_party_tools.md): an atexit
-    # hook empties every FMU library's interpreter state before the C-level exit handlers run
-    import master.instances  # noqa: F401
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
@@ -106,8 +101,7 @@ _LIBCOSIM_SCRIPT = textwrap.dedent("""
 def test_libcosim_runs_the_packed_system_from_the_defaults(default_ssp):
     pytest.importorskip("libcosimpy")
     duration = 2.0
-    command = [sys.executable, "-c", _LIBCOSIM_SCRIPT, str(default_ssp), str(duration), str(STEP),
-               str(PROJECT_ROOT)]
+    command = [sys.executable, "-c", _LIBCOSIM_SCRIPT, str(default_ssp), str(duration), str(STEP)]
     done = subprocess.run(command, capture_output=True, text=True, timeout=600)
     lines = [line for line in done.stdout.splitlines() if line.startswith("RESULT ")]
     assert done.returncode == 0 and lines, done.stderr[-2000:] + done.stdout[-2000:]
@@ -126,9 +120,6 @@ def test_libcosim_runs_the_packed_system_from_the_defaults(default_ssp):
 
 _CONTAINER_SCRIPT = textwrap.dedent("""
     import json, sys
-    sys.path.insert(0, sys.argv[4])
-    # the container loads the units' pythonfmu binaries: the same exit-time release as libcosim's
-    import master.instances  # noqa: F401
     from pathlib import Path
     import numpy as np
     from fmpy import simulate_fmu
@@ -148,8 +139,7 @@ def test_an_fmu_container_of_the_seven_units_runs_in_fmpy(default_ssp, tmp_path)
     pytest.importorskip("fmu_manipulation_toolbox")
     shutil.copy(default_ssp, tmp_path / "default.ssp")
     duration = 1.0
-    command = [sys.executable, "-c", _CONTAINER_SCRIPT, str(tmp_path), str(duration), str(STEP),
-               str(PROJECT_ROOT)]
+    command = [sys.executable, "-c", _CONTAINER_SCRIPT, str(tmp_path), str(duration), str(STEP)]
     done = subprocess.run(command, capture_output=True, text=True, timeout=600)
     lines = [line for line in done.stdout.splitlines() if line.startswith("RESULT ")]
     assert done.returncode == 0 and lines, done.stderr[-2000:] + done.stdout[-2000:]

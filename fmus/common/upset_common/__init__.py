@@ -1,4 +1,4 @@
-"""Helpers shared by the project's FMUs: the facade base and axis rotations.
+"""Helpers shared by the project's FMUs: the facade base, axis rotations and the exit release.
 
 The build bundles this package into every FMU under a name made from its files
 (``upset_common_<digest>``, ``upset.build.common_package_name``), so the FMUs of one build share
@@ -15,4 +15,4 @@ from .compiled import install_fallback
 
 install_fallback(__name__)
 
-from . import facade, frames, physics, settings, signals  # noqa: E402, F401  (see above)
+from . import exit_release, facade, frames, physics, settings, signals  # noqa: E402, F401  (see above)

@@ -41,6 +41,8 @@ What the base class does for every unit:
 * re-evaluates direct-feedthrough outputs lazily: after an input changed, the
   next ``get_real`` calls ``evaluate()`` first, so a Gauss-Seidel master sees
   outputs consistent with the inputs of the current communication point;
+* registers, at a unit's first instance in a Python host, the exit release of its FMU library's
+  pythonfmu interpreter state (:mod:`.exit_release`);
 * writes a complete modelDescription: unit definitions with ``rad``/``deg``
   display units, ``displayUnit`` on angles, ``ModelStructure`` with
   ``Outputs``, ``InitialUnknowns`` and ``dependencies`` (empty for outputs
@@ -71,6 +73,7 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, 
 from pythonfmu.enums import Fmi2Initial
 
 from .compiled import core_report
+from .exit_release import release_at_exit
 from .signals import SIGNALS
 
 try:  # Cython is a build-time dependency: without it (or uncompiled) the plain-Python paths run
@@ -526,6 +529,7 @@ class UnitSlave(Fmi2Slave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
+        release_at_exit(self.resources)
         self._meta: dict[str, VariableMeta] = {}
         self._real_names: dict[int, str] = {}
         self._checked: dict[int, tuple[float, float]] = {}
