@@ -41,7 +41,7 @@ What the base class does for every unit:
 * re-evaluates direct-feedthrough outputs lazily: after an input changed, the
   next ``get_real`` calls ``evaluate()`` first, so a Gauss-Seidel master sees
   outputs consistent with the inputs of the current communication point;
-* registers, at a unit's first instance in a Python host, the exit release of its FMU library's
+* registers, at a unit's first instance in a process, the exit release of its FMU library's
   pythonfmu interpreter state (:mod:`.exit_release`);
 * writes a complete modelDescription: unit definitions with ``rad``/``deg``
   display units, ``displayUnit`` on angles, ``ModelStructure`` with

@@ -1,11 +1,12 @@
 # ruff: noqa: E501  (embedded C source and XML keep their natural line lengths)
 """A minimal FMI 2.0 host in C (no Python inside): shows what a non-Python tool needs for pythonfmu FMUs.
 
-``host <binary.so> <resources-uri> <guid> <instance> <vr> <steps> <h>`` instantiates the FMU,
-initializes it, steps it and prints the Real variable ``vr`` after each step. After freeing the
-instance it calls the library's ``finalizePythonInterpreter`` where it exports one, the
-workaround docs/third_party_tools.md gives for pythonfmu 0.7's double release at exit (without
-it glibc aborts the host at exit once numpy's libraries are loaded).
+``host <binary.so> <resources-uri> <guid> <instance> <vr> <steps> <h> [leave]`` instantiates the
+FMU, initializes it, steps it and prints the Real variable ``vr`` after each step. After freeing
+the instance it calls the library's ``finalizePythonInterpreter`` where it exports one, as
+docs/third_party_tools.md tells a C host running third-party pythonfmu FMUs (pythonfmu 0.7
+releases that state twice at exit), unless a ninth argument asks it to leave the state to the
+FMU (this project's units register the release themselves, ``upset_common.exit_release``).
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 #define LOAD(T, name) T name = (T) dlsym(lib, #name); if (!name) { fprintf(stderr, "missing %s\n", #name); return 3; }
 
 int main(int argc, char **argv) {
-    if (argc != 8) { fprintf(stderr, "usage\n"); return 2; }
+    if (argc != 8 && argc != 9) { fprintf(stderr, "usage\n"); return 2; }
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!lib) { fprintf(stderr, "dlopen failed: %s\n", dlerror()); return 4; }
     LOAD(fmi2InstantiateTYPE *, fmi2Instantiate)
@@ -63,7 +64,7 @@ int main(int argc, char **argv) {
     /* pythonfmu 0.7 releases its interpreter state twice at exit: drop the library's reference
        first, as docs/third_party_tools.md tells other hosts to (a no-op for other FMUs) */
     void (*release)(void) = (void (*)(void)) dlsym(lib, "finalizePythonInterpreter");
-    if (release) release();
+    if (release && argc == 8) release();
     return 0;
 }
 """
