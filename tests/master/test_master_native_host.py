@@ -53,8 +53,8 @@ def test_host_with_libpython_preloaded_runs_the_fmu(host, test_fmus, tmp_path):
 
 def test_host_with_libpython_preloaded_runs_a_unit_of_the_project_and_exits_cleanly(host, built_fmus,
                                                                                    tmp_path):
-    # pythonfmu starts the interpreter here, so the unit registers no exit release of its own
-    # (upset_common.exit_release); the host releases the state itself after freeing the instance
+    # pythonfmu starts the interpreter here; the host releases the state after freeing the
+    # instance, and the unit's own exit handler (upset_common.exit_release) then finds it empty
     result = _run(host, built_fmus["atmosphere"], tmp_path, python_environment(), variable="rho")
     assert result.returncode == 0, result.stderr
     height = 300.0                                    # the default pos_down, above a field at 0 m
