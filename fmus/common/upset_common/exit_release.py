@@ -67,7 +67,7 @@ def release_at_exit(resources: str | os.PathLike[str] | None) -> list[str]:
     for path in fmu_binaries(key):
         library = loaded_library(path)
         release = getattr(library, STATE_RELEASE, None) if library is not None else None
-        if release is None or path in _registered:
+        if release is None:
             continue
         _pinned.append(ctypes.CDLL(path, mode=os.RTLD_LAZY))   # one reference more, never dropped
         _register_exit_handler(release)
