@@ -985,6 +985,12 @@ def read_metadata(path: Path | str) -> dict[str, str]:
     return result
 
 
+def read_metadata_record(path: Path | str, name: str) -> dict[str, str] | None:
+    """The metadata record ``name`` of a run log (e.g. the runner's ``initialization``), or None."""
+    record = _scan(path).metadata.get(name)
+    return None if record is None else dict(record)
+
+
 def read_run_metadata(path: Path | str) -> dict[str, str]:
     """The metadata the run was started with (no summary, no status), read through the file's
     summary index without decompressing the messages; a file cut before its summary is scanned."""

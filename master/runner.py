@@ -63,6 +63,7 @@ from master.checks import (
     closest,
     convert_parameter_units,
 )
+from master.initialization import INITIALIZATION_METADATA_NAME, InitializationReport, sweep_until_settled
 from master.inprocess import InProcessSlave, values_view
 from master.instances import (
     LOG_SINKS,
@@ -78,10 +79,6 @@ from master.ordering import Schedule, schedule
 from master.ssp import Component, Connection, ParameterBinding, System, read_ssd
 
 _STATUS = ["ok", "warning", "discard", "error", "fatal", "pending"]
-#: Connection sweeps in initialization mode before fmi2ExitInitializationMode: at least the first,
-#: then until no connected value changes (relative 1e-12), at most the second.
-INITIALIZATION_SWEEPS = (2, 12)
-INITIALIZATION_TOLERANCE = 1e-12
 _WARNING = 1
 _c_uint_p = ctypes.POINTER(ctypes.c_uint)
 
@@ -248,6 +245,8 @@ class RunResult:
     strings: dict[str, dict[str, list]] = field(default_factory=dict)
     #: "<reason> at t = ... s" when :attr:`Simulation.should_interrupt` ended the run, else None
     interrupted: str | None = None
+    #: how initialization mode ended (None when the run failed before it ended)
+    initialization: InitializationReport | None = None
 
     def frame(self, unit: str):
         """One unit's trajectory as a pandas DataFrame with a ``time`` column."""
@@ -476,6 +475,8 @@ class Simulation:
         self.should_interrupt: Callable[[], str | None] | None = None
         #: why the last run was interrupted, else None
         self.interrupted: str | None = None
+        #: how the last run's initialization mode ended (:mod:`master.initialization`), else None
+        self.initialization: InitializationReport | None = None
         self.fmus = {name: read_interface(self.system.source_path(name)) for name in self.system.components}
         self.system = convert_parameter_units(self.system, self.fmus)
         self.report: CheckReport = check_system(self.system, self.fmus, self.parameters)
@@ -852,6 +853,7 @@ class Simulation:
         self.stopped = None
         self.terminated = None
         self.interrupted = None
+        self.initialization = None
         logger = None
         units: dict[str, _Unit] = {}
         error: str | None = None
@@ -871,6 +873,8 @@ class Simulation:
                 self._string_channels = {name: logger.add_string_channel(name, u.str_out_names)
                                          for name, u in units.items() if u.n_str_out}
             self._initialize(units)
+            if logger is not None:
+                logger.add_metadata(INITIALIZATION_METADATA_NAME, self.initialization.metadata())
             loop_start = _time.perf_counter()
             done = self._loop(units, steps, logger, progress, step_hook)
             loop_time = _time.perf_counter() - loop_start
@@ -887,7 +891,7 @@ class Simulation:
         result = RunResult(times, {n: u.log_columns for n, u in units.items()},
                            {n: u.record[:done + 1] for n, u in units.items()} if record else {},
                            None, _time.perf_counter() - wall, done, loop_time, self.stopped,
-                           self.terminated, self._string_changes, self.interrupted)
+                           self.terminated, self._string_changes, self.interrupted, self.initialization)
         return result
 
     def _default_duration(self) -> float:
@@ -946,16 +950,20 @@ class Simulation:
         # a state unit's output -> a feedthrough unit -> a state unit's input -> its next output),
         # so each unit leaves initialization from the inputs it sees at t0 and starts without a
         # transient.
-        least, most = INITIALIZATION_SWEEPS
-        self.initialization_sweeps = 0
-        for sweep in range(1, most + 1):
-            before = self.values.copy()
-            self._propagate(units, t0)
-            self.initialization_sweeps = sweep
-            if sweep >= least and np.allclose(self.values, before, rtol=INITIALIZATION_TOLERANCE,
-                                              atol=INITIALIZATION_TOLERANCE):
-                break
+        self.initialization = sweep_until_settled(self.values, lambda: self._propagate(units, t0),
+                                                  lambda slot: self._slot_name(units, slot))
         self._for_each(units, "exitInitializationMode", t0)
+
+    def _slot_name(self, units: dict[str, _Unit], slot: int) -> str:
+        """What slot ``slot`` of :attr:`values` holds: ``unit.output``, or the time table or start
+        value of ``unit.input`` that fills it."""
+        for unit in units.values():
+            if unit.out_offset <= slot < unit.out_offset + unit.n_out:
+                return f"{unit.name}.{unit.real_out_names[slot - unit.out_offset]}"
+        for table_slot, table in self._tables:
+            if table_slot == slot:
+                return f"{table.component}.{table.variable} (time table)"
+        return f"start value in slot {slot}"
 
     def _for_each(self, units: dict[str, _Unit], phase: str, t0: float) -> None:
         for name, unit in units.items():

@@ -183,6 +183,8 @@ def _cmd_run(args) -> int:
     if info.get("trim") and not quiet:
         print("trim    " + ", ".join(f"{k} {v}" for k, v in info["trim"].items()))
     print(f"log     {log_path}  ({info['steps']} steps in {info['wall_time']:.1f} s)")
+    if info.get("initialization_warning"):
+        print(f"warning {info['initialization_warning']}", file=sys.stderr)
     for key in ("stopped", "terminated"):
         if info.get(key):
             print(f"{key:<7} {info[key]}")
@@ -383,6 +385,8 @@ def _cmd_sim(args) -> int:
                         metadata={"system_file": str(args.system)}, progress=progress_printer(),
                         start_time=start)
     print(f"log     {log_path}  ({result.steps} steps in {result.wall_time:.1f} s)")
+    if result.initialization is not None and result.initialization.warning():
+        print(f"warning {result.initialization.warning()}", file=sys.stderr)
     for ended in (result.stopped, result.terminated):
         if ended:
             print(f"ended   {ended}")

@@ -304,6 +304,7 @@ def run_scenario(scenario, log_path: Path, metadata: dict[str, str] | None = Non
     result = run_logged(simulation, scenario.duration, Path(log_path), meta, progress)
     return {"wall_time": result.wall_time, "steps": result.steps, "stopped": result.stopped,
             "terminated": result.terminated,
+            "initialization_warning": result.initialization.warning(),
             "reused_fmus": len(simulation.reused), "fresh_fmus": simulation.fresh,
             "simulation": type(simulation).__name__, "trim": trimmed}
 

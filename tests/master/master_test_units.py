@@ -14,6 +14,8 @@ behaviour so the tests can check the master's results against closed forms:
 * ``tflags``: Boolean, String and Integer inputs and outputs (``b_out = not b_in``, ``s_out`` is
   ``s_in`` with a mark, ``k_out = 2 k_in + steps``), counting its steps in the Real ``steps``.
 * ``tunits``: input ``u_ft`` [ft] echoed as ``y_ft`` [ft] (feedthrough), input ``u_s`` [s].
+* ``tsteady``: state output ``y = g*u + b`` computed in initialization mode (a steady state that
+  follows the input, as eom's derivative outputs do) and held while stepping.
 """
 
 from __future__ import annotations
@@ -172,6 +174,23 @@ class Tunits(UnitSlave):
 
     def evaluate(self):
         self.y_ft = self.u_ft
+
+    def do_step(self, current_time, step_size):
+        return True
+''',
+    "tsteady": '''
+class Tsteady(UnitSlave):
+    unit_name = "tsteady"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.add_input("u", 0.0, "m")
+        self.add_parameter("g", 0.5)
+        self.add_parameter("b", 1.0, "m")
+        self.add_output("y", 0.0, "m", "steady state g*u + b (initialization mode), then held")
+
+    def start(self):
+        self.y = self.g * self.u + self.b
 
     def do_step(self, current_time, step_size):
         return True

@@ -200,11 +200,12 @@ def test_one_get_and_one_set_per_unit_per_step(chain, monkeypatch):
     monkeypatch.setattr(Simulation, "_instantiate", counting)
     simulation = Simulation(chain, 0.1)
     simulation.run(1.0)  # 10 steps, 11 communication points
-    from master.runner import INITIALIZATION_SWEEPS
+    from master.initialization import INITIALIZATION_SWEEPS
 
     points = 11
-    assert INITIALIZATION_SWEEPS[0] <= simulation.initialization_sweeps <= INITIALIZATION_SWEEPS[1]
-    calls = points + simulation.initialization_sweeps  # plus the sweeps of initialization mode
+    sweeps = simulation.initialization.sweeps
+    assert INITIALIZATION_SWEEPS[0] <= sweeps <= INITIALIZATION_SWEEPS[1]
+    calls = points + sweeps  # plus the sweeps of initialization mode
     for unit in ("src", "gain", "lag"):
         assert counts[(unit, "get_real")] == calls
         assert counts[(unit, "do_step")] == points - 1
