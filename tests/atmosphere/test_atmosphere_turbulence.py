@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import quad
+from scipy.linalg import expm as scipy_expm
 from scipy.signal import welch
 
 import upset_atmosphere.turbulence as turbulence_module
@@ -17,11 +18,15 @@ from upset_atmosphere.turbulence import (
     MODEL_VON_KARMAN,
     NOISE_BATCH,
     Turbulence,
+    TurbulenceParameters,
     TurbulenceSettings,
+    build_system,
+    discretise_van_loan,
     roll_gust_sigma,
     spatial_psd,
     temporal_psd,
     turbulence_parameters,
+    van_loan_matrix,
 )
 
 V = 100.0
@@ -120,6 +125,38 @@ def test_variance_is_right_at_a_coarse_step():
     assert np.std(y[:, 0]) == pytest.approx(2.0, rel=0.05)
 
 
+def _van_loan(model: int, height: float) -> np.ndarray:
+    """The distance-domain Van Loan matrix at ``height`` AGL (unit sigmas, the unit's wingspan)."""
+    p = turbulence_parameters(height, TurbulenceSettings(model=model, intensity=2))
+    lengths = TurbulenceParameters(p.L_u, p.L_v, p.L_w, 1.0, 1.0, 1.0)
+    return van_loan_matrix(build_system(model, lengths, 1.0, TurbulenceSettings().wingspan))
+
+
+@pytest.mark.parametrize("model", [MODEL_DRYDEN, MODEL_VON_KARMAN])
+def test_the_noise_root_is_the_symmetric_square_root_of_the_covariance(model):
+    M = _van_loan(model, 3000.0)
+    n = M.shape[0] // 2
+    F = scipy_expm(M * 1.5)
+    Q = F[n:, n:].T @ F[:n, n:]
+    S = discretise_van_loan(M, 1.5)[1]
+    np.testing.assert_allclose(S, S.T, rtol=0, atol=1e-14 * np.abs(S).max())
+    np.testing.assert_allclose(S @ S.T, 0.5 * (Q + Q.T), rtol=0, atol=1e-13 * np.abs(Q).max())
+
+
+def test_the_noise_root_barely_moves_with_a_rounding_level_change():
+    # a step distance one ulp or 1e-13 longer stands for the rounding of another BLAS build: the
+    # eigenvector factor V sqrt(L) changed by the whole of itself in 9 of these 72 cases (a column's
+    # sign, or the columns of two nearly equal eigenvalues mixed), i.e. another gust history
+    for model in (MODEL_DRYDEN, MODEL_VON_KARMAN):
+        for height in (30.0, 300.0, 1000.0, 3000.0):
+            M = _van_loan(model, height)
+            for distance in (0.7, 1.5, 2.5):
+                S = discretise_van_loan(M, distance)[1]
+                for nearby in (np.nextafter(distance, 3.0), distance * (1 + 1e-13), distance * (1 + 1e-9)):
+                    change = np.abs(discretise_van_loan(M, nearby)[1] - S).max() / np.abs(S).max()
+                    assert change < 1e-6, (model, height, distance, nearby, change)
+
+
 def test_scale_lengths_and_intensities_mil_f_8785c():
     moderate = TurbulenceSettings(model=MODEL_DRYDEN, intensity=2)
     low = turbulence_parameters(500 * FT, moderate)
@@ -174,12 +211,33 @@ def test_scale_factor_scales_every_component():
     np.testing.assert_allclose(half, 0.5 * full, rtol=1e-12, atol=1e-15)
 
 
+def _dryden_variance_from_rest(component: str, L: float, sigma: float, d: float) -> float:
+    """Variance of a Dryden channel [(m/s)^2] a distance ``d`` [m] after its white noise (intensity pi)
+    starts, from rest: pi times the integral of its squared impulse response (frozen field, V = 1)."""
+    if component == "u":   # sigma sqrt(2L/pi) / (1 + L s)
+        return sigma ** 2 * (1.0 - math.exp(-2.0 * d / L))
+    # v, w: sigma sqrt(L/pi) (1 + sqrt(3) L s) / (1 + L s)^2, impulse response
+    # sigma sqrt(L/pi) / L^2 (sqrt(3) L + (1 - sqrt(3)) x) exp(-x/L)
+    def response(x: float) -> float:
+        return sigma * math.sqrt(L / math.pi) / L ** 2 * (math.sqrt(3.0) * L + (1 - math.sqrt(3.0)) * x) \
+            * math.exp(-x / L)
+    return math.pi * quad(lambda x: response(x) ** 2, 0.0, d)[0]
+
+
 def test_onset_time_starts_the_turbulence_from_rest():
     out = _run(TurbulenceSettings(intensity=2, seed=3, onset_time=10.0), steps=400, dt=0.05)
     assert np.all(out[:199] == 0.0)        # t < 10 s
     assert np.abs(out[250:, 0]).max() > 0  # after onset
-    # starts from rest: the first samples after onset are small compared with sigma
-    assert np.abs(out[200, :3]).max() < 0.5
+    # from rest, the first sample after onset (one 5 m step) has the variance a Dryden filter
+    # reaches in 5 m: about 0.2 sigma, not sigma (400 seeds: the standard deviations within 10 %)
+    first = np.array([_run(TurbulenceSettings(intensity=2, seed=seed, onset_time=10.0), steps=201,
+                           dt=0.05)[200, :3] for seed in range(400)])
+    p = turbulence_parameters(300.0, TurbulenceSettings(intensity=2))
+    for column, (component, L, sigma) in enumerate((("u", p.L_u, p.sigma_u), ("v", p.L_v, p.sigma_v),
+                                                     ("w", p.L_w, p.sigma_w))):
+        expected = math.sqrt(_dryden_variance_from_rest(component, L, sigma, V * 0.05))
+        assert expected < 0.25 * sigma
+        assert np.std(first[:, column]) == pytest.approx(expected, rel=0.10), component
 
 
 def test_tiny_airspeed_is_guarded():

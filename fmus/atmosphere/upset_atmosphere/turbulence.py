@@ -352,7 +352,8 @@ def van_loan_matrix(system: LinearSystem) -> np.ndarray:
 
 
 def discretise(system: LinearSystem, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact discretisation (Van Loan): transition Phi and a square root S of the noise covariance."""
+    """Exact discretisation (Van Loan): transition Phi and the symmetric square root S of the noise
+    covariance Q (S S^T = Q)."""
     return discretise_van_loan(van_loan_matrix(system), dt)
 
 
@@ -364,7 +365,10 @@ def discretise_van_loan(M: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarra
     Q = phi @ F[:n, n:]
     Q = 0.5 * (Q + Q.T)
     values, vectors = np.linalg.eigh(Q)
-    S = vectors * np.sqrt(np.maximum(values, 0.0))  # numpy's clip(values, 0.0, None)
+    # the symmetric square root V sqrt(L) V^T: unique, so a rounding-level change of Q (another BLAS
+    # build in expm) changes it as little; V sqrt(L) alone flips the sign of a column, or mixes the
+    # columns of near-equal eigenvalues, on such a change: another gust realisation for the seed
+    S = (vectors * np.sqrt(np.maximum(values, 0.0))) @ vectors.T   # numpy's clip(values, 0.0, None)
     return phi, S
 
 
@@ -417,7 +421,7 @@ class Turbulence:
     row's sum from j = 0 up over the matrix's nonzero elements, :func:`_sparse_rows`; Phi x and S n
     summed apart and then added), so its realisation is the same compiled (``turbulence.pxd``) and
     pure, and does not depend on the BLAS build. A cache miss (:func:`build_system`, the Van Loan
-    exponential, the eigen-decomposition) and :meth:`sample` stay numpy.
+    exponential, the covariance's square root) and :meth:`sample` stay numpy.
     """
 
     def __init__(self, settings: TurbulenceSettings) -> None:
