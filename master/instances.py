@@ -38,6 +38,7 @@ from collections import deque
 from collections.abc import Iterator
 from pathlib import Path
 
+from master.file_version import FileVersion, file_version
 from master.inprocess import InProcessSlave, runs_in_process
 from master.interface import FmuInterface
 
@@ -152,11 +153,11 @@ def extract_once(fmu: Path) -> str:
     """The extracted folder of an FMU, shared by every process of the user: one folder per FMU
     content (sha256) in :func:`fmu_cache_root`, extracted into a temporary folder beside it and
     renamed into place when complete, so a crash leaves no half-extracted FMU and no temporary
-    folder behind to clean up; memoised per process (per path, size and modification time)."""
+    folder behind to clean up; memoised per process (per path and
+    :func:`master.file_version.file_version`)."""
     from fmpy import extract
 
-    stat = fmu.stat()
-    key = (fmu, stat.st_size, stat.st_mtime_ns)
+    key = (fmu, file_version(fmu))
     if key not in _EXTRACTED:
         root = fmu_cache_root()
         target = root / f"{_sha256(fmu)[:32]}_{fmu.stem}"
@@ -358,7 +359,7 @@ def _module_location(module: object) -> str | None:
 def _files_digest(location: str) -> str | None:
     """sha256 over a module file, or a package folder's files (relative names and contents,
     ``__pycache__`` left out); None when it does not exist. Cached while every file keeps its
-    size and modification time."""
+    :func:`master.file_version.file_version`."""
     if os.path.isfile(location):
         base, files = os.path.dirname(location), [location]
     elif os.path.isdir(location):
@@ -367,8 +368,7 @@ def _files_digest(location: str) -> str | None:
         return None
     signature = []
     for path in files:
-        status = os.stat(path)
-        signature.append((path[len(base) + 1:], path, status.st_size, status.st_mtime_ns))
+        signature.append((path[len(base) + 1:], path, file_version(path)))
     return _digest_of_files(tuple(signature))
 
 
@@ -384,10 +384,10 @@ def _package_files(folder: str) -> Iterator[str]:
 
 
 @functools.lru_cache(maxsize=256)
-def _digest_of_files(signature: tuple[tuple[str, str, int, int], ...]) -> str:
-    """sha256 of the files named in ``signature`` ((relative name, path, size, mtime) each)."""
+def _digest_of_files(signature: tuple[tuple[str, str, FileVersion], ...]) -> str:
+    """sha256 of the files named in ``signature`` ((relative name, path, file version) each)."""
     digest = hashlib.sha256()
-    for relative, path, _size, _mtime in signature:
+    for relative, path, _version in signature:
         digest.update(relative.encode() + b"\0")
         digest.update(Path(path).read_bytes())
     return digest.hexdigest()

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
+from master.file_version import FileVersion, file_version
+
 #: FMI 3.0 types the master exchanges, by the name of their FMI 2.0 counterpart.
 FMI3_TYPES = {"Float64": "Real", "Int32": "Integer", "Boolean": "Boolean", "String": "String"}
 #: The types a connection, a start value or the log can carry (FMI 2.0 names).
@@ -104,15 +106,15 @@ def _unit_def(unit) -> UnitDef:
 
 
 def read_interface(path: Path | str) -> FmuInterface:
-    """Read an FMU's modelDescription (cached per path and modification time)."""
+    """Read an FMU's modelDescription (cached per path and :func:`master.file_version.file_version`)."""
     path = Path(path).resolve()
     if not path.exists():
         raise InterfaceError(f"FMU {path} does not exist (is it built?)")
-    return _read_interface_cached(path, path.stat().st_mtime_ns)
+    return _read_interface_cached(path, file_version(path))
 
 
 @lru_cache(maxsize=64)
-def _read_interface_cached(path: Path, _mtime: int) -> FmuInterface:
+def _read_interface_cached(path: Path, _version: FileVersion) -> FmuInterface:
     from fmpy import read_model_description
 
     try:

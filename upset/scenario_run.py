@@ -18,6 +18,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from master.campaign.records import error_text, interrupted, write_json_atomic
+from master.file_version import FileVersion, file_version
 from master.interface import read_interface
 from master.reuse import simulation_class
 from master.ssp import read_ssd
@@ -130,11 +131,11 @@ def run_parameters(scenario, system) -> tuple[dict[str, dict[str, object]], int 
     return parameters, None
 
 
-_SYSTEMS: dict[tuple[str, int], object] = {}
+_SYSTEMS: dict[tuple[str, FileVersion], object] = {}
 
 
 def _system(path: Path):
-    key = (str(path), path.stat().st_mtime_ns)
+    key = (str(path), file_version(path))
     if key not in _SYSTEMS:
         _SYSTEMS[key] = read_ssd(path)
     return _SYSTEMS[key]

@@ -9,13 +9,13 @@ once, into the campaign's trim cache (``trims/``), so that no two workers trim t
 from __future__ import annotations
 
 import json
-import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from master.campaign.engine import CampaignApp, PreparePhase, RunPlan
 from master.campaign.records import LOG_INSTANCE_KEY, RunFunction, RunRequest, error_text
+from master.file_version import FileVersion, file_version
 from upset.campaign.figures import figure_jobs
 from upset.metrics import COLUMN_TYPES, EXTRA_COLUMNS, METRICS, log_metrics, row_extras
 from upset.scenario import load_scenario
@@ -43,12 +43,13 @@ class ScenarioRunRequest(RunRequest):
     trim_dir: str | None = None  # campaign trim cache (one JSON file per operating point)
 
 
-_SCENARIOS: dict[tuple[str, int], object] = {}
+_SCENARIOS: dict[tuple[str, FileVersion], object] = {}
 
 
 def base_scenario(path: str):
-    """The base scenario, loaded once per worker (per path and modification time)."""
-    key = (path, os.stat(path).st_mtime_ns)
+    """The base scenario, loaded once per worker (per path and
+    :func:`master.file_version.file_version`)."""
+    key = (path, file_version(path))
     if key not in _SCENARIOS:
         _SCENARIOS[key] = load_scenario(path)
     return _SCENARIOS[key]
