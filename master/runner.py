@@ -629,10 +629,14 @@ class Simulation:
         n_real = real_offset
         # extra slots: time tables, event overrides, constant start values of logged inputs
         extra: list[float] = []
+        #: what fills each extra slot, for messages (:meth:`_slot_name`)
+        self._extra_names: dict[int, str] = {}
 
-        def new_slot(value: float) -> int:
+        def new_slot(value: float, name: str) -> int:
             extra.append(value)
-            return n_real + len(extra) - 1
+            slot = n_real + len(extra) - 1
+            self._extra_names[slot] = name
+            return slot
 
         sources: dict[str, dict[str, tuple[int, float, float]]] = {u: {} for u in units}
         int_sources: dict[str, dict[str, int]] = {u: {} for u in units}
@@ -653,20 +657,24 @@ class Simulation:
                 int_sources[c.end_element][c.end_connector] = int_slot[source]
         self._tables: list[tuple[int, TimeTable]] = []
         for table in self.timetables:
-            slot = new_slot(table.value_at(self.system.start_time))
+            slot = new_slot(table.value_at(self.system.start_time),
+                            f"{table.component}.{table.variable} (time table)")
             sources[table.component][table.variable] = (slot, 1.0, 0.0)
             self._tables.append((slot, table))
         for component, variable in self.log_inputs:
             v = self.fmus[component].variables[variable]
             if v.type == "Real" and variable not in sources[component]:
                 start = self._start_value(component, variable)
-                sources[component][variable] = (new_slot(float(start)), 1.0, 0.0)
+                slot = new_slot(float(start), f"{component}.{variable} (start value)")
+                sources[component][variable] = (slot, 1.0, 0.0)
         self._event_plan: list[tuple[Event, _Unit, int | None, int | None]] = []
         for event in self.events:
             unit = units[event.component]
             v = self.fmus[event.component].variables[event.variable]
             if v.type == "Real" and event.variable in sources[event.component]:
-                self._event_plan.append((event, unit, new_slot(float(event.value)), None))
+                slot = new_slot(float(event.value),
+                                f"{event.component}.{event.variable} (event at {event.time:g} s)")
+                self._event_plan.append((event, unit, slot, None))
             elif any(event.variable in kind[event.component]
                      for kind in (int_sources, bool_sources, str_sources)):
                 raise SetupError(f"{event.component}: event on connected {v.type} input "
@@ -955,15 +963,12 @@ class Simulation:
         self._for_each(units, "exitInitializationMode", t0)
 
     def _slot_name(self, units: dict[str, _Unit], slot: int) -> str:
-        """What slot ``slot`` of :attr:`values` holds: ``unit.output``, or the time table or start
-        value of ``unit.input`` that fills it."""
+        """What slot ``slot`` of :attr:`values` holds: ``unit.output``, or the time table, start
+        value or event of ``unit.input`` that fills it."""
         for unit in units.values():
             if unit.out_offset <= slot < unit.out_offset + unit.n_out:
                 return f"{unit.name}.{unit.real_out_names[slot - unit.out_offset]}"
-        for table_slot, table in self._tables:
-            if table_slot == slot:
-                return f"{table.component}.{table.variable} (time table)"
-        return f"start value in slot {slot}"
+        return self._extra_names[slot]
 
     def _for_each(self, units: dict[str, _Unit], phase: str, t0: float) -> None:
         for name, unit in units.items():
