@@ -137,3 +137,15 @@ def test_upset_sim_warns_when_initialization_did_not_settle(test_fmus, tmp_path,
     assert f"warning initialization did not settle in {MOST} sweeps: 'gain.y'" in capsys.readouterr().err
     assert main([*args[:6], "--set", "steady.g=0.2", *args[8:]]) == 0   # g*k = 0.4: settles
     assert "warning" not in capsys.readouterr().err
+
+
+def test_the_report_names_an_input_filled_by_a_time_table_by_its_input(test_fmus):
+    from master.runner import TimeTable
+
+    system = System("steady_alone")
+    system.add_component(Component("steady", str(test_fmus["tsteady"])))
+    table = TimeTable("steady", "u", [0.0, 1.0], [0.0, 1.0])
+    report = Simulation(system, 0.1, timetables=[table]).run(0.1).initialization
+    # nothing moves after the first sweep; the value nearest its tolerance is the table's 0.0
+    assert report.settled and report.sweeps == LEAST
+    assert report.variable == "steady.u (time table)" and report.value == 0.0
