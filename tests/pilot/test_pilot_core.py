@@ -237,6 +237,34 @@ def test_closed_loop_stall_recovery_on_a_short_period_plant_reduces_alpha():
     assert pilot.phase in (Phase.PULL_OUT, Phase.STABILISED)
 
 
+def test_closed_loop_nose_high_recovery_unloads_at_idle_then_pulls_out_to_the_climb_pitch():
+    """The short-period plant at 30 deg of pitch and a normal alpha (AURTA nose high, no stall): the
+    pilot pushes toward level pitch at idle thrust until the pitch is below the climb pitch, then
+    pulls out and holds the climb pitch (no scenario flies this recovery)."""
+    settings = PilotSettings(reaction_delay=0.5)
+    pilot = PilotCore(settings, ControlScript.from_json(""))
+    alpha, q, theta = 5 * DEG, 0.0, 30 * DEG
+    dt, t = 0.01, 0.0
+    z_alpha, m_alpha, m_q, m_de = -0.6, -1.2, -0.8, 1.5          # 1/s, 1/s2, 1/s, column -> q_dot
+    phases, unload_throttles, peak_alpha = [], set(), alpha
+    for _ in range(4000):
+        controls = pilot.step(t, dt, state(alpha=alpha, q=q, theta=theta, gamma=theta - alpha), 0.0)
+        if pilot.phase == Phase.NOSE_HIGH_UNLOAD:
+            unload_throttles.update(controls.throttle)
+        if not phases or phases[-1] != pilot.phase:
+            phases.append(pilot.phase)
+        alpha_dot = z_alpha * (alpha - 5 * DEG) + q
+        q_dot = m_alpha * (alpha - 5 * DEG) + m_q * q + m_de * controls.column
+        alpha, q, theta, t = alpha + alpha_dot * dt, q + q_dot * dt, theta + q * dt, t + dt
+        peak_alpha = max(peak_alpha, alpha)
+    assert pilot.upset == Upset.NOSE_HIGH
+    # recognised at the first reading, acted on after the reaction delay
+    assert phases == [Phase.REACTING, Phase.NOSE_HIGH_UNLOAD, Phase.PULL_OUT, Phase.STABILISED]
+    assert unload_throttles == {0.0}                              # idle while unloading
+    assert theta == pytest.approx(settings.climb_pitch, abs=settings.pullout_pitch_tolerance)
+    assert peak_alpha < settings.thresholds.stick_shaker_alpha   # the push never stalls it
+
+
 def run_for(pilot: PilotCore, seconds: float, aircraft: AircraftState, stabilizer: float = 0.0,
             t: float = 0.0, dt: float = 0.01):
     """Step the pilot for ``seconds`` with a constant state; returns (time, controls)."""
