@@ -200,6 +200,16 @@ def test_upset_linearize_prints_the_modes_table_and_json(fc2, monkeypatch, capsy
     assert data["modes"][0]["natural_frequency_rad_s"] == pytest.approx(fc2.modes[0].natural_frequency)
 
 
+def test_an_initialization_that_does_not_settle_is_an_error_naming_the_value(built_fmus, monkeypatch):
+    import master.initialization
+    from upset.modes.linearize import LinearizationError
+
+    # three sweeps leave the alpha_dot loop (eom -> aero -> eom) unsettled at FC2
+    monkeypatch.setattr(master.initialization, "INITIALIZATION_SWEEPS", (2, 3))
+    with pytest.raises(LinearizationError, match=r"did not settle in 3 sweeps: '(aero|eom)\."):
+        api.linearize("FC2", variant=VARIANT)
+
+
 def test_an_unknown_flight_condition_is_an_error_naming_the_known_ones(capsys):
     assert cli.main(["linearize", "FC99"]) == 1
     error = capsys.readouterr().err

@@ -181,6 +181,9 @@ class _OneStep:
         """(x_dot in STATES order, per group of ``measured`` outputs its weighted sum at t0)."""
         self.simulation.parameters = parameters
         result = self.simulation.run(self.simulation.step, record=True)
+        if not result.initialization.settled:   # the derivative would carry the unsettled change
+            raise LinearizationError(f"the one-step derivative needs settled initial values: "
+                                     f"{result.initialization.warning()}")
         states = np.array([self._series(result, target)[[0, -1]] for target in self.mapping.state_outputs])
         rates = (states[:, 1] - states[:, 0]) / self.simulation.step
         values = [sum(weight * float(self._series(result, target)[0]) for target, weight in group)
