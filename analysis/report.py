@@ -11,7 +11,8 @@ Run report (:func:`write_run_report`): one HTML file, plotly.js and every image 
    ``analysis.cueing`` (per channel false and missing cues, RMS and peak error, correlation, lag,
    jerkiness; limiting fraction);
 5. scenario, trim and unit parameters from the log metadata, in display units with a unit column;
-6. provenance (system, components with FMU file and GUID, package versions, log file digest).
+6. provenance (system, components with FMU file and GUID, package versions, log file digest, how
+   the master's initialization ended).
 
 Every value a person reads is in the display units of :mod:`analysis.display_units`.
 
@@ -65,7 +66,16 @@ from analysis.mda_figures import (
 )
 from analysis.qlc import opposing_fraction
 from analysis.recovery import RecoveryCriteria
-from master.logging import LogDamageWarning, LogError, export_csv, export_parquet, read_log, read_metadata
+from master.logging import (
+    INITIALIZATION_METADATA_NAME,
+    LogDamageWarning,
+    LogError,
+    export_csv,
+    export_parquet,
+    read_log,
+    read_metadata,
+    read_metadata_record,
+)
 
 #: Section ids of the run report, in page order (tests check every one is present).
 RUN_SECTIONS = ("summary", "time-histories", "qlc", "motion-cueing", "scenario", "provenance")
@@ -355,6 +365,9 @@ def _provenance_section(metadata: Mapping[str, str], log_path: Path,
     parts = [key_value_table(items), "<h3>Components</h3>",
              html_table(component_rows, ["component", "fmu", "guid", "logged"]),
              "<h3>Package versions</h3>", key_value_table(dict(sorted(versions.items())))]
+    initialization = read_metadata_record(log_path, INITIALIZATION_METADATA_NAME)
+    if initialization is not None:   # the master's record: sweeps, settled, the value that moved most
+        parts += ["<h3>Initialization</h3>", key_value_table(initialization)]
     if other:
         parts += ["<h3>Other metadata</h3>", key_value_table(dict(sorted(other.items())))]
     return "\n".join(parts)

@@ -23,8 +23,6 @@ INITIALIZATION_SWEEPS = (2, 32)
 #: Largest change of an exchanged value in the last sweep for it to count as settled: relative to
 #: the value, and absolute for values near zero.
 INITIALIZATION_TOLERANCE = 1e-12
-#: Name of the run log's metadata record of :meth:`InitializationReport.metadata`.
-INITIALIZATION_METADATA_NAME = "initialization"
 
 
 @dataclass(frozen=True)

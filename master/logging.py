@@ -100,6 +100,8 @@ _READ_ERRORS: tuple[type[BaseException], ...] = (McapError, EOFError, ValueError
                                                                  (zstandard.ZstdError,)))
 RUN_METADATA_NAME = "run"
 SUMMARY_METADATA_NAME = "summary"
+#: The runner's record of how initialization mode ended (master.initialization.InitializationReport).
+INITIALIZATION_METADATA_NAME = "initialization"
 TIME_FIELD = "time"
 ENCODING_ROS1 = "ros1"
 ENCODING_JSON = "json"

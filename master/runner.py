@@ -63,7 +63,7 @@ from master.checks import (
     closest,
     convert_parameter_units,
 )
-from master.initialization import INITIALIZATION_METADATA_NAME, InitializationReport, sweep_until_settled
+from master.initialization import InitializationReport, sweep_until_settled
 from master.inprocess import InProcessSlave, values_view
 from master.instances import (
     LOG_SINKS,
@@ -74,7 +74,7 @@ from master.instances import (
     new_instance,
 )
 from master.interface import FmuInterface, read_interface
-from master.logging import RunLogger
+from master.logging import INITIALIZATION_METADATA_NAME, RunLogger
 from master.ordering import Schedule, schedule
 from master.ssp import Component, Connection, ParameterBinding, System, read_ssd
 

@@ -123,6 +123,7 @@ def test_run_report_is_one_file_with_every_section(run_report):
                      "loss of control", "dynamic roll control", "opposing control",
                      "stabilizer", "-0.05",                      # trim record shown
                      "airspeed", "Mda.fmu", "sha256", "fmpy",    # scenario and provenance
+                     "Initialization", "sweeps", "settled",      # the master's initialization record
                      "false cues (reversed)", "missing cues", "correlation", "lag [s]", "jerkiness",
                      "fraction of time limiting", "logged (mda channel"):
         assert expected in visible, expected
