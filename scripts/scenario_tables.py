@@ -21,6 +21,7 @@ sys.path.insert(0, str(ROOT))
 
 from analysis.display_units import to_display  # noqa: E402
 from upset import api  # noqa: E402
+from upset.metrics import criteria_from_log  # noqa: E402
 
 README = ROOT / "README.md"
 SCENARIOS = ROOT / "scenarios"
@@ -49,9 +50,10 @@ def deg(radians: float) -> float:
 def fly(name: str, out: Path, values: dict[str, object], tag: str):
     """(summary, flight) of scenario ``name`` flown with ``values``."""
     log = out / f"{name}_{tag}.mcap"
-    outcome = api.run(SCENARIOS / f"{name}.toml", log, values=values)
+    api.run(SCENARIOS / f"{name}.toml", log, values=values)
     print(f"flown {name} ({tag})", file=sys.stderr)
-    return outcome.summary, api.flight(log)
+    flight = api.flight(log)    # the log read once: the summary with the scenario's criteria from it
+    return flight.summary(criteria_from_log(api.read_metadata(log))), flight
 
 
 def recovered(summary) -> str:
